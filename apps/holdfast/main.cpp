@@ -1,0 +1,52 @@
+// holdfast: plans the contacts, grasps and motions that keep an object stable while forceful
+// operations are applied to it. Each subcommand lives in its own file; this file only wires
+// them up, runs the chosen one and maps failures to exit codes.
+
+#include <exception>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "holdfast/command.hpp"
+#include "holdfast/model/input_error.hpp"
+#include "holdfast/model/version.hpp"
+
+namespace holdfast::app {
+// Registrars, one per subcommand file. Add new subcommands here and in kCommands below.
+}  // namespace holdfast::app
+
+int main(int argc, char** argv) {
+  using namespace holdfast::app;
+  CLI::App app{"holdfast: keeps an object stable under forceful operations with a dual-arm robot, "
+               "using its contacts with the environment and the robot's grippers."};
+  app.set_version_flag("--version", "holdfast " + holdfast::version());
+  app.require_subcommand(1);
+
+  const std::vector<CommandRegistrar> kCommands = {
+      // one registrar per subcommand, in the order `--help` lists them
+  };
+  std::map<const CLI::App*, CommandRun> runs;
+  for (CommandRegistrar registrar : kCommands) {
+    Command command = registrar(app);
+    runs[command.subcommand] = std::move(command.run);
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kOk : kBadInput;
+  }
+
+  try {
+    for (CLI::App* sub : app.get_subcommands()) return runs.at(sub)();
+  } catch (const holdfast::InputError& e) {
+    std::cerr << "holdfast: error: " << e.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "holdfast: internal error: " << e.what() << "\n";
+    return kInternal;
+  }
+  return kInternal;
+}

@@ -1,0 +1,12 @@
+# holdfast::model — robot, object, environment, task and scene models; kinematics, IK, collision.
+# Owns Eigen (public), yaml-cpp, urdfdom and FCL (private).
+holdfast_module(NAME model
+  SOURCES
+    src/input_error.cpp
+    src/version.cpp
+  PUBLIC
+    Eigen3::Eigen
+  PRIVATE
+    yaml-cpp urdfdom::urdfdom_model fcl
+)
+target_compile_definitions(holdfast_model PRIVATE HOLDFAST_VERSION="${PROJECT_VERSION}")
