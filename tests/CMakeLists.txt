@@ -23,3 +23,8 @@ holdfast_test(holdfast_model_tests
   SOURCES
     model/input_error_test.cpp
   LIBS holdfast::model)
+
+# The exported package: install into a temporary prefix and build a consumer against it.
+add_test(NAME package.consumer_builds_against_installed_holdfast
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.consumer_builds_against_installed_holdfast PROPERTIES TIMEOUT 600)

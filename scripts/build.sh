@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Configures and builds holdfast (Release) into build/ (or $HOLDFAST_BUILD_DIR).
+# Usage: bash scripts/build.sh [extra cmake -D options...]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${HOLDFAST_BUILD_DIR:-$root/build}
+jobs=${HOLDFAST_JOBS:-2}
+
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >"$build.configure.log" 2>&1 || {
+  cat "$build.configure.log" >&2; echo "build: cmake configure failed (log: $build.configure.log)" >&2; exit 1; }
+echo "build: compiling into $build with $jobs jobs"
+cmake --build "$build" -j"$jobs"
