@@ -25,19 +25,21 @@ include(cmake/HoldfastTargets.cmake)
 
 add_subdirectory(model)
 add_subdirectory(plan)
-#add_subdirectory(execute)
-#add_subdirectory(dds)
+add_subdirectory(execute)
+add_subdirectory(dds)   # links holdfast::plan; link holdfast::execute when dds converts its types
 add_subdirectory(apps)
 
-if(HOLDFAST_BUILD_EXAMPLES)
-  #add_subdirectory(examples)
-endif()
 if(HOLDFAST_BUILD_TESTS)
   enable_testing()
+endif()
+if(HOLDFAST_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(HOLDFAST_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 if(HOLDFAST_BUILD_BENCHMARKS)
-  #add_subdirectory(bench)
+  add_subdirectory(bench)
 endif()
 
 # Data files: the project's robot models and the example scenes keep their relative layout

@@ -3,7 +3,17 @@
 holdfast_module(NAME model
   SOURCES
     src/input_error.cpp
+    src/output_file.cpp
     src/version.cpp
+    src/object.cpp
+    src/environment.cpp
+    src/task.cpp
+    src/scene_loader.cpp
+    src/robot_model.cpp
+    src/kinematics.cpp
+    src/inverse_kinematics.cpp
+    src/collision.cpp
+    src/scene_collision.cpp
   PUBLIC
     Eigen3::Eigen
   PRIVATE

@@ -2,7 +2,18 @@
 # graph and its search (Alg. 1), the baseline, motion planning. Owns OMPL (private).
 holdfast_module(NAME plan
   SOURCES
-    src/placeholder.cpp
+    src/stable_sequence.cpp
+    src/dense_lp.cpp
+    src/stability.cpp
+    src/stability_io.cpp
+    src/candidate.cpp
+    src/containment.cpp
+    src/find_stable.cpp
+    src/operation_graph.cpp
+    src/baseline.cpp
+    src/access.cpp
+    src/contact_regions.cpp
+    src/sampler.cpp
   PUBLIC
     holdfast::model
   PRIVATE

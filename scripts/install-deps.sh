@@ -18,6 +18,8 @@ packages=(
   coinor-libclp-dev
   # network namespaces for the DDS tests
   iproute2 util-linux
+  # an independent DDS vendor for the interop test (fastddsgen needs Java)
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
 )
 
 missing=()

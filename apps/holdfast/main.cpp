@@ -14,6 +14,11 @@
 
 namespace holdfast::app {
 // Registrars, one per subcommand file. Add new subcommands here and in kCommands below.
+Command register_check_scene(CLI::App& app);
+Command register_fk(CLI::App& app);
+Command register_check_stability(CLI::App& app);
+Command register_sample(CLI::App& app);
+Command register_bench(CLI::App& app);
 }  // namespace holdfast::app
 
 int main(int argc, char** argv) {
@@ -25,6 +30,11 @@ int main(int argc, char** argv) {
 
   const std::vector<CommandRegistrar> kCommands = {
       // one registrar per subcommand, in the order `--help` lists them
+      register_check_scene,
+      register_fk,
+      register_check_stability,
+      register_sample,
+      register_bench,
   };
   std::map<const CLI::App*, CommandRun> runs;
   for (CommandRegistrar registrar : kCommands) {

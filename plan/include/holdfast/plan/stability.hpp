@@ -1,0 +1,152 @@
+#pragma once
+// Stability check of one contact configuration against one forceful operation (paper Sec. IV-A,
+// Eq. 2): is there a contact force distribution h with
+//     G h + w_gravity + w_op = 0,  every point force in its friction pyramid,
+//     every bounded (robot) contact's normal force within its limit?
+// On request also the min-norm distribution (Eq. 2a) and the stability margin.
+//
+// The problem is frame-agnostic: positions, normals, gravity, the COM and the operation's point
+// and wrench must all be expressed in one frame (the object frame or the world frame).
+//
+// Thread safety: the functions are pure given their arguments; a StabilityWorkspace must not be
+// shared between threads (one per thread).
+
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "holdfast/model/geometry.hpp"
+#include "holdfast/model/settings.hpp"
+
+namespace holdfast {
+
+/// One point contact on the object.
+struct PointContact {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  /// Unit normal pointing INTO the object (the direction the contact pushes the object).
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  /// Coulomb friction coefficient, >= 0. mu = 0 leaves only the normal force.
+  double mu = 0.5;
+  /// Upper bound on the normal force (robot contacts: gripper / pressing force); none for
+  /// environmental contacts.
+  std::optional<double> max_normal_force_N;
+};
+
+/// Everything the check needs, in one frame.
+struct StabilityProblem {
+  double mass_kg = 0.0;
+  Eigen::Vector3d com_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gravity_mps2{0.0, 0.0, -9.81};
+  std::vector<PointContact> contacts;
+  /// What the tool applies to the object: force, and torque about point_m.
+  Wrench wrench_at_point;
+  /// Where the operation's wrench is applied.
+  Eigen::Vector3d point_m = Eigen::Vector3d::Zero();
+};
+
+// StabilitySettings (friction_edges, tolerances) is in holdfast/model/settings.hpp, so that a
+// scene file can set it.
+
+
+enum class StabilityStatus {
+  stable,             ///< a distribution exists (equilibrium residual <= tolerance)
+  unstable,           ///< no distribution exists (a Farkas certificate was found)
+  numerical_failure,  ///< non-finite input, or a solver did not converge
+};
+
+[[nodiscard]] const char* to_string(StabilityStatus status);
+
+/// What to compute beyond the verdict. The verdict alone is the fast path.
+struct StabilityQuery {
+  bool want_forces = false;  ///< min-norm distribution (Eq. 2a); only filled when stable
+  bool want_margin = false;  ///< largest scale of the operation wrench still resisted
+};
+
+struct StabilityResult {
+  StabilityStatus status = StabilityStatus::numerical_failure;
+  /// Largest s >= 0 such that G h + w_gravity + s * w_op = 0 is feasible (s = 1 is the problem
+  /// as given). Only computed when requested, else NaN. The feasible scales form an interval
+  /// [s_min, margin]; when gravity alone is held s_min = 0 and stable <=> margin >= 1 (up to
+  /// tolerance). When it is not, the problem may be unstable with margin > 1 (too little of an
+  /// operation that is needed to hold the object); `status` is always decided at s = 1.
+  ///   +infinity: any scale is resisted (the operation pushes into the supports);
+  ///   -infinity: no s >= 0 works;
+  ///   NaN: not requested (or status numerical_failure).
+  double margin = std::numeric_limits<double>::quiet_NaN();
+  /// Per contact, the force it applies to the object (problem frame, N): the distribution with
+  /// least sum of squared point forces (Eq. 2a) under the pyramids and limits. Filled only when
+  /// requested and stable; empty otherwise.
+  std::vector<Eigen::Vector3d> forces;
+  /// Equilibrium residual of the verdict solve (N, torque rows divided by the length scale).
+  double residual_N = 0.0;
+
+  [[nodiscard]] bool stable() const { return status == StabilityStatus::stable; }
+};
+
+namespace detail {
+struct StabilityBuffers;
+}
+
+/// Preallocated memory for checks with up to `max_contacts` contacts and `max_friction_edges`
+/// pyramid edges. After construction, check_stability() performs no heap allocation for
+/// problems within these sizes (except the result's `forces` vector when forces are requested).
+/// A larger problem grows the workspace (allocates once).
+class StabilityWorkspace {
+ public:
+  explicit StabilityWorkspace(int max_contacts = 16, int max_friction_edges = 8);
+  ~StabilityWorkspace();
+  StabilityWorkspace(StabilityWorkspace&&) noexcept;
+  StabilityWorkspace& operator=(StabilityWorkspace&&) noexcept;
+  StabilityWorkspace(const StabilityWorkspace&) = delete;
+  StabilityWorkspace& operator=(const StabilityWorkspace&) = delete;
+
+  int max_contacts() const { return max_contacts_; }
+  int max_friction_edges() const { return max_edges_; }
+  /// Grows (never shrinks) to hold the given sizes.
+  void reserve(int max_contacts, int max_friction_edges);
+
+  detail::StabilityBuffers& buffers() { return *buffers_; }
+
+ private:
+  int max_contacts_ = 0;
+  int max_edges_ = 0;
+  std::unique_ptr<detail::StabilityBuffers> buffers_;
+};
+
+/// Eq. 2: the stability verdict, plus the margin and min-norm forces on request.
+/// Non-finite data anywhere -> numerical_failure (never throws for data).
+/// Throws std::invalid_argument for settings out of range (friction_edges < 3, tolerances <= 0).
+[[nodiscard]] StabilityResult check_stability(const StabilityProblem& problem,
+                                              const StabilitySettings& settings,
+                                              StabilityWorkspace& workspace,
+                                              const StabilityQuery& query = {});
+
+/// Convenience overload with a temporary workspace (allocates; not for hot loops).
+[[nodiscard]] StabilityResult check_stability(const StabilityProblem& problem,
+                                              const StabilitySettings& settings = {},
+                                              const StabilityQuery& query = {});
+
+/// The inscribed friction pyramid the check uses for a contact: its k edges (k >= 3, or the
+/// single edge `normal` when mu == 0), g_j = n + mu (cos t_j u + sin t_j v), t_j = 2 pi j / k,
+/// with u, v the solver's tangent basis of the (normalized) normal. Each edge has n . g_j = 1.
+[[nodiscard]] std::vector<Eigen::Vector3d> friction_pyramid_edges(const Eigen::Vector3d& normal,
+                                                                  double mu, int k);
+
+/// A PROBLEM.json file (schema in docs/stability-problem.md) with its settings (the file's
+/// friction_edges; the other settings keep their defaults).
+struct StabilityProblemFile {
+  StabilityProblem problem;
+  StabilitySettings settings;
+};
+
+/// Reads PROBLEM.json. Throws holdfast::InputError naming the file, key (e.g.
+/// "contacts[2].normal") and value for malformed JSON (with line), missing/unknown keys, wrong
+/// types, non-finite numbers, non-unit normals (|n| - 1 > 1e-6), negative mu, mass or limits,
+/// friction_edges < 3.
+[[nodiscard]] StabilityProblemFile read_stability_problem(const std::string& path);
+
+}  // namespace holdfast

@@ -1,0 +1,762 @@
+// The candidate sampler (Alg. 1 line 1, Sec. V): pool of (placement, robot choice) items, a
+// seeded evaluation order, chunked multi-threaded evaluation merged in pool order.
+
+#include "holdfast/plan/sampler.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <unordered_map>
+#include <numeric>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <tuple>
+
+#include "holdfast/model/collision.hpp"
+#include "holdfast/model/inverse_kinematics.hpp"
+#include "holdfast/model/kinematics.hpp"
+#include "holdfast/model/scene_collision.hpp"
+#include "holdfast/plan/stability.hpp"
+
+namespace holdfast {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// splitmix64: a per-item seed from (seed, index), independent of threads.
+std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t index) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (index + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+// A robot choice for one arm: none, or a site of a kind.
+struct SiteRef {
+  int kind = -1;  // -1 none, 0 grasp, 1 press
+  int index = -1;
+  bool none() const { return kind < 0; }
+  bool operator<(const SiteRef& o) const { return std::tie(kind, index) < std::tie(o.kind, o.index); }
+  bool operator==(const SiteRef& o) const { return kind == o.kind && index == o.index; }
+};
+
+struct PoolItem {
+  int placement = -1;
+  SiteRef left, right;
+};
+
+enum class Verdict {
+  kept, unsupported, out_of_reach, ik_failure, collision, torque,
+};
+
+struct ItemResult {
+  Verdict verdict = Verdict::unsupported;
+  Candidate candidate;
+  AccessMask access;
+};
+
+struct StageTimes {
+  double geometry = 0, ik = 0, collision = 0, torque = 0, access = 0;
+};
+
+const Pose& site_gripper_pose(const SiteTable& sites, const SiteRef& ref) {
+  return ref.kind == 0 ? sites.grasp.at(static_cast<std::size_t>(ref.index)).T_object_gripper
+                       : sites.press.at(static_cast<std::size_t>(ref.index)).T_object_gripper;
+}
+
+double site_opening(const SiteTable& sites, const SiteRef& ref) {
+  return ref.kind == 0 ? sites.grasp.at(static_cast<std::size_t>(ref.index)).opening_m : 0.0;
+}
+
+// Everything built once per run, shared read-only by the workers.
+struct Context {
+  Context(const SamplerInputs& inputs, const CandidateSamplerSettings& s, const SiteTable& st,
+          const std::vector<Placement>& p)
+      : in(inputs), settings(s), sites(st), placements(p) {}
+  const SamplerInputs& in;
+  const CandidateSamplerSettings& settings;
+  const SiteTable& sites;
+  const std::vector<Placement>& placements;
+  // Robot parts (valid when robot != nullptr and the filter is on).
+  const RobotModel* robot = nullptr;
+  const CollisionModel* collision = nullptr;
+  std::vector<AllowedPair> base_touch;                 // object-environment
+  std::array<std::vector<int>, 2> finger_bodies;       // per arm
+  std::array<int, 2> tip_link{{-1, -1}};
+  std::array<Eigen::Vector3d, 2> shoulder_world;  // s0 joint origins
+  std::array<double, 2> reach_m{{0.0, 0.0}};       // bound on |w2 - s0|
+  std::array<double, 2> wrist_to_tip_m{{0.0, 0.0}};
+  std::array<ArmVector, 2> effort;
+  struct ArmMemo* memo = nullptr;
+  std::array<std::vector<int>, 2> finger_joints;
+};
+
+// Per-thread mutable state.
+struct Worker {
+  explicit Worker(const Context& ctx)
+      : stability(16, ctx.settings.friction_edges) {
+    if (ctx.robot) {
+      kin = std::make_unique<KinematicsWorkspace>(*ctx.robot);
+      q = ctx.robot->zero_configuration();
+    }
+    if (ctx.collision) cws = std::make_unique<CollisionWorkspace>(*ctx.collision);
+  }
+  StabilityWorkspace stability;
+  StabilityProblem problem;
+  std::unique_ptr<KinematicsWorkspace> kin;
+  std::unique_ptr<CollisionWorkspace> cws;
+  std::vector<Pose> body_poses;
+  std::vector<AllowedPair> extra;
+  std::vector<Eigen::Matrix<double, 6, 1>> vertices;
+  Eigen::VectorXd q;
+  StageTimes times;
+};
+
+// ---- the per-item evaluation -------------------------------------------------------------
+
+// Builds the full robot configuration for the two arms and their gripper openings.
+void set_robot_configuration(const Context& ctx, const ArmVector& q_left, const ArmVector& q_right,
+                             double open_left, double open_right, Eigen::VectorXd& q) {
+  const RobotModel& robot = *ctx.robot;
+  const auto& arms = robot.arms();
+  set_arm_joint_values(arms[0], q_left, q);
+  if (arms.size() > 1) set_arm_joint_values(arms[1], q_right, q);
+  const double openings[2] = {open_left, open_right};
+  for (int a = 0; a < 2 && a < static_cast<int>(arms.size()); ++a) {
+    for (int j : ctx.finger_joints[static_cast<std::size_t>(a)]) {
+      const Joint& joint = robot.joint(j);
+      if (joint.mimic || joint.q_index < 0) continue;
+      const double v = 0.5 * (openings[a] - ctx.settings.gripper.closed_gap_m);
+      q[joint.q_index] = std::clamp(v, joint.limits.lower, joint.limits.upper);
+    }
+  }
+  apply_mimic_joints(robot, q);
+}
+
+// The wrench vertices (at the tip origin, world frame) the gripper may have to apply to the
+// object: vertices of each point's force set {0} U {F (n + mu (cos t1 + sin t2))} and their sums.
+void polytope_vertices(const RobotContact& contact, const Pose& T_world_object,
+                       const Eigen::Vector3d& tip_world, int edges,
+                       std::vector<Eigen::Matrix<double, 6, 1>>& out) {
+  out.clear();
+  std::vector<std::vector<Eigen::Matrix<double, 6, 1>>> per_point;
+  for (const PointContact& p : contact.points_object) {
+    const Eigen::Vector3d n = T_world_object.linear() * p.normal;
+    const Eigen::Vector3d pos = T_world_object * p.position_m;
+    Eigen::Vector3d t1 = n.unitOrthogonal();
+    Eigen::Vector3d t2 = n.cross(t1);
+    std::vector<Eigen::Matrix<double, 6, 1>> v;
+    v.push_back(Eigen::Matrix<double, 6, 1>::Zero());
+    for (int k = 0; k < edges; ++k) {
+      const double th = 2.0 * kPi * k / edges;
+      const Eigen::Vector3d f =
+          contact.max_normal_force_N * (n + contact.mu * (std::cos(th) * t1 + std::sin(th) * t2));
+      Eigen::Matrix<double, 6, 1> w;
+      w.head<3>() = f;
+      w.tail<3>() = (pos - tip_world).cross(f);
+      v.push_back(w);
+    }
+    per_point.push_back(std::move(v));
+  }
+  out.push_back(Eigen::Matrix<double, 6, 1>::Zero());
+  for (const auto& v : per_point) {
+    std::vector<Eigen::Matrix<double, 6, 1>> next;
+    next.reserve(out.size() * v.size());
+    for (const auto& a : out) {
+      for (const auto& b : v) next.push_back(a + b);
+    }
+    out.swap(next);
+  }
+}
+
+// Gripper (endpoint link) target for a site, with the alternatives that give the same contact.
+std::vector<Pose> endpoint_targets(const Context& ctx, const Pose& T_world_object, const SiteRef& ref) {
+  const GripperGeometry& g = ctx.settings.gripper;
+  const Pose T_world_site = T_world_object * site_gripper_pose(ctx.sites, ref);
+  Pose T_site_endpoint = Pose::Identity();
+  T_site_endpoint.translation().z() = ref.kind == 0 ? g.endpoint_beyond_pad_m : -g.endpoint_behind_tip_m;
+  std::vector<Pose> out;
+  const int turns = ref.kind == 0 ? 2 : 4;  // grasp: swap fingers; press: any quarter turn
+  for (int k = 0; k < turns; ++k) {
+    Pose R = Pose::Identity();
+    R.linear() = Eigen::AngleAxisd(2.0 * kPi * k / turns, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    out.push_back(T_world_site * R * T_site_endpoint);
+  }
+  return out;
+}
+
+// One arm at one site of one placement: reach pre-filter, IK, and the torque check of its
+// contact's force polytope. Memoized per (placement, arm, site): the result depends only on that
+// key (the IK seed is derived from it), so the memo does not change any answer.
+struct ArmOutcome {
+  Verdict verdict = Verdict::kept;
+  ArmVector q = ArmVector::Zero();
+};
+
+struct ArmMemo {
+  std::mutex mutex;
+  std::unordered_map<std::uint64_t, ArmOutcome> map;
+};
+
+ArmOutcome arm_check_uncached(const Context& ctx, Worker& w, const Pose& T_wo, int a,
+                              const SiteRef& ref, const RobotContact& contact, std::uint64_t key) {
+  ArmOutcome out;
+  const RobotModel& robot = *ctx.robot;
+  const ArmChain& arm = robot.arms().at(static_cast<std::size_t>(a));
+  const std::vector<Pose> targets = endpoint_targets(ctx, T_wo, ref);
+  // Reach: the w2 joint sits wrist_to_tip_m behind the tip along its z axis, and no
+  // configuration puts it farther than reach_m from the s0 joint (polyline bound).
+  const Eigen::Vector3d w2 =
+      targets.front().translation() - ctx.wrist_to_tip_m[static_cast<std::size_t>(a)] * targets.front().linear().col(2);
+  if ((w2 - ctx.shoulder_world[static_cast<std::size_t>(a)]).norm() > ctx.reach_m[static_cast<std::size_t>(a)]) {
+    out.verdict = Verdict::out_of_reach;
+    return out;
+  }
+  auto t_ik = Clock::now();
+  bool solved = false;
+  // Baxter's neutral arm as the first start, then the solver's seeded random restarts.
+  ArmVector neutral;
+  neutral << 0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0;
+  IkSettings ik;
+  ik.position_tolerance_m = ctx.settings.ik_position_tolerance_m;
+  ik.orientation_tolerance_rad = ctx.settings.ik_orientation_tolerance_rad;
+  ik.max_iterations = ctx.settings.ik_iterations;
+  ik.max_restarts = ctx.settings.ik_attempts - 1;
+  for (std::size_t k = 0; k < targets.size() && !solved; ++k) {
+    ik.seed = mix_seed(key, k);
+    const IkResult r = solve_ik(arm, targets[k], ik, neutral);
+    if (r.solved()) {
+      out.q = r.q;
+      solved = true;
+    }
+  }
+  w.times.ik += seconds_since(t_ik);
+  if (!solved) {
+    out.verdict = Verdict::ik_failure;
+    return out;
+  }
+  // Torque: tau = g(q) + J^T w within the effort limits for every vertex w of the contact's
+  // force polytope (torque is linear in the force; design.md "Robot contacts"). The arm's
+  // gravity torques do not depend on the other arm.
+  auto t_tq = Clock::now();
+  const ArmVector q_other = a == 0 ? ctx.settings.park_right : ctx.settings.park_left;
+  set_robot_configuration(ctx, a == 0 ? out.q : q_other, a == 0 ? q_other : out.q,
+                          a == 0 ? site_opening(ctx.sites, ref) : 0.0,
+                          a == 0 ? 0.0 : site_opening(ctx.sites, ref), w.q);
+  const Eigen::VectorXd& tau_g = gravity_torques(robot, *w.kin, w.q, ctx.in.environment.gravity_world_m_s2());
+  Pose T_tip;
+  ArmJacobian J;
+  arm_tip_pose_and_jacobian(arm, out.q, T_tip, J);
+  polytope_vertices(contact, T_wo, T_tip.translation(), ctx.settings.friction_edges, w.vertices);
+  for (const auto& v : w.vertices) {
+    const ArmVector tau_c = J.transpose() * v;
+    for (int j = 0; j < ArmChain::kDof; ++j) {
+      const int qi = arm.q_indices[static_cast<std::size_t>(j)];
+      if (std::abs(tau_g[qi] + tau_c[j]) > ctx.effort[static_cast<std::size_t>(a)][j]) {
+        out.verdict = Verdict::torque;
+        w.times.torque += seconds_since(t_tq);
+        return out;
+      }
+    }
+  }
+  w.times.torque += seconds_since(t_tq);
+  return out;
+}
+
+ArmOutcome arm_check(const Context& ctx, Worker& w, int placement, int a, const SiteRef& ref,
+                     const std::vector<RobotContact>& contacts) {
+  const std::uint64_t sites_total = ctx.sites.grasp.size() + ctx.sites.press.size();
+  const std::uint64_t site_global = ref.kind == 0 ? static_cast<std::uint64_t>(ref.index)
+                                                  : ctx.sites.grasp.size() + static_cast<std::uint64_t>(ref.index);
+  const std::uint64_t key = (static_cast<std::uint64_t>(placement) * 2 + static_cast<std::uint64_t>(a)) * sites_total + site_global;
+  {
+    std::lock_guard<std::mutex> lock(ctx.memo->mutex);
+    const auto it = ctx.memo->map.find(key);
+    if (it != ctx.memo->map.end()) return it->second;
+  }
+  const Arm arm = a == 0 ? Arm::left : Arm::right;
+  const RobotContact* contact = nullptr;
+  for (const RobotContact& rc : contacts) {
+    if (rc.arm == arm) contact = &rc;
+  }
+  const ArmOutcome out = arm_check_uncached(ctx, w, ctx.placements[static_cast<std::size_t>(placement)].T_world_object,
+                                            a, ref, *contact, mix_seed(ctx.settings.seed, key));
+  std::lock_guard<std::mutex> lock(ctx.memo->mutex);
+  ctx.memo->map.emplace(key, out);
+  return out;
+}
+
+ItemResult evaluate(const Context& ctx, Worker& w, const PoolItem& item) {
+  ItemResult result;
+  const Placement& placement = ctx.placements[static_cast<std::size_t>(item.placement)];
+  const ObjectModel& object = ctx.in.object;
+  const GripperGeometry& g = ctx.settings.gripper;
+  const Pose& T_wo = placement.T_world_object;
+  auto t0 = Clock::now();
+
+  Candidate& c = result.candidate;
+  c.T_world_object = T_wo;
+  c.profile.environment = placement.environment;
+  const Eigen::Vector3d gravity = ctx.in.environment.gravity_world_m_s2();
+  c.profile.gravity_dir_object = (T_wo.linear().transpose() * gravity).normalized();
+  const SiteRef refs[2] = {item.left, item.right};
+  for (int a = 0; a < 2; ++a) {
+    const SiteRef& r = refs[a];
+    if (r.none()) continue;
+    const Arm arm = a == 0 ? Arm::left : Arm::right;
+    c.profile.robot.push_back(
+        r.kind == 0 ? grasp_contact(ctx.sites.grasp[static_cast<std::size_t>(r.index)], r.index, arm, object, g)
+                    : press_contact(ctx.sites.press[static_cast<std::size_t>(r.index)], r.index, arm, object, g));
+  }
+  c.gripper_left_m = item.left.none() ? 0.0 : site_opening(ctx.sites, item.left);
+  c.gripper_right_m = item.right.none() ? 0.0 : site_opening(ctx.sites, item.right);
+  c.q_left = ctx.settings.park_left;
+  c.q_right = ctx.settings.park_right;
+
+  // The object stays where the profile says: stable under gravity alone with these contacts.
+  {
+    const ObjectMass mass{object.mass_kg(), object.com_object_m(), gravity.norm()};
+    build_stability_problem(c.profile, object.faces(), mass, Wrench{}, Pose::Identity(), w.problem);
+    StabilitySettings ss;
+    ss.friction_edges = ctx.settings.friction_edges;
+    const StabilityResult sr = check_stability(w.problem, ss, w.stability);
+    w.times.geometry += seconds_since(t0);
+    if (!sr.stable()) {
+      result.verdict = Verdict::unsupported;
+      return result;
+    }
+  }
+
+  if (ctx.robot) {
+    ArmVector q_arm[2] = {ctx.settings.park_left, ctx.settings.park_right};
+    for (int a = 0; a < 2; ++a) {
+      if (refs[a].none()) continue;
+      const ArmOutcome outcome = arm_check(ctx, w, item.placement, a, refs[a], c.profile.robot);
+      if (outcome.verdict != Verdict::kept) {
+        result.verdict = outcome.verdict;
+        return result;
+      }
+      q_arm[a] = outcome.q;
+    }
+    c.q_left = q_arm[0];
+    c.q_right = q_arm[1];
+
+    // Collision: everything but the intended contacts (object on its supports, fingers of the
+    // arms in contact on the object).
+    auto t_col = Clock::now();
+    set_robot_configuration(ctx, c.q_left, c.q_right, c.gripper_left_m, c.gripper_right_m, w.q);
+    forward_kinematics(*ctx.robot, *w.kin, w.q);
+    scene_body_poses(*ctx.collision, *w.kin, T_wo, w.body_poses);
+    w.extra = ctx.base_touch;
+    const int obj = object_body(*ctx.collision);
+    for (int a = 0; a < 2; ++a) {
+      if (refs[a].none()) continue;
+      for (int b : ctx.finger_bodies[static_cast<std::size_t>(a)]) w.extra.push_back({obj, b, PairRule::kTouch});
+    }
+    const CollisionResult cr = in_collision(*ctx.collision, *w.cws, w.body_poses, w.extra);
+    w.times.collision += seconds_since(t_col);
+    if (cr.colliding) {
+      result.verdict = Verdict::collision;
+      return result;
+    }
+
+  }
+
+  auto t_acc = Clock::now();
+  const AccessObstacles obstacles =
+      candidate_obstacles(c, ctx.sites, ctx.in.environment, g, ctx.robot);
+  result.access = operation_access(ctx.in.task, T_wo, obstacles, ctx.settings.approach_length_m);
+  w.times.access += seconds_since(t_acc);
+  result.verdict = Verdict::kept;
+  return result;
+}
+
+// Distinct environmental profiles (object face, support face, polygon rounded to 1 um).
+std::size_t count_regions(const std::vector<Placement>& placements) {
+  std::set<std::vector<long long>> keys;
+  for (const Placement& p : placements) {
+    std::vector<long long> key;
+    for (const EnvironmentContact& c : p.environment) {
+      key.push_back(c.support_face);
+      key.push_back(c.object_face);
+      for (const Eigen::Vector2d& v : c.region_face_m) {
+        key.push_back(std::llround(v.x() * 1e6));
+        key.push_back(std::llround(v.y() * 1e6));
+      }
+      key.push_back(-1);
+    }
+    keys.insert(std::move(key));
+  }
+  return keys.size();
+}
+
+void validate(const CandidateSamplerSettings& s) {
+  auto bad = [](const std::string& what) { throw std::invalid_argument("CandidateSamplerSettings: " + what); };
+  if (s.threads < 1) bad("threads must be >= 1, got " + std::to_string(s.threads));
+  if (s.max_choices_per_placement < 1) bad("max_choices_per_placement must be >= 1");
+  if (s.friction_edges < 3) bad("friction_edges must be >= 3, got " + std::to_string(s.friction_edges));
+  if (!(s.approach_length_m >= 0.0)) bad("approach_length_m must be >= 0");
+  if (s.ik_attempts < 1) bad("ik_attempts must be >= 1");
+  if (!(s.press_step_factor > 0.0)) bad("press_step_factor must be > 0");
+  if (!(s.max_robot_free_share >= 0.0 && s.max_robot_free_share <= 1.0)) bad("max_robot_free_share must be in [0, 1]");
+  if (!(s.min_support_fraction >= 0.0 && s.min_support_fraction <= 1.0)) bad("min_support_fraction must be in [0, 1]");
+}
+
+}  // namespace
+
+// ---- steps ---------------------------------------------------------------------------------
+
+SamplerSteps sampler_steps(SamplerResolution resolution) {
+  switch (resolution) {
+    case SamplerResolution::coarse: return {0.08, 4, 0.08, 144};
+    case SamplerResolution::medium: return {0.06, 4, 0.06, 560};
+    case SamplerResolution::fine: break;
+  }
+  return {0.04, 8, 0.05, 1172};
+}
+
+SamplerSteps effective_steps(const CandidateSamplerSettings& settings) {
+  if (settings.target_count == 0) return sampler_steps(settings.resolution);
+  // The coarsest preset meant for at least this many candidates; beyond the finest, its steps
+  // refined by sqrt(N / 1172) (placements and sites both grow ~ 1 / step^2).
+  for (SamplerResolution r : {SamplerResolution::coarse, SamplerResolution::medium, SamplerResolution::fine}) {
+    SamplerSteps steps = sampler_steps(r);
+    if (settings.target_count <= steps.target_count) {
+      steps.target_count = settings.target_count;
+      return steps;
+    }
+  }
+  SamplerSteps steps = sampler_steps(SamplerResolution::fine);
+  const double factor = std::sqrt(static_cast<double>(settings.target_count) / steps.target_count);
+  steps.position_step_m /= factor;
+  steps.site_step_m = std::max(0.01, steps.site_step_m / factor);
+  steps.target_count = settings.target_count;
+  return steps;
+}
+
+// ---- obstacles for access ------------------------------------------------------------------
+
+AccessObstacles candidate_obstacles(const Candidate& candidate, const SiteTable& sites,
+                                    const EnvironmentModel& environment,
+                                    const GripperGeometry& gripper, const RobotModel* robot) {
+  AccessObstacles obstacles;
+  for (const Structure& s : environment.structures()) {
+    for (const PlacedShape& box : s.boxes) obstacles.shapes_world.push_back(box);
+  }
+  for (const RobotContact& rc : candidate.profile.robot) {
+    const Pose T_object_gripper =
+        rc.kind == RobotContactKind::grasp ? sites.grasp.at(static_cast<std::size_t>(rc.site)).T_object_gripper
+                                           : sites.press.at(static_cast<std::size_t>(rc.site)).T_object_gripper;
+    const double opening = rc.kind == RobotContactKind::grasp
+                               ? sites.grasp.at(static_cast<std::size_t>(rc.site)).opening_m : 0.0;
+    const Pose T_world_gripper = candidate.T_world_object * T_object_gripper;
+    for (PlacedShape shape : gripper_shapes(gripper, opening)) {
+      shape.T_parent_shape = T_world_gripper * shape.T_parent_shape;
+      obstacles.shapes_world.push_back(std::move(shape));
+    }
+  }
+  if (robot && !robot->arms().empty()) {
+    KinematicsWorkspace ws(*robot);
+    Eigen::VectorXd q = robot->zero_configuration();
+    set_arm_joint_values(robot->arms()[0], candidate.q_left, q);
+    if (robot->arms().size() > 1) set_arm_joint_values(robot->arms()[1], candidate.q_right, q);
+    forward_kinematics(*robot, ws, q);
+    for (int l = 0; l < robot->num_links(); ++l) {
+      for (PlacedShape shape : robot->link(l).collision_shapes) {
+        shape.T_parent_shape = ws.T_world_link[static_cast<std::size_t>(l)] * shape.T_parent_shape;
+        obstacles.shapes_world.push_back(std::move(shape));
+      }
+    }
+  }
+  return obstacles;
+}
+
+// ---- the sampler ---------------------------------------------------------------------------
+
+SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamplerSettings& settings,
+                                    const SamplerProgressCallback& progress) {
+  validate(settings);
+  const auto t_start = Clock::now();
+  SampledCandidates out;
+  out.settings = settings;
+  out.steps = effective_steps(settings);
+  const SamplerSteps& steps = out.steps;
+  SamplerCounts& counts = out.counts;
+
+  // 1. Sites and placements.
+  auto t_geo = Clock::now();
+  out.sites = make_sites(in.object, settings.gripper, steps.site_step_m, settings.site_margin_m,
+                         settings.press_step_factor * steps.site_step_m);
+  counts.grasp_sites = out.sites.grasp.size();
+  counts.press_sites = out.sites.press.size();
+  std::size_t rejected = 0;
+  const std::vector<Placement> placements =
+      enumerate_placements(in.object, in.environment, settings, steps, &rejected);
+  counts.placements = placements.size();
+  counts.rejected_placements = rejected;
+  counts.regions = count_regions(placements);
+
+  // Shared context, robot parts.
+  Context ctx(in, settings, out.sites, placements);
+  std::unique_ptr<CollisionModel> collision;
+  ArmMemo memo;
+  ctx.memo = &memo;
+  if (in.robot && settings.kinematic_filter && in.robot->arms().size() >= 2) {
+    const RobotModel& robot = *in.robot;
+    ctx.robot = &robot;
+    collision = std::make_unique<CollisionModel>(
+        make_scene_collision_model(robot, in.object, in.environment));
+    // Pairs the model's adjacency rule misses but that are structural, as a motion-planning
+    // setup would find them: robot link pairs colliding in more than 30 % of 300 seeded random
+    // arm configurations (e.g. upper shoulder and upper elbow cylinders whenever s1 bends), and
+    // static robot links (those not moved by any joint: torso, pedestal, head) overlapping an
+    // environment structure (neither ever moves).
+    {
+      CollisionWorkspace cws(*collision);
+      KinematicsWorkspace kin(robot);
+      Eigen::VectorXd q = robot.zero_configuration();
+      std::vector<Pose> poses;
+      Pose away = Pose::Identity();
+      away.translation() = Eigen::Vector3d(100.0, 100.0, 100.0);  // object out of the way
+      std::map<std::pair<int, int>, int> hits;
+      std::mt19937_64 acm_rng(0xACDCULL);
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      const int samples = 300;
+      std::vector<AllowedPair> extra_ignore;
+      for (int k = 0; k < samples; ++k) {
+        for (int a = 0; a < 2; ++a) {
+          const ArmChain& arm = robot.arms()[static_cast<std::size_t>(a)];
+          ArmVector qa;
+          for (int j = 0; j < ArmChain::kDof; ++j) qa[j] = arm.lower[j] + unit(acm_rng) * (arm.upper[j] - arm.lower[j]);
+          set_arm_joint_values(arm, qa, q);
+        }
+        apply_mimic_joints(robot, q);
+        forward_kinematics(robot, kin, q);
+        scene_body_poses(*collision, kin, away, poses);
+        for (const CollidingPair& cp : all_collisions(*collision, cws, poses)) {
+          const CollisionBody& A = collision->body(cp.body_a);
+          const CollisionBody& B = collision->body(cp.body_b);
+          if (A.group == CollisionGroup::kRobotLink && B.group == CollisionGroup::kRobotLink) {
+            ++hits[{cp.body_a, cp.body_b}];
+          }
+          const int root_body = robot.link(0).rigid_body;
+          auto is_static_link = [&](const CollisionBody& body) {
+            return body.group == CollisionGroup::kRobotLink && body.source_index >= 0 &&
+                   robot.link(body.source_index).rigid_body == root_body;
+          };
+          if ((is_static_link(A) && B.group == CollisionGroup::kEnvironment) ||
+              (is_static_link(B) && A.group == CollisionGroup::kEnvironment)) {
+            extra_ignore.push_back({cp.body_a, cp.body_b, PairRule::kIgnore});
+          }
+        }
+      }
+      for (const auto& [pair, n] : hits) {
+        if (n * 10 > samples * 3) extra_ignore.push_back({pair.first, pair.second, PairRule::kIgnore});
+      }
+      if (!extra_ignore.empty()) {
+        std::vector<AllowedPair> allowed = collision->allowed_pairs();
+        allowed.insert(allowed.end(), extra_ignore.begin(), extra_ignore.end());
+        std::vector<CollisionBody> bodies = collision->bodies();
+        collision = std::make_unique<CollisionModel>(std::move(bodies), allowed, collision->settings());
+      }
+    }
+    ctx.collision = collision.get();
+    ctx.base_touch = touch_pairs(object_body(*collision), environment_bodies(*collision));
+    for (int a = 0; a < 2; ++a) {
+      const ArmChain& arm = robot.arms()[static_cast<std::size_t>(a)];
+      ctx.tip_link[static_cast<std::size_t>(a)] = arm.tip_link;
+      ctx.finger_joints[static_cast<std::size_t>(a)] = arm.finger_joints;
+      // Finger bodies: links below each finger joint (the joint's child and fixed descendants).
+      for (int l = 0; l < robot.num_links(); ++l) {
+        int link = l;
+        bool below = false;
+        while (link >= 0 && !below) {
+          const int pj = robot.link(link).parent_joint;
+          if (pj < 0) break;
+          below = std::find(arm.finger_joints.begin(), arm.finger_joints.end(), pj) != arm.finger_joints.end();
+          link = robot.link(link).parent_link;
+        }
+        if (!below) continue;
+        if (const auto b = link_body(*collision, l)) ctx.finger_bodies[static_cast<std::size_t>(a)].push_back(*b);
+      }
+      // Reach bound: s0 -> s1 -> e0 -> e1 -> w0 -> w1 -> w2 joint origins at the zero
+      // configuration (link offsets are rigid, so the polyline bounds |w2 - s0| at any q), and
+      // the distance w2 -> tip, which lies on the w2 axis.
+      KinematicsWorkspace kin(robot);
+      forward_kinematics(robot, kin, robot.zero_configuration());
+      auto joint_origin = [&](int j) { return kin.T_world_joint[static_cast<std::size_t>(arm.joints[static_cast<std::size_t>(j)])].translation(); };
+      double reach = 0.0;
+      for (int j = 0; j + 1 < ArmChain::kDof; ++j) reach += (joint_origin(j + 1) - joint_origin(j)).norm();
+      ctx.shoulder_world[static_cast<std::size_t>(a)] = joint_origin(0);
+      ctx.reach_m[static_cast<std::size_t>(a)] = reach + 1e-3;
+      ctx.wrist_to_tip_m[static_cast<std::size_t>(a)] =
+          (kin.T_world_link[static_cast<std::size_t>(arm.tip_link)].translation() - joint_origin(6)).norm();
+      for (int j = 0; j < ArmChain::kDof; ++j) {
+        ctx.effort[static_cast<std::size_t>(a)][j] = robot.joint(arm.joints[static_cast<std::size_t>(j)]).limits.effort;
+      }
+    }
+    counts.robot_checked = true;
+  }
+
+  // 2. Per placement, the sites whose gripper stays out of the supports, and the choices.
+  std::vector<PoolItem> pool;
+  const double tol = settings.penetration_tolerance_m;
+  const std::vector<PlacedShape> press_shapes = gripper_shapes(settings.gripper, 0.0);
+  std::unique_ptr<Worker> probe = ctx.robot ? std::make_unique<Worker>(ctx) : nullptr;
+  for (std::size_t p = 0; p < placements.size(); ++p) {
+    const Pose& T = placements[p].T_world_object;
+    if (probe) {
+      // The object must not collide with the robot's static links (torso, pedestal) or the
+      // parked arms: checked once per placement, before any IK.
+      set_robot_configuration(ctx, settings.park_left, settings.park_right, 0.0, 0.0, probe->q);
+      forward_kinematics(*ctx.robot, *probe->kin, probe->q);
+      scene_body_poses(*ctx.collision, *probe->kin, T, probe->body_poses);
+      if (in_collision(*ctx.collision, *probe->cws, probe->body_poses, ctx.base_touch).colliding) {
+        ++counts.rejected_placements;
+        --counts.placements;
+        continue;
+      }
+    }
+    std::vector<SiteRef> valid;
+    for (std::size_t i = 0; i < out.sites.grasp.size(); ++i) {
+      const GraspSite& site = out.sites.grasp[i];
+      if (shapes_penetrate_environment(gripper_shapes(settings.gripper, site.opening_m),
+                                       T * site.T_object_gripper, in.environment, tol)) {
+        ++counts.pad_in_support;
+        continue;
+      }
+      valid.push_back({0, static_cast<int>(i)});
+    }
+    for (std::size_t i = 0; i < out.sites.press.size(); ++i) {
+      const PressSite& site = out.sites.press[i];
+      const Eigen::Vector3d n_world =
+          T.linear() * in.object.faces()[static_cast<std::size_t>(site.face)].normal;
+      if (n_world.z() < settings.press_min_normal_z) continue;
+      if (shapes_penetrate_environment(press_shapes, T * site.T_object_gripper, in.environment, tol)) {
+        ++counts.pad_in_support;
+        continue;
+      }
+      valid.push_back({1, static_cast<int>(i)});
+    }
+    // Choices: none; one arm (left or right) at a site; both arms at two different sites.
+    const std::size_t S = valid.size();
+    const std::size_t singles = 2 * S;
+    const std::size_t pairs = S * (S > 0 ? S - 1 : 0);
+    const std::size_t budget = static_cast<std::size_t>(settings.max_choices_per_placement);
+    std::mt19937_64 rng(mix_seed(settings.seed ^ 0x5A5A5A5AULL, p));
+    auto pick = [&](std::size_t n, std::size_t k) {  // k distinct sorted values in [0, n) (Floyd)
+      std::set<std::size_t> chosen;
+      if (k >= n) {
+        for (std::size_t i = 0; i < n; ++i) chosen.insert(i);
+      } else {
+        for (std::size_t j = n - k; j < n; ++j) {
+          const std::size_t t = std::uniform_int_distribution<std::size_t>(0, j)(rng);
+          if (!chosen.insert(t).second) chosen.insert(j);
+        }
+      }
+      return chosen;
+    };
+    pool.push_back({static_cast<int>(p), SiteRef{}, SiteRef{}});
+    const std::size_t single_budget = std::min(singles, (budget > 1 ? budget - 1 : 0) / 2);
+    for (std::size_t k : pick(singles, single_budget)) {
+      PoolItem item{static_cast<int>(p), SiteRef{}, SiteRef{}};
+      (k < S ? item.left : item.right) = valid[k % S];
+      pool.push_back(item);
+    }
+    const std::size_t pair_budget = std::min(pairs, budget > 1 + single_budget ? budget - 1 - single_budget : 0);
+    for (std::size_t k : pick(pairs, pair_budget)) {
+      const std::size_t i = k / (S - 1);
+      std::size_t j = k % (S - 1);
+      if (j >= i) ++j;
+      pool.push_back({static_cast<int>(p), valid[i], valid[j]});
+    }
+  }
+  counts.robot_contact_choices = pool.size();
+  counts.geometry_s += seconds_since(t_geo);
+
+  // 3. Seeded evaluation order, chunks evaluated by the workers, merged in pool order.
+  std::vector<std::size_t> order(pool.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::mt19937_64 rng(settings.seed);
+  std::shuffle(order.begin(), order.end(), rng);
+
+  const std::size_t target = steps.target_count;
+  const int threads = settings.threads;
+  std::vector<std::unique_ptr<Worker>> workers;
+  for (int t = 0; t < threads; ++t) workers.push_back(std::make_unique<Worker>(ctx));
+  std::vector<std::pair<std::size_t, ItemResult>> kept;  // (pool index, result)
+  const std::size_t chunk = 256;
+  // Environment-only candidates pass far more often than ones with robot contacts; cap their
+  // share so the set keeps a variety of robot contacts (Sec. V).
+  const std::size_t max_robot_free = static_cast<std::size_t>(
+      std::ceil(settings.max_robot_free_share * static_cast<double>(target)));
+  std::size_t robot_free = 0;
+  std::size_t next = 0;
+  while (next < order.size() && kept.size() < target) {
+    const std::size_t end = std::min(order.size(), next + chunk);
+    std::vector<ItemResult> results(end - next);
+    auto work = [&](int t) {
+      for (std::size_t i = next + static_cast<std::size_t>(t); i < end; i += static_cast<std::size_t>(threads)) {
+        results[i - next] = evaluate(ctx, *workers[static_cast<std::size_t>(t)], pool[order[i]]);
+      }
+    };
+    if (threads == 1) {
+      work(0);
+    } else {
+      std::vector<std::thread> pool_threads;
+      for (int t = 0; t < threads; ++t) pool_threads.emplace_back(work, t);
+      for (std::thread& th : pool_threads) th.join();
+    }
+    for (std::size_t i = next; i < end && kept.size() < target; ++i) {
+      ItemResult& r = results[i - next];
+      ++counts.evaluated;
+      switch (r.verdict) {
+        case Verdict::kept:
+          if (r.candidate.profile.robot.empty()) {
+            if (robot_free >= max_robot_free) {
+              ++counts.skipped_robot_free;
+              break;
+            }
+            ++robot_free;
+          }
+          kept.emplace_back(order[i], std::move(r));
+          break;
+        case Verdict::unsupported: ++counts.unsupported; break;
+        case Verdict::out_of_reach: ++counts.out_of_reach; break;
+        case Verdict::ik_failure: ++counts.ik_failures; break;
+        case Verdict::collision: ++counts.collisions; break;
+        case Verdict::torque: ++counts.torque_rejections; break;
+      }
+    }
+    next = end;
+    if (progress) progress({counts.evaluated, pool.size(), kept.size(), target});
+  }
+  for (const auto& wk : workers) {
+    counts.geometry_s += wk->times.geometry;
+    counts.ik_s += wk->times.ik;
+    counts.collision_s += wk->times.collision;
+    counts.torque_s += wk->times.torque;
+    counts.access_s += wk->times.access;
+  }
+
+  std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [index, r] : kept) {
+    out.candidates.push_back(std::move(r.candidate));
+    out.access.push_back(std::move(r.access));
+  }
+  counts.kept = out.candidates.size();
+  counts.wall_s = seconds_since(t_start);
+  return out;
+}
+
+}  // namespace holdfast

@@ -1,0 +1,615 @@
+// Stability check (paper Sec. IV-A, Eq. 2): verdict, margin and min-norm forces.
+//
+// Formulation. Contact i with unit inward normal n_i and friction mu_i gets the inscribed
+// pyramid with k edges g_ij = n_i + mu_i (cos t_j u_i + sin t_j v_i), t_j = 2 pi j / k (edges on
+// the cone's surface, so the pyramid lies inside the cone). f_i = sum_j lambda_ij g_ij with
+// lambda >= 0; since n_i . g_ij = 1 the normal force is sum_j lambda_ij. mu_i = 0 leaves the
+// single generator n_i. Torques are taken about the COM and divided by a length scale L (the
+// largest distance from the COM to a contact or the operation point) so that all six equality
+// rows are in newtons. With W the 6 x (sum of edges) wrench matrix of the generators:
+//   (2b)  W lambda = -(w_gravity + w_op)
+//   bound rows, one per robot contact b:  sum_j lambda_bj + sigma_b = F_max_b,  sigma_b >= 0
+// Verdict: NNLS min ||A x - b|| over x = [lambda; sigma] >= 0, stable iff the residual reaches
+// feasibility_tolerance * ||b||_inf. Margin: LP max s over A x + s [w_op; 0] = [-w_gravity; F].
+// Forces (2a): least-distance program over the point forces (see min_norm_forces below).
+
+#include "holdfast/plan/stability.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "holdfast/plan/dense_lp.hpp"
+
+namespace holdfast {
+
+namespace detail {
+
+struct StabilityBuffers {
+  // Verdict / margin system, column-major, leading dimension `lda`.
+  int lda = 0;
+  std::vector<double> a;
+  std::vector<double> b;
+  std::vector<double> x;
+  std::vector<double> cost;
+  // Per contact: first column, number of generators, bound row (-1 if none), tangents.
+  std::vector<int> first_col;
+  std::vector<int> n_gen;
+  std::vector<int> bound_row;
+  std::vector<Eigen::Vector3d> normal;
+  std::vector<Eigen::Vector3d> tangent_u;
+  std::vector<Eigen::Vector3d> tangent_v;
+  std::vector<Eigen::Vector3d> r_com;  // contact position relative to the COM
+  // cos / sin of the pyramid edge angles 2 pi j / k for the current k (j = 0..k).
+  int trig_k = 0;
+  std::vector<double> cos_t;
+  std::vector<double> sin_t;
+  NnlsSolver nnls;
+  DenseLp lp;
+  // Min-norm forces (least-distance program).
+  std::vector<double> et;      // D x 6, column-major (E^T)
+  std::vector<double> tau;     // 6 Householder scalars
+  std::vector<int> perm;       // 6 column permutation
+  std::vector<double> gin;     // mi x D, row-major (inequality rows G y >= h)
+  std::vector<double> hin;     // mi
+  std::vector<double> ldp;     // (D + 1) x mi, column-major
+  std::vector<double> ldp_rhs; // D + 1
+  std::vector<double> u;       // mi: NNLS solution
+  std::vector<double> y;       // D: point-force variables
+  std::vector<double> tmp;     // D
+  NnlsSolver ldp_nnls;
+
+  void reserve(int contacts, int edges) {
+    const int rows = 6 + contacts;
+    const int cols = contacts * edges + contacts + 1;
+    lda = rows;
+    a.assign(static_cast<size_t>(rows) * cols, 0.0);
+    b.assign(rows, 0.0);
+    x.assign(cols, 0.0);
+    cost.assign(cols, 0.0);
+    first_col.assign(contacts, 0);
+    n_gen.assign(contacts, 0);
+    bound_row.assign(contacts, -1);
+    normal.assign(contacts, Eigen::Vector3d::Zero());
+    tangent_u.assign(contacts, Eigen::Vector3d::Zero());
+    tangent_v.assign(contacts, Eigen::Vector3d::Zero());
+    r_com.assign(contacts, Eigen::Vector3d::Zero());
+    trig_k = 0;
+    cos_t.assign(edges + 1, 0.0);
+    sin_t.assign(edges + 1, 0.0);
+    nnls.reserve(rows, cols);
+    lp.reserve(rows, cols);
+    const int dmax = 3 * contacts;
+    const int mimax = contacts * (edges + 1);
+    et.assign(static_cast<size_t>(std::max(dmax, 1)) * 6, 0.0);
+    tau.assign(6, 0.0);
+    perm.assign(6, 0);
+    gin.assign(static_cast<size_t>(mimax) * std::max(dmax, 1), 0.0);
+    hin.assign(mimax, 0.0);
+    ldp.assign(static_cast<size_t>(dmax + 1) * std::max(mimax, 1), 0.0);
+    ldp_rhs.assign(dmax + 1, 0.0);
+    u.assign(std::max(mimax, 1), 0.0);
+    y.assign(std::max(dmax, 1), 0.0);
+    tmp.assign(std::max(dmax, 1), 0.0);
+    ldp_nnls.reserve(dmax + 1, mimax);
+  }
+};
+
+}  // namespace detail
+
+const char* to_string(StabilityStatus status) {
+  switch (status) {
+    case StabilityStatus::stable: return "stable";
+    case StabilityStatus::unstable: return "unstable";
+    case StabilityStatus::numerical_failure: return "numerical_failure";
+  }
+  return "unknown";
+}
+
+StabilityWorkspace::StabilityWorkspace(int max_contacts, int max_friction_edges)
+    : buffers_(std::make_unique<detail::StabilityBuffers>()) {
+  if (max_contacts < 0 || max_friction_edges < 1)
+    throw std::invalid_argument("StabilityWorkspace: expected max_contacts >= 0 and "
+                                "max_friction_edges >= 1, got " + std::to_string(max_contacts) +
+                                " and " + std::to_string(max_friction_edges));
+  max_contacts_ = max_contacts;
+  max_edges_ = max_friction_edges;
+  buffers_->reserve(max_contacts_, max_edges_);
+}
+
+StabilityWorkspace::~StabilityWorkspace() = default;
+StabilityWorkspace::StabilityWorkspace(StabilityWorkspace&&) noexcept = default;
+StabilityWorkspace& StabilityWorkspace::operator=(StabilityWorkspace&&) noexcept = default;
+
+void StabilityWorkspace::reserve(int max_contacts, int max_friction_edges) {
+  if (max_contacts <= max_contacts_ && max_friction_edges <= max_edges_) return;
+  max_contacts_ = std::max(max_contacts_, max_contacts);
+  max_edges_ = std::max(max_edges_, max_friction_edges);
+  buffers_->reserve(max_contacts_, max_edges_);
+}
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Tangent basis of a unit normal: cross with the coordinate axis least aligned with it.
+void tangent_basis(const Eigen::Vector3d& nrm, Eigen::Vector3d& tu, Eigen::Vector3d& tv) {
+  int smallest = 0;
+  for (int q = 1; q < 3; ++q)
+    if (std::abs(nrm[q]) < std::abs(nrm[smallest])) smallest = q;
+  tu = nrm.cross(Eigen::Vector3d::Unit(smallest)).normalized();
+  tv = nrm.cross(tu);
+}
+
+bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+bool problem_is_finite(const StabilityProblem& p) {
+  if (!std::isfinite(p.mass_kg) || !finite(p.com_m) || !finite(p.gravity_mps2) ||
+      !finite(p.wrench_at_point.force_N) || !finite(p.wrench_at_point.torque_Nm) ||
+      !finite(p.point_m))
+    return false;
+  for (const PointContact& c : p.contacts) {
+    if (!finite(c.position_m) || !finite(c.normal) || !std::isfinite(c.mu)) return false;
+    if (c.max_normal_force_N && !std::isfinite(*c.max_normal_force_N)) return false;
+  }
+  return true;
+}
+
+void validate(const StabilityProblem& p, const StabilitySettings& s) {
+  if (s.friction_edges < 3)
+    throw std::invalid_argument("StabilitySettings.friction_edges: expected >= 3, got " +
+                                std::to_string(s.friction_edges));
+  if (!(s.feasibility_tolerance > 0.0) || !(s.solver_tolerance > 0.0) ||
+      s.max_iterations_factor < 1)
+    throw std::invalid_argument("StabilitySettings: tolerances must be > 0 and "
+                                "max_iterations_factor >= 1");
+  if (p.mass_kg < 0.0)
+    throw std::invalid_argument("StabilityProblem.mass_kg: expected >= 0, got " +
+                                std::to_string(p.mass_kg));
+  for (size_t i = 0; i < p.contacts.size(); ++i) {
+    const PointContact& c = p.contacts[i];
+    // (Strings are built only on failure: the check must not allocate.)
+    auto where = [i]() { return "StabilityProblem.contacts[" + std::to_string(i) + "]"; };
+    if (c.mu < 0.0)
+      throw std::invalid_argument(where() + ".mu: expected >= 0, got " + std::to_string(c.mu));
+    if (c.max_normal_force_N && *c.max_normal_force_N < 0.0)
+      throw std::invalid_argument(where() + ".max_normal_force_N: expected >= 0, got " +
+                                  std::to_string(*c.max_normal_force_N));
+    if (!(c.normal.norm() > 0.0))
+      throw std::invalid_argument(where() + ".normal: expected a non-zero vector");
+  }
+}
+
+// The verdict system: A (6 + n_bounded rows; generator columns, then one slack column per
+// bound) and b in the workspace, plus the scaled gravity and operation wrenches (torque rows
+// about the COM divided by length_m). The margin LP appends the operation column at `cols`.
+struct Built {
+  int rows = 0;
+  int cols = 0;
+  double length_m = 1.0;
+  Eigen::Matrix<double, 6, 1> w_op = Eigen::Matrix<double, 6, 1>::Zero();       // scaled
+  Eigen::Matrix<double, 6, 1> w_gravity = Eigen::Matrix<double, 6, 1>::Zero();  // scaled
+};
+
+Built build_system(const StabilityProblem& p, int k, detail::StabilityBuffers& buf) {
+  Built out;
+  const int n = static_cast<int>(p.contacts.size());
+  double length = (p.point_m - p.com_m).norm();
+  for (const PointContact& c : p.contacts) length = std::max(length, (c.position_m - p.com_m).norm());
+  if (!(length > 1e-12)) length = 1.0;
+  out.length_m = length;
+  const double inv_l = 1.0 / length;
+
+  int n_bounded = 0;
+  for (const PointContact& c : p.contacts)
+    if (c.max_normal_force_N) ++n_bounded;
+  out.rows = 6 + n_bounded;
+  const int lda = buf.lda;
+  double* a = buf.a.data();
+
+  int col = 0;
+  int brow = 6;
+  for (int i = 0; i < n; ++i) {
+    const PointContact& c = p.contacts[i];
+    const Eigen::Vector3d nrm = c.normal.normalized();
+    Eigen::Vector3d tu, tv;
+    tangent_basis(nrm, tu, tv);
+    const Eigen::Vector3d r = c.position_m - p.com_m;
+    buf.normal[i] = nrm;
+    buf.tangent_u[i] = tu;
+    buf.tangent_v[i] = tv;
+    buf.r_com[i] = r;
+    buf.first_col[i] = col;
+    const int gens = c.mu > 0.0 ? k : 1;
+    buf.n_gen[i] = gens;
+    buf.bound_row[i] = c.max_normal_force_N ? brow++ : -1;
+    for (int j = 0; j < gens; ++j) {
+      const Eigen::Vector3d g =
+          c.mu > 0.0 ? Eigen::Vector3d(nrm + c.mu * (buf.cos_t[j] * tu + buf.sin_t[j] * tv))
+                     : nrm;
+      const Eigen::Vector3d m = r.cross(g) * inv_l;
+      double* column = a + static_cast<long>(col) * lda;
+      for (int q = 0; q < out.rows; ++q) column[q] = 0.0;
+      column[0] = g.x();
+      column[1] = g.y();
+      column[2] = g.z();
+      column[3] = m.x();
+      column[4] = m.y();
+      column[5] = m.z();
+      if (buf.bound_row[i] >= 0) column[buf.bound_row[i]] = 1.0;
+      ++col;
+    }
+  }
+  // Slack columns of the bound rows.
+  for (int i = 0; i < n; ++i) {
+    if (buf.bound_row[i] < 0) continue;
+    double* column = a + static_cast<long>(col) * lda;
+    for (int q = 0; q < out.rows; ++q) column[q] = 0.0;
+    column[buf.bound_row[i]] = 1.0;
+    buf.b[buf.bound_row[i]] = *p.contacts[i].max_normal_force_N;
+    ++col;
+  }
+  out.cols = col;
+
+  // Gravity at the COM (no torque about it); the operation's wrench moved to the COM.
+  const Eigen::Vector3d fg = p.mass_kg * p.gravity_mps2;
+  const Eigen::Vector3d& f = p.wrench_at_point.force_N;
+  const Eigen::Vector3d tq = (p.wrench_at_point.torque_Nm + (p.point_m - p.com_m).cross(f)) * inv_l;
+  out.w_gravity << fg, 0.0, 0.0, 0.0;
+  out.w_op << f, tq;
+  for (int q = 0; q < 6; ++q) buf.b[q] = -(out.w_gravity[q] + out.w_op[q]);
+  return out;
+}
+
+double inf_norm(const double* v, int n) {
+  double m = 0.0;
+  for (int i = 0; i < n; ++i) m = std::max(m, std::abs(v[i]));
+  return m;
+}
+
+// Largest s >= 0 with A x + s [w_op; 0] = [-w_gravity; F], x >= 0 (LP, own simplex).
+double stability_margin(const Built& sys, const StabilitySettings& settings,
+                        detail::StabilityBuffers& buf, bool& failed) {
+  failed = false;
+  const int rows = sys.rows;
+  const int cols = sys.cols;
+  double* a = buf.a.data();
+  for (int q = 0; q < 6; ++q) buf.b[q] = -sys.w_gravity[q];
+  LpOptions lp_options;
+  lp_options.feasibility_tolerance = settings.feasibility_tolerance;
+  lp_options.max_iterations = settings.max_iterations_factor * (rows + cols + 1) + 50;
+  const double wn = sys.w_op.norm();
+  if (wn == 0.0) {
+    // Zero operation wrench: any scale works iff gravity alone is held.
+    const LpResult r = buf.lp.feasibility(a, buf.lda, rows, cols, buf.b.data(), nullptr, lp_options);
+    if (r.status == LpStatus::max_iterations) failed = true;
+    return r.status == LpStatus::optimal ? std::numeric_limits<double>::infinity()
+                                         : -std::numeric_limits<double>::infinity();
+  }
+  // Column for s' = s * |w_op| (unit column keeps the tableau well scaled).
+  double* column = a + static_cast<long>(cols) * buf.lda;
+  for (int q = 0; q < rows; ++q) column[q] = 0.0;
+  for (int q = 0; q < 6; ++q) column[q] = sys.w_op[q] / wn;
+  for (int j = 0; j < cols; ++j) buf.cost[j] = 0.0;
+  buf.cost[cols] = -1.0;
+  const LpResult r = buf.lp.minimize(a, buf.lda, rows, cols + 1, buf.b.data(), buf.cost.data(),
+                                     buf.x.data(), lp_options);
+  switch (r.status) {
+    case LpStatus::optimal: return buf.x[cols] / wn;
+    case LpStatus::unbounded: return std::numeric_limits<double>::infinity();
+    case LpStatus::infeasible: return -std::numeric_limits<double>::infinity();
+    case LpStatus::max_iterations: break;
+  }
+  failed = true;
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+// Eq. 2a: min sum_i |f_i|^2 subject to (2b) and f_i in its pyramid (and normal bound).
+// Variables y: 3 per contact with mu > 0 (the force itself), 1 with mu = 0 (the normal force).
+// The equalities E y = beta are eliminated exactly: with E^T Pi = Q R (Householder QR with
+// column pivoting, rank r), y = Q [u; z] where R1^T u = Pi^T beta fixes the row-space part and z
+// is free; |y|^2 = |u|^2 + |z|^2. The inequalities G y >= h become G Q2 z >= h - G Q1 u, a
+// least-distance program min |z| solved exactly by one NNLS (Lawson-Hanson ch. 23, LDP).
+bool min_norm_forces(const StabilityProblem& p, const Built& sys, int k,
+                     detail::StabilityBuffers& buf, std::vector<Eigen::Vector3d>& forces) {
+  const int n = static_cast<int>(p.contacts.size());
+  forces.assign(n, Eigen::Vector3d::Zero());
+  if (n == 0) return true;
+  const double inv_l = 1.0 / sys.length_m;
+  // Variable layout.
+  int dim = 0;
+  for (int i = 0; i < n; ++i) dim += p.contacts[i].mu > 0.0 ? 3 : 1;
+  // Right-hand side beta = -(w_gravity + w_op), and a force scale.
+  double beta[6];
+  for (int q = 0; q < 6; ++q) beta[q] = -(sys.w_gravity[q] + sys.w_op[q]);
+  double fscale = inf_norm(beta, 6);
+  for (const PointContact& c : p.contacts)
+    if (c.max_normal_force_N) fscale = std::max(fscale, *c.max_normal_force_N);
+  if (fscale == 0.0) return true;  // nothing to resist, no bound active: all forces zero
+  for (double& v : beta) v /= fscale;
+
+  // E^T (dim x 6), column-major with ld = dim; inequality rows G (row-major) and h.
+  double* et = buf.et.data();
+  double* gin = buf.gin.data();
+  double* hin = buf.hin.data();
+  int var = 0;
+  int mi = 0;
+  for (int i = 0; i < n; ++i) {
+    const PointContact& c = p.contacts[i];
+    const Eigen::Vector3d& nrm = buf.normal[i];
+    const Eigen::Vector3d& r = buf.r_com[i];
+    const int d = c.mu > 0.0 ? 3 : 1;
+    for (int e = 0; e < d; ++e) {
+      const Eigen::Vector3d dir = d == 3 ? Eigen::Vector3d::Unit(e) : nrm;
+      const Eigen::Vector3d m = r.cross(dir) * inv_l;
+      for (int q = 0; q < 3; ++q) et[(var + e) + q * dim] = dir[q];
+      for (int q = 0; q < 3; ++q) et[(var + e) + (q + 3) * dim] = m[q];
+    }
+    auto new_row = [&]() {
+      double* row = gin + static_cast<long>(mi) * dim;
+      for (int j = 0; j < dim; ++j) row[j] = 0.0;
+      return row;
+    };
+    if (d == 3) {
+      const Eigen::Vector3d& tu = buf.tangent_u[i];
+      const Eigen::Vector3d& tv = buf.tangent_v[i];
+      for (int j = 0; j < k; ++j) {
+        const Eigen::Vector3d g0 = nrm + c.mu * (buf.cos_t[j] * tu + buf.sin_t[j] * tv);
+        const Eigen::Vector3d g1 =
+            nrm + c.mu * (buf.cos_t[j + 1] * tu + buf.sin_t[j + 1] * tv);
+        Eigen::Vector3d face = g0.cross(g1);
+        if (face.dot(nrm) < 0.0) face = -face;
+        face.normalize();
+        double* row = new_row();
+        for (int q = 0; q < 3; ++q) row[var + q] = face[q];
+        hin[mi++] = 0.0;
+      }
+      if (c.max_normal_force_N) {
+        double* row = new_row();
+        for (int q = 0; q < 3; ++q) row[var + q] = -nrm[q];
+        hin[mi++] = -*c.max_normal_force_N / fscale;
+      }
+    } else {
+      double* row = new_row();
+      row[var] = 1.0;
+      hin[mi++] = 0.0;
+      if (c.max_normal_force_N) {
+        row = new_row();
+        row[var] = -1.0;
+        hin[mi++] = -*c.max_normal_force_N / fscale;
+      }
+    }
+    var += d;
+  }
+
+  // Householder QR with column pivoting of E^T (dim x 6).
+  double max_norm = 0.0;
+  for (int q = 0; q < 6; ++q) {
+    double s = 0.0;
+    for (int j = 0; j < dim; ++j) s += et[j + q * dim] * et[j + q * dim];
+    max_norm = std::max(max_norm, std::sqrt(s));
+    buf.perm[q] = q;
+  }
+  int rank = 0;
+  const int kmax = std::min(6, dim);
+  for (int kk = 0; kk < kmax; ++kk) {
+    // Pivot: the remaining column of largest remaining norm (recomputed, cheap here).
+    int best = -1;
+    double best_norm = 0.0;
+    for (int q = kk; q < 6; ++q) {
+      double s = 0.0;
+      for (int j = kk; j < dim; ++j) s += et[j + q * dim] * et[j + q * dim];
+      if (s > best_norm) {
+        best_norm = s;
+        best = q;
+      }
+    }
+    if (best < 0 || std::sqrt(best_norm) <= 1e-10 * max_norm) break;
+    if (best != kk) {
+      for (int j = 0; j < dim; ++j) std::swap(et[j + kk * dim], et[j + best * dim]);
+      std::swap(buf.perm[kk], buf.perm[best]);
+    }
+    double* v = et + kk * dim;
+    const double alpha = v[kk];
+    double xn2 = 0.0;
+    for (int j = kk + 1; j < dim; ++j) xn2 += v[j] * v[j];
+    if (xn2 == 0.0) {
+      buf.tau[kk] = 0.0;
+    } else {
+      const double beta_h = -std::copysign(std::sqrt(alpha * alpha + xn2), alpha);
+      buf.tau[kk] = (beta_h - alpha) / beta_h;
+      const double scal = 1.0 / (alpha - beta_h);
+      for (int j = kk + 1; j < dim; ++j) v[j] *= scal;
+      v[kk] = beta_h;
+      for (int q = kk + 1; q < 6; ++q) {
+        double* y = et + q * dim;
+        double dot = y[kk];
+        for (int j = kk + 1; j < dim; ++j) dot += v[j] * y[j];
+        dot *= buf.tau[kk];
+        y[kk] -= dot;
+        for (int j = kk + 1; j < dim; ++j) y[j] -= dot * v[j];
+      }
+    }
+    ++rank;
+  }
+  // Apply H_kk (stored in column kk of et) to a vector y of length dim.
+  auto apply_h = [&](int kk, double* y) {
+    if (buf.tau[kk] == 0.0) return;
+    const double* v = et + kk * dim;
+    double dot = y[kk];
+    for (int j = kk + 1; j < dim; ++j) dot += v[j] * y[j];
+    dot *= buf.tau[kk];
+    y[kk] -= dot;
+    for (int j = kk + 1; j < dim; ++j) y[j] -= dot * v[j];
+  };
+
+  // R1^T u = Pi^T beta (forward substitution; R1 = rank x 6 upper part of et).
+  double u[6] = {0, 0, 0, 0, 0, 0};
+  for (int q = 0; q < rank; ++q) {
+    double s = beta[buf.perm[q]];
+    for (int l = 0; l < q; ++l) s -= et[l + q * dim] * u[l];
+    u[q] = s / et[q + q * dim];
+  }
+  // f0 = Q [u; 0].
+  double* y = buf.y.data();
+  for (int j = 0; j < dim; ++j) y[j] = j < rank ? u[j] : 0.0;
+  for (int kk = rank - 1; kk >= 0; --kk) apply_h(kk, y);
+
+  // LDP data: column i of (free + 1) x mi matrix = [(Q^T g_i)[rank..dim); h_i - g_i . f0].
+  const int free_dim = dim - rank;
+  const int ld = free_dim + 1;
+  double* ldp = buf.ldp.data();
+  double* tmp = buf.tmp.data();
+  for (int row = 0; row < mi; ++row) {
+    const double* g = gin + static_cast<long>(row) * dim;
+    double gf0 = 0.0;
+    for (int j = 0; j < dim; ++j) {
+      tmp[j] = g[j];
+      gf0 += g[j] * y[j];
+    }
+    for (int kk = 0; kk < rank; ++kk) apply_h(kk, tmp);
+    double* column = ldp + static_cast<long>(row) * ld;
+    for (int j = 0; j < free_dim; ++j) column[j] = tmp[rank + j];
+    column[free_dim] = hin[row] - gf0;
+  }
+  for (int j = 0; j < free_dim; ++j) buf.ldp_rhs[j] = 0.0;
+  buf.ldp_rhs[free_dim] = 1.0;
+  NnlsOptions options;
+  options.tolerance = 1e-13;
+  options.max_iterations = 10 * (mi + ld) + 20;
+  const NnlsResult res =
+      buf.ldp_nnls.solve(ldp, ld, ld, mi, buf.ldp_rhs.data(), buf.u.data(), options);
+  if (res.status == NnlsStatus::max_iterations) return false;
+  // Residual r = E' u - e_last; z = -r[0..free) / r_last.
+  double* resid = tmp;  // free_dim <= dim entries; tmp is no longer needed
+  double r_last = -1.0;
+  for (int j = 0; j < free_dim; ++j) resid[j] = 0.0;
+  for (int row = 0; row < mi; ++row) {
+    const double w = buf.u[row];
+    if (w == 0.0) continue;
+    const double* column = ldp + static_cast<long>(row) * ld;
+    for (int j = 0; j < free_dim; ++j) resid[j] += w * column[j];
+    r_last += w * column[free_dim];
+  }
+  if (!(std::abs(r_last) > 1e-14)) return false;  // LDP infeasible: inconsistent with verdict
+  // y = Q [u; z] = f0 + Q [0; z].
+  double* qz = buf.x.data();  // length >= dim (x holds >= contacts * edges values)
+  for (int j = 0; j < dim; ++j) qz[j] = j < rank ? 0.0 : -resid[j - rank] / r_last;
+  for (int kk = rank - 1; kk >= 0; --kk) apply_h(kk, qz);
+  var = 0;
+  for (int i = 0; i < n; ++i) {
+    if (p.contacts[i].mu > 0.0) {
+      forces[i] = fscale * Eigen::Vector3d(y[var] + qz[var], y[var + 1] + qz[var + 1],
+                                           y[var + 2] + qz[var + 2]);
+      var += 3;
+    } else {
+      forces[i] = fscale * (y[var] + qz[var]) * buf.normal[i];
+      var += 1;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+StabilityResult check_stability(const StabilityProblem& problem, const StabilitySettings& settings,
+                                StabilityWorkspace& workspace, const StabilityQuery& query) {
+  StabilityResult result;
+  if (!problem_is_finite(problem)) {
+    result.status = StabilityStatus::numerical_failure;
+    return result;
+  }
+  validate(problem, settings);
+  const int k = settings.friction_edges;
+  const int n = static_cast<int>(problem.contacts.size());
+  workspace.reserve(n, k);
+  detail::StabilityBuffers& buf = workspace.buffers();
+  if (buf.trig_k != k) {
+    for (int j = 0; j <= k; ++j) {
+      buf.cos_t[j] = std::cos(2.0 * kPi * (j % k) / k);
+      buf.sin_t[j] = std::sin(2.0 * kPi * (j % k) / k);
+    }
+    buf.trig_k = k;
+  }
+  const Built sys = build_system(problem, k, buf);
+
+  // Verdict (fast path): NNLS on A x = b, x >= 0.
+  const double scale = inf_norm(buf.b.data(), sys.rows);
+  if (scale == 0.0) {
+    result.status = StabilityStatus::stable;  // nothing to resist: h = 0
+    result.residual_N = 0.0;
+  } else {
+    NnlsOptions options;
+    options.stop_residual = settings.feasibility_tolerance * scale;
+    options.tolerance = settings.solver_tolerance;
+    options.max_iterations = settings.max_iterations_factor * (sys.cols + 1) + 10;
+    const NnlsResult r = buf.nnls.solve(buf.a.data(), buf.lda, sys.rows, sys.cols, buf.b.data(),
+                                        buf.x.data(), options);
+    result.residual_N = r.residual_norm;
+    switch (r.status) {
+      case NnlsStatus::reached_target: result.status = StabilityStatus::stable; break;
+      case NnlsStatus::optimal:
+        result.status = r.residual_norm <= options.stop_residual ? StabilityStatus::stable
+                                                                 : StabilityStatus::unstable;
+        break;
+      case NnlsStatus::max_iterations: {
+        // Fall back to the simplex's phase 1 on the same system.
+        LpOptions lp_options;
+        lp_options.feasibility_tolerance = settings.feasibility_tolerance;
+        const LpResult lr = buf.lp.feasibility(buf.a.data(), buf.lda, sys.rows, sys.cols,
+                                               buf.b.data(), nullptr, lp_options);
+        result.status = lr.status == LpStatus::optimal      ? StabilityStatus::stable
+                        : lr.status == LpStatus::infeasible ? StabilityStatus::unstable
+                                                            : StabilityStatus::numerical_failure;
+        break;
+      }
+    }
+  }
+  if (result.status == StabilityStatus::numerical_failure) return result;
+
+  if (query.want_margin) {
+    bool failed = false;
+    result.margin = stability_margin(sys, settings, buf, failed);
+    if (failed) {
+      result.status = StabilityStatus::numerical_failure;
+      return result;
+    }
+  }
+  if (query.want_forces && result.status == StabilityStatus::stable) {
+    if (!min_norm_forces(problem, sys, k, buf, result.forces)) {
+      result.forces.clear();
+      result.status = StabilityStatus::numerical_failure;
+    }
+  }
+  return result;
+}
+
+std::vector<Eigen::Vector3d> friction_pyramid_edges(const Eigen::Vector3d& normal, double mu,
+                                                    int k) {
+  if (k < 3 || !(mu >= 0.0) || !(normal.norm() > 0.0))
+    throw std::invalid_argument("friction_pyramid_edges: expected k >= 3, mu >= 0 and a non-zero "
+                                "normal, got k = " + std::to_string(k) +
+                                ", mu = " + std::to_string(mu));
+  const Eigen::Vector3d nrm = normal.normalized();
+  if (mu == 0.0) return {nrm};
+  Eigen::Vector3d tu, tv;
+  tangent_basis(nrm, tu, tv);
+  std::vector<Eigen::Vector3d> edges;
+  edges.reserve(k);
+  for (int j = 0; j < k; ++j) {
+    const double t = 2.0 * kPi * j / k;  // same expression as the solver's table
+    edges.emplace_back(nrm + mu * (std::cos(t) * tu + std::sin(t) * tv));
+  }
+  return edges;
+}
+
+StabilityResult check_stability(const StabilityProblem& problem, const StabilitySettings& settings,
+                                const StabilityQuery& query) {
+  StabilityWorkspace workspace(static_cast<int>(problem.contacts.size()),
+                               std::max(settings.friction_edges, 1));
+  return check_stability(problem, settings, workspace, query);
+}
+
+}  // namespace holdfast

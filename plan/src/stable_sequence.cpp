@@ -1,0 +1,93 @@
+#include "holdfast/plan/stable_sequence.hpp"
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+#include "holdfast/plan/baseline.hpp"
+
+namespace holdfast {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The access masks as one candidate set per operation (find_stable_columns' form).
+std::vector<NodeSet> access_per_operation(const std::vector<AccessMask>& access, int n, int m) {
+  std::vector<NodeSet> sets;
+  if (access.empty()) return sets;
+  sets.assign(static_cast<std::size_t>(m), NodeSet(n));
+  for (int c = 0; c < n; ++c) {
+    const AccessMask& mask = access[static_cast<std::size_t>(c)];
+    if (mask.size() != static_cast<std::size_t>(m)) {
+      throw std::invalid_argument("plan_stable_sequence: access mask of candidate " +
+                                  std::to_string(c) + " covers " + std::to_string(mask.size()) +
+                                  " operations, the task has " + std::to_string(m));
+    }
+    for (int k = 0; k < m; ++k) {
+      if (mask.test(static_cast<std::size_t>(k))) sets[static_cast<std::size_t>(k)].set(c);
+    }
+  }
+  return sets;
+}
+
+}  // namespace
+
+StableSequence plan_stable_sequence(const std::vector<Candidate>& candidates,
+                                    const std::vector<AccessMask>& access, const Candidate& q0,
+                                    const ObjectModel& object, const TaskModel& task,
+                                    double gravity_mps2, const StableSequenceSettings& settings) {
+  const int n = static_cast<int>(candidates.size());
+  const int m = static_cast<int>(task.operations.size());
+  if (!access.empty() && access.size() != candidates.size()) {
+    throw std::invalid_argument("plan_stable_sequence: " + std::to_string(access.size()) +
+                                " access masks for " + std::to_string(n) + " candidates");
+  }
+  StableSequenceStats stats;
+  stats.candidates = n;
+  stats.operations = m;
+  const std::vector<NodeSet> accessible = access_per_operation(access, n, m);
+
+  const auto graph_start = std::chrono::steady_clock::now();
+  ContainmentGraph containment;
+  const bool use_containment = settings.find_stable.method == FindStableMethod::containment;
+  if (use_containment) {
+    const auto start = std::chrono::steady_clock::now();
+    containment = ContainmentGraph::build(candidates, settings.containment);  // Alg. 3 line 2
+    stats.containment_graph_s = seconds_since(start);
+  }
+
+  // BuildOperationGraph lines 2-3: one column of stable, accessible candidates per operation.
+  const ObjectMass mass{object.mass_kg(), object.com_object_m(), gravity_mps2};
+  const OperationVerdictFn verdict = make_stability_verdict(
+      candidates, object.faces(), mass, task.operations, settings.stability);
+  const auto columns_start = std::chrono::steady_clock::now();
+  const std::vector<StableSet> columns =
+      find_stable_columns(n, m, verdict, use_containment ? &containment : nullptr, accessible,
+                          settings.find_stable);
+  stats.columns_s = seconds_since(columns_start);
+
+  std::vector<std::vector<int>> column_indices;
+  column_indices.reserve(columns.size());
+  for (const StableSet& column : columns) {
+    stats.solves += column.solves;
+    stats.activated += column.activated;
+    stats.blocked += column.blocked;
+    stats.failures += column.failures;
+    column_indices.push_back(column.indices);
+  }
+  // Lines 4-10: the links are implicit (operation_graph.hpp); building means grouping the keys.
+  OperationGraph graph(candidates, q0, std::move(column_indices));
+  stats.graph_s = seconds_since(graph_start);
+
+  const auto search_start = std::chrono::steady_clock::now();
+  SearchResult proposed = graph.search();  // Alg. 1 line 3
+  stats.search_s = seconds_since(search_start);
+  SearchResult baseline = plan_baseline(graph);
+  return StableSequence{std::move(graph), std::move(proposed), std::move(baseline), stats};
+}
+
+int configuration_changes(const SearchResult& result) { return result.switches; }
+
+}  // namespace holdfast

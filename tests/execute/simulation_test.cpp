@@ -1,0 +1,342 @@
+// Hand statics of shared/notes/simbody-contact.md: a 0.40 x 0.30 x 0.02 m board of 0.5 kg on a
+// finite 0.6 x 0.6 m table, mu_s 0.5, mu_d 0.45. Each case checks the simulated verdict on both
+// sides of the analytic limit (0.97 and 1.03 of it).
+#include "holdfast/execute/simulation.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "execute/hand_statics_scenes.hpp"
+
+namespace holdfast {
+namespace {
+
+using namespace holdfast::test;  // NOLINT: the scenes' constants
+
+bool stays(const SimulationResult& r) {
+  return r.max_translation_drift_m < kDriftTol_m && r.max_rotation_drift_rad < kRotationTol_rad;
+}
+
+SimulationResult run(const PhysicsScene& scene, double duration_s,
+                     const IntegratorSettings& settings = IntegratorSettings{}) {
+  SimulationResult r = simulate(scene, settings, duration_s);
+  EXPECT_EQ(r.status, SimulationStatus::Completed) << r.message;
+  std::printf("    [%s] drift %.3g m, rotation %.3g rad, rhs %ld, steps %ld, wall %.1f ms\n",
+              ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+              r.max_translation_drift_m, r.max_rotation_drift_rad, r.counts.rhs_evaluations,
+              r.counts.steps, 1e3 * r.counts.wall_time_s);
+  return r;
+}
+
+TEST(Simulation, RestingBoardStaysPut) {
+  const SimulationResult r = run(table_scene(0.0), 1.0);
+  EXPECT_LT(r.max_translation_drift_m, 1e-5);
+  EXPECT_LT(r.max_rotation_drift_rad, 1e-5);
+  ASSERT_EQ(r.final_contacts.size(), 1u);
+  EXPECT_NEAR(r.final_contacts[0].normal_force_N, kMass * kG, 1e-3 * kMass * kG);
+  EXPECT_NEAR(r.final_contacts[0].area_m2, 0.12, 1e-9);
+  EXPECT_NEAR(r.final_contacts[0].max_penetration_m, 1e-8, 2e-9);
+}
+
+TEST(Simulation, OverhangWithComOverTheTableStays) {
+  // COM 5 cm inside the edge: overhang 0.15 m.
+  const SimulationResult r = run(table_scene(kTableHalf - 0.05), 1.0);
+  EXPECT_TRUE(stays(r));
+  // Rigid statics with a linear pressure: the resultant must sit under the COM, 0.05 m from
+  // the edge, so the pressure is a triangle 0.15 m long from the edge (the rest lifts by nm).
+  EXPECT_NEAR(r.final_contacts[0].area_m2, 0.15 * 0.30, 1e-4 * 0.045);
+  EXPECT_NEAR(r.final_contacts[0].normal_force_N, kMass * kG, 1e-3 * kMass * kG);
+}
+
+TEST(Simulation, ComBeyondTheEdgeTips) {
+  const SimulationResult r = run(table_scene(kTableHalf + 0.05), 0.5);
+  EXPECT_GT(r.max_rotation_drift_rad, 0.2);
+  EXPECT_LT(r.final_sample().T_world_object.translation().z(), 0.0);
+}
+
+TEST(Simulation, FreeFallMatchesTheAnalyticSolution) {
+  PhysicsScene scene;
+  scene.object = board(0.0);
+  scene.object.T_world_object.translation() = Eigen::Vector3d(0.0, 0.0, 1.0);
+  scene.object.angular_velocity_world_rad_s = Eigen::Vector3d(0.0, 0.0, 2.0);
+  IntegratorSettings s;
+  s.relative_tolerance = 1e-10;
+  s.absolute_tolerance_q = 1e-12;
+  s.absolute_tolerance_u = 1e-12;
+  const SimulationResult r = run(scene, 0.5, s);
+  const Pose& T = r.final_sample().T_world_object;
+  EXPECT_NEAR(T.translation().z(), 1.0 - 0.5 * kG * 0.25, 1e-6);
+  EXPECT_NEAR(rotation_angle_between(scene.object.T_world_object, T), 1.0, 1e-6);
+  EXPECT_NEAR(r.final_sample().linear_velocity_world_mps.z(), -kG * 0.5, 1e-6);
+}
+
+// Horizontal push through the COM line at the board's -x end: slides at mu_s m g.
+class HorizontalPush : public ::testing::TestWithParam<double> {};
+
+TEST_P(HorizontalPush, HoldsBelowAndSlidesAboveTheFrictionLimit) {
+  const double ratio = GetParam();
+  PhysicsScene scene = table_scene(0.0);
+  ExternalLoad push;
+  push.name = "push";
+  push.T_object_tool.translation() = Eigen::Vector3d(-kBoardHalfX, 0.0, 0.0);
+  push.wrench_tool = ramped_force(Eigen::Vector3d(ratio * kMuS * kMass * kG, 0.0, 0.0));
+  scene.loads.push_back(push);
+  const SimulationResult r = run(scene, 1.0);
+  EXPECT_EQ(stays(r), ratio < 1.0) << "ratio " << ratio;
+}
+
+INSTANTIATE_TEST_SUITE_P(Ratios, HorizontalPush, ::testing::Values(0.97, 1.03));
+
+// Pressing down on the tip of a 0.15 m overhang whose COM is 0.05 m inside the edge:
+// tips at F = m g 0.05 / 0.15.
+class PressOnOverhang : public ::testing::TestWithParam<double> {};
+
+TEST_P(PressOnOverhang, HoldsBelowAndTipsAboveTheTippingForce) {
+  const double ratio = GetParam();
+  const double com_inside_m = 0.05;
+  const double lever_m = kBoardHalfX - com_inside_m;  // tip beyond the edge
+  PhysicsScene scene = table_scene(kTableHalf - com_inside_m);
+  ExternalLoad press;
+  press.name = "press";
+  press.T_object_tool.translation() = Eigen::Vector3d(kBoardHalfX, 0.0, kBoardHalfZ);
+  const double tipping_N = kMass * kG * com_inside_m / lever_m;
+  press.wrench_tool = ramped_force(Eigen::Vector3d(0.0, 0.0, -ratio * tipping_N));
+  scene.loads.push_back(press);
+  const SimulationResult r = run(scene, 1.0);
+  EXPECT_EQ(stays(r), ratio < 1.0) << "ratio " << ratio;
+}
+
+INSTANTIATE_TEST_SUITE_P(Ratios, PressOnOverhang, ::testing::Values(0.97, 1.03));
+
+class Pinch : public ::testing::TestWithParam<double> {};
+
+TEST_P(Pinch, HoldsBelowAndSlipsAboveTheFrictionCapacity) {
+  const double ratio = GetParam();
+  const SimulationResult r = run(pinch_scene(ratio), 1.0);
+  EXPECT_EQ(stays(r), ratio < 1.0) << "ratio " << ratio;
+  ASSERT_EQ(r.final_contacts.size(), 2u);
+  for (const ContactSummary& c : r.final_contacts) {
+    if (ratio < 1.0) {
+      // Held: each pad carries half the weight by friction over its clipped 0.03 x 0.02 m.
+      EXPECT_TRUE(c.touching) << c.other;
+      EXPECT_NEAR(c.area_m2, 0.03 * 0.02, 1e-9) << c.other;
+      EXPECT_NEAR(c.friction_force_N, 0.5 * kMass * kG, 1e-3) << c.other;
+    } else {
+      // Slipped out of the pads' reach (pad half height 0.015 m + board half thickness 0.01 m).
+      EXPECT_FALSE(c.touching) << c.other;
+    }
+  }
+  if (ratio > 1.0) EXPECT_LT(r.final_sample().T_world_object.translation().z(), -0.025);
+}
+
+INSTANTIATE_TEST_SUITE_P(Ratios, Pinch, ::testing::Values(0.97, 1.03));
+
+TEST(Simulation, CvodeAgreesWithSimbodyCPodes) {
+  PhysicsScene scene = table_scene(0.0);
+  ExternalLoad push;
+  push.T_object_tool.translation() = Eigen::Vector3d(-kBoardHalfX, 0.0, 0.0);
+  push.wrench_tool = ramped_force(Eigen::Vector3d(1.03 * kMuS * kMass * kG, 0.0, 0.0));
+  scene.loads.push_back(push);
+  IntegratorSettings cvode;
+  IntegratorSettings cpodes;
+  cpodes.kind = IntegratorKind::SimbodyCPodes;
+  const SimulationResult a = run(scene, 0.5, cvode);
+  const SimulationResult b = run(scene, 0.5, cpodes);
+  const double moved_m = a.max_translation_drift_m;
+  ASSERT_GT(moved_m, 1e-3);
+  EXPECT_NEAR((a.final_sample().T_world_object.translation() -
+               b.final_sample().T_world_object.translation())
+                  .norm(),
+              0.0, 1e-3 * moved_m);
+}
+
+TEST(Simulation, InvalidInputNamesTheField) {
+  PhysicsScene scene = table_scene(0.0);
+  scene.object.mass_kg = -1.0;
+  try {
+    (void)simulate(scene, IntegratorSettings{}, 1.0);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("object.mass_kg"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("-1"), std::string::npos) << e.what();
+  }
+  scene = table_scene(0.0);
+  IntegratorSettings s;
+  s.absolute_tolerance_u = 1e-5;  // > vt / 100
+  try {
+    (void)simulate(scene, s, 1.0);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("absolute_tolerance_u = 1e-05"), std::string::npos)
+        << e.what();
+  }
+  scene.contact.transition_speed_mps = 1e-2;
+  EXPECT_THROW((void)simulate(scene, IntegratorSettings{}, 1.0), std::invalid_argument);
+  EXPECT_THROW((void)simulate(table_scene(0.0), IntegratorSettings{}, 0.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace holdfast
+
+namespace holdfast {
+namespace {
+
+using namespace holdfast::test;  // NOLINT
+
+// Measured critical values: bisection on the load ratio (analytic limit = 1) between 0.9 and
+// 1.1, 6 halvings (resolution 0.3 %). The target is agreement within 3 %.
+template <class Make>
+double critical_ratio(Make make_scene, double duration_s) {
+  double lo = 0.9;  // holds
+  double hi = 1.1;  // fails
+  for (int i = 0; i < 6; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    const SimulationResult r = simulate(make_scene(mid), IntegratorSettings{}, duration_s);
+    (stays(r) ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+TEST(CriticalValues, PushPressAndPinchWithinThreePercentOfHandStatics) {
+  const double push = critical_ratio(
+      [](double ratio) {
+        PhysicsScene scene = table_scene(0.0);
+        ExternalLoad load;
+        load.T_object_tool.translation() = Eigen::Vector3d(-kBoardHalfX, 0.0, 0.0);
+        load.wrench_tool = ramped_force(Eigen::Vector3d(ratio * kMuS * kMass * kG, 0.0, 0.0));
+        scene.loads.push_back(load);
+        return scene;
+      },
+      1.0);
+  const double press = critical_ratio(
+      [](double ratio) {
+        PhysicsScene scene = table_scene(kTableHalf - 0.05);
+        ExternalLoad load;
+        load.T_object_tool.translation() = Eigen::Vector3d(kBoardHalfX, 0.0, kBoardHalfZ);
+        load.wrench_tool =
+            ramped_force(Eigen::Vector3d(0.0, 0.0, -ratio * kMass * kG * 0.05 / 0.15));
+        scene.loads.push_back(load);
+        return scene;
+      },
+      1.0);
+  const double pinch = critical_ratio(pinch_scene, 1.0);
+  std::printf("    critical / analytic: push %.4f, press %.4f, pinch %.4f\n", push, press, pinch);
+  EXPECT_NEAR(push, 1.0, 0.03);
+  EXPECT_NEAR(press, 1.0, 0.03);
+  EXPECT_NEAR(pinch, 1.0, 0.03);
+}
+
+}  // namespace
+}  // namespace holdfast
+
+namespace holdfast {
+namespace {
+
+using namespace holdfast::test;  // NOLINT
+
+// The wave-cut task's kind of support: the board bridges a gap between two 0.05 m wide pillars
+// (tops at z = 0, centred at x = -0.15 and x = +0.15).
+PhysicsScene bridge_scene() {
+  PhysicsScene scene;
+  scene.object = board(0.0);
+  for (int side : {-1, 1}) {
+    PhysicsSupport pillar;
+    pillar.box.name = side < 0 ? "pillar_left" : "pillar_right";
+    pillar.box.size_m = Eigen::Vector3d(0.05, 0.4, 0.3);
+    pillar.box.T_frame_box.translation() = Eigen::Vector3d(side * 0.15, 0.0, -0.15);
+    pillar.friction = {kMuS, 0.45};
+    scene.supports.push_back(pillar);
+  }
+  return scene;
+}
+
+TEST(Simulation, BoardBridgingTwoPillarsRestsOnBoth) {
+  const SimulationResult r = simulate(bridge_scene(), IntegratorSettings{}, 0.5);
+  ASSERT_EQ(r.status, SimulationStatus::Completed) << r.message;
+  EXPECT_LT(r.max_translation_drift_m, 1e-6);
+  ASSERT_EQ(r.final_contacts.size(), 2u);
+  for (const ContactSummary& c : r.final_contacts) {
+    EXPECT_NEAR(c.area_m2, 0.05 * 0.30, 1e-9) << c.other;
+    EXPECT_NEAR(c.normal_force_N, 0.5 * kMass * kG, 1e-3) << c.other;
+  }
+}
+
+TEST(Simulation, PressingBeyondAPillarTipsTheBridgeAboutIt) {
+  // The board's +x end is 0.025 m beyond the right pillar's outer edge (x = 0.175); the COM is
+  // 0.175 m inside it: pressing down at the end tips the board about that edge once
+  // F 0.025 > m g 0.175, i.e. F > 34.3 N. 30 N holds (left pillar unloads partly), 40 N tips.
+  for (double force_N : {30.0, 40.0}) {
+    PhysicsScene scene = bridge_scene();
+    ExternalLoad load;
+    load.T_object_tool.translation() = Eigen::Vector3d(kBoardHalfX, 0.0, kBoardHalfZ);
+    load.wrench_tool = ramped_force(Eigen::Vector3d(0.0, 0.0, -force_N));
+    scene.loads.push_back(load);
+    const SimulationResult r = simulate(scene, IntegratorSettings{}, 1.0);
+    ASSERT_EQ(r.status, SimulationStatus::Completed) << r.message;
+    EXPECT_EQ(stays(r), force_N < 34.3) << force_N << " N: rotation " << r.max_rotation_drift_rad;
+  }
+}
+
+}  // namespace
+}  // namespace holdfast
+
+namespace holdfast {
+namespace {
+
+using namespace holdfast::test;  // NOLINT
+
+// A finger pad (0.02 x 0.02 x 0.01 m, on a vertical slider, so it cannot tilt) presses down on
+// the overhang whose COM is 0.05 m inside the table edge; the pad spans 0.13-0.15 m beyond the
+// edge. Once the board tilts by micro-radians the pad's pressure moves to its inner edge, so a
+// frictionless pad tips the board at F = m g 0.05 / 0.13. Pad friction only adds resistance
+// (the board must slide under the pad to pivot), so with mu 0.5 the 0.97 case must hold too.
+TEST(Simulation, FingerPadPressingOnTheOverhangHoldsOrTips) {
+  struct Case {
+    double mu_pad;
+    double ratio;
+  };
+  const double tipping_N = kMass * kG * 0.05 / 0.13;
+  for (const Case c : {Case{0.0, 0.97}, Case{0.0, 1.03}, Case{0.5, 0.97}}) {
+    PhysicsScene scene = table_scene(kTableHalf - 0.05);
+    PhysicsFingerPad pad;
+    pad.name = "fingertip";
+    pad.size_m = Eigen::Vector3d(0.02, 0.02, 0.01);
+    pad.T_world_pad.translation() = Eigen::Vector3d(kTableHalf + 0.14, 0.0, 2.0 * kBoardHalfZ + 0.005);
+    pad.press_direction_world = Eigen::Vector3d(0.0, 0.0, -1.0);
+    pad.friction = {c.mu_pad, 0.9 * c.mu_pad};
+    pad.kd_N_s_per_m = 0.0;  // a pure force drive: damping would hold the pad back as it tips
+    pad.force_N = [f = c.ratio * tipping_N](double t) { return std::min(1.0, t / 0.1) * f; };
+    scene.pads.push_back(pad);
+    const SimulationResult r = simulate(scene, IntegratorSettings{}, 1.0);
+    ASSERT_EQ(r.status, SimulationStatus::Completed) << r.message;
+    std::printf("    fingertip mu %.1f ratio %.2f: drift %.3g m, rotation %.3g rad, rhs %ld\n",
+                c.mu_pad, c.ratio, r.max_translation_drift_m, r.max_rotation_drift_rad,
+                r.counts.rhs_evaluations);
+    EXPECT_EQ(stays(r), c.ratio < 1.0) << "mu " << c.mu_pad << ", ratio " << c.ratio;
+  }
+}
+
+}  // namespace
+}  // namespace holdfast
+
+namespace holdfast {
+namespace {
+
+using namespace holdfast::test;  // NOLINT
+
+TEST(Simulation, IntegratorFailureIsAResultWithTheReason) {
+  IntegratorSettings s;
+  s.max_steps = 20;  // far too few for a second of stiff contact
+  const SimulationResult r = simulate(push_scene(1.03), s, 1.0);
+  EXPECT_EQ(r.status, SimulationStatus::IntegratorFailed);
+  EXPECT_NE(r.message.find("CVODE"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("t = "), std::string::npos) << r.message;
+  ASSERT_GE(r.trajectory.size(), 2u);
+  EXPECT_LT(r.final_sample().time_s, 1.0);
+  EXPECT_GT(r.final_sample().time_s, 0.0);
+}
+
+}  // namespace
+}  // namespace holdfast

@@ -1,0 +1,218 @@
+#include "holdfast/plan/find_stable.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <stdexcept>
+
+#include "plan/synthetic_board.hpp"
+
+namespace holdfast {
+namespace {
+
+using testing::make_synthetic_board;
+using testing::SyntheticBoard;
+using testing::SyntheticBoardSpec;
+
+SyntheticBoard small_board() {
+  SyntheticBoardSpec spec;
+  spec.overhang_steps_u = 5;
+  spec.overhang_steps_v = 3;
+  spec.overhang_steps_nu = 3;
+  spec.overhang_step_m = 0.04;
+  spec.robot_choices = 7;
+  return make_synthetic_board(spec);
+}
+
+// Random operations on the board (more variety than the fixed task).
+std::vector<Operation> random_operations(std::uint64_t seed, int count) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Operation> ops;
+  for (int i = 0; i < count; ++i) {
+    Operation op;
+    op.T_object_tool = Pose::Identity();
+    op.T_object_tool.linear() = rotation_from_rpy(Eigen::Vector3d(M_PI + 0.3 * u(rng), 0.3 * u(rng), 3 * u(rng)));
+    op.T_object_tool.translation() = Eigen::Vector3d(0.28 * u(rng), 0.18 * u(rng), 0.01);
+    op.wrench_tool.force_N = Eigen::Vector3d(15 * u(rng), 15 * u(rng), 25 + 20 * u(rng));
+    op.wrench_tool.torque_Nm = Eigen::Vector3d(0, 0, 0.3 * u(rng));
+    ops.push_back(op);
+  }
+  return ops;
+}
+
+struct Strategy {
+  FindStableMethod method;
+  PickOrder pick;
+  std::uint64_t seed;
+};
+
+const Strategy kStrategies[] = {
+    {FindStableMethod::naive, PickOrder::random, 1},
+    {FindStableMethod::containment, PickOrder::random, 1},
+    {FindStableMethod::containment, PickOrder::random, 99},
+    {FindStableMethod::containment, PickOrder::middle, 1},
+    {FindStableMethod::containment, PickOrder::walk, 1},
+    {FindStableMethod::containment, PickOrder::walk, 7},
+};
+
+void expect_identical_sets(const SyntheticBoard& board, const std::vector<Operation>& ops,
+                           bool with_access, int& naive_solves, int& random_solves,
+                           int& middle_solves, int& walk_solves) {
+  const int n = static_cast<int>(board.candidates.size());
+  const int m = static_cast<int>(ops.size());
+  const ContainmentGraph graph = ContainmentGraph::build(board.candidates);
+  const OperationVerdictFn verdict =
+      make_stability_verdict(board.candidates, board.faces, board.mass, ops, StabilitySettings{});
+  std::vector<NodeSet> access;
+  if (with_access) access.assign(board.accessible.begin(), board.accessible.begin() + m);
+  std::vector<std::vector<StableSet>> results;
+  for (const Strategy& s : kStrategies) {
+    FindStableSettings settings;
+    settings.method = s.method;
+    settings.pick = s.pick;
+    settings.seed = s.seed;
+    results.push_back(find_stable_columns(n, m, verdict, &graph, access, settings));
+  }
+  naive_solves = random_solves = middle_solves = walk_solves = 0;
+  int stable_total = 0;
+  for (int op = 0; op < m; ++op) {
+    const StableSet& reference = results[0][static_cast<std::size_t>(op)];
+    stable_total += static_cast<int>(reference.indices.size());
+    for (std::size_t k = 1; k < results.size(); ++k) {
+      ASSERT_EQ(results[k][static_cast<std::size_t>(op)].indices, reference.indices)
+          << "strategy " << k << " operation " << op;
+      ASSERT_EQ(results[k][static_cast<std::size_t>(op)].stable, reference.stable);
+    }
+    if (with_access) {
+      for (int q : reference.indices) {
+        ASSERT_TRUE(board.accessible[static_cast<std::size_t>(op)].test(q));
+      }
+    }
+    naive_solves += reference.solves;
+    random_solves += results[1][static_cast<std::size_t>(op)].solves;
+    middle_solves += results[3][static_cast<std::size_t>(op)].solves;
+    walk_solves += results[4][static_cast<std::size_t>(op)].solves;
+  }
+  EXPECT_GT(stable_total, 0);
+  EXPECT_LT(stable_total, n * m);  // both verdicts occur
+}
+
+TEST(FindStableTest, AllStrategiesReturnTheSameSetsOnTheTask) {
+  const SyntheticBoard board = small_board();
+  int naive = 0, random = 0, middle = 0, walk = 0;
+  expect_identical_sets(board, board.operations, true, naive, random, middle, walk);
+  EXPECT_LT(random, naive);
+  EXPECT_LT(middle, naive);
+  EXPECT_LT(walk, random);
+  std::printf("task with access: solves naive %d, containment random %d, middle %d, walk %d\n",
+              naive, random, middle, walk);
+}
+
+TEST(FindStableTest, AllStrategiesReturnTheSameSetsOnRandomOperations) {
+  const SyntheticBoard board = small_board();
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    int naive = 0, random = 0, middle = 0, walk = 0;
+    expect_identical_sets(board, random_operations(seed, 10), false, naive, random, middle,
+                          walk);
+    EXPECT_LT(random, naive / 2) << "seed " << seed;
+    EXPECT_LT(middle, naive) << "seed " << seed;
+    EXPECT_LT(walk, random) << "seed " << seed;
+    std::printf("seed %d: solves naive %d, containment random %d, middle %d, walk %d\n",
+                static_cast<int>(seed), naive, random, middle, walk);
+  }
+}
+
+// A chain of nested candidates with a threshold: middle bisects (log2 n solves).
+TEST(FindStableTest, MiddleBisectsAChain) {
+  std::vector<ContactProfile> chain;
+  for (int i = 0; i < 64; ++i) {
+    ContactProfile p;
+    EnvironmentContact e;
+    e.object_face = 5;
+    const double hi = 0.01 * (i + 1);
+    e.region_face_m = {{0, 0}, {hi, 0}, {hi, 0.1}, {0, 0.1}};
+    e.mu = 0.5;
+    p.environment = {e};
+    chain.push_back(p);
+  }
+  const ContainmentGraph graph = ContainmentGraph::build(chain);
+  for (int threshold : {0, 1, 17, 40, 63, 64}) {
+    const VerdictFn verdict = [threshold](int q) {
+      return q >= threshold ? Verdict::stable : Verdict::unstable;
+    };
+    FindStableWorkspace ws;
+    FindStableSettings s;
+    s.pick = PickOrder::middle;
+    const StableSet r = find_stable_configs(64, verdict, &graph, nullptr, s, ws);
+    EXPECT_EQ(static_cast<int>(r.indices.size()), 64 - threshold);
+    EXPECT_LE(r.solves, 7) << "threshold " << threshold;
+    EXPECT_EQ(r.activated + r.blocked + r.solves, 64);
+    s.method = FindStableMethod::naive;
+    EXPECT_EQ(find_stable_configs(64, verdict, &graph, nullptr, s, ws).solves, 64);
+  }
+}
+
+TEST(FindStableTest, FailedSolvesPropagateNothing) {
+  std::vector<ContactProfile> chain;
+  for (int i = 0; i < 8; ++i) {
+    ContactProfile p;
+    EnvironmentContact e;
+    e.object_face = 5;
+    const double hi = 0.01 * (i + 1);
+    e.region_face_m = {{0, 0}, {hi, 0}, {hi, 0.1}, {0, 0.1}};
+    p.environment = {e};
+    chain.push_back(p);
+  }
+  const ContainmentGraph graph = ContainmentGraph::build(chain);
+  const VerdictFn verdict = [](int) { return Verdict::failed; };
+  FindStableWorkspace ws;
+  const StableSet r = find_stable_configs(8, verdict, &graph, nullptr, FindStableSettings{}, ws);
+  EXPECT_TRUE(r.indices.empty());
+  EXPECT_EQ(r.solves, 8);
+  EXPECT_EQ(r.failures, 8);
+}
+
+TEST(FindStableTest, InaccessibleCandidatesAreNeitherSolvedNorReturned) {
+  std::vector<ContactProfile> profiles(10);
+  const ContainmentGraph graph = ContainmentGraph::build(profiles);  // all equal
+  NodeSet access(10);
+  access.set(3);
+  access.set(7);
+  int calls = 0;
+  const VerdictFn verdict = [&calls](int q) {
+    ++calls;
+    EXPECT_TRUE(q == 3 || q == 7);
+    return Verdict::stable;
+  };
+  FindStableWorkspace ws;
+  FindStableSettings s;
+  s.method = FindStableMethod::naive;
+  EXPECT_EQ(find_stable_configs(10, verdict, &graph, &access, s, ws).indices,
+            (std::vector<int>{3, 7}));
+  EXPECT_EQ(calls, 2);
+  s.method = FindStableMethod::containment;
+  const StableSet r = find_stable_configs(10, verdict, &graph, &access, s, ws);
+  EXPECT_EQ(r.indices, (std::vector<int>{3, 7}));
+  EXPECT_EQ(r.solves, 1);  // the two are equivalent
+}
+
+TEST(FindStableTest, SizeMismatchesAreProgrammingErrors) {
+  const ContainmentGraph graph = ContainmentGraph::build(std::vector<ContactProfile>(4));
+  const VerdictFn verdict = [](int) { return Verdict::stable; };
+  FindStableWorkspace ws;
+  NodeSet access(5);
+  try {
+    (void)find_stable_configs(4, verdict, &graph, &access, FindStableSettings{}, ws);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("size 5, expected 4"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)find_stable_configs(5, verdict, &graph, nullptr, FindStableSettings{}, ws),
+               std::invalid_argument);
+  EXPECT_THROW((void)find_stable_configs(4, verdict, nullptr, nullptr, FindStableSettings{}, ws),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace holdfast
