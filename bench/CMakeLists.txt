@@ -39,3 +39,15 @@ target_link_libraries(holdfast_bench_stability PRIVATE holdfast::plan benchmark:
 add_executable(holdfast_bench_sampler sampler_bench.cpp)
 target_link_libraries(holdfast_bench_sampler PRIVATE holdfast::plan benchmark::benchmark)
 target_compile_definitions(holdfast_bench_sampler PRIVATE HOLDFAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Measured agreement (issue 10): QP verdict vs simulated verdict on >= 200 (candidate, operation)
+# pairs of the four example scenes, stratified by margin; agreement rates and wall time per pair.
+add_executable(holdfast_bench_agreement agreement_bench.cpp)
+target_link_libraries(holdfast_bench_agreement PRIVATE holdfast::execute)
+target_compile_definitions(holdfast_bench_agreement PRIVATE HOLDFAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Arm motion planning (RRTConnect + collision model + timing) on the stool scene: planning time
+# and success rate over 20 random collision-free start/goal pairs per arm.
+add_executable(holdfast_bench_arm_motion arm_motion_bench.cpp)
+target_link_libraries(holdfast_bench_arm_motion PRIVATE holdfast::plan benchmark::benchmark)
+target_compile_definitions(holdfast_bench_arm_motion PRIVATE HOLDFAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

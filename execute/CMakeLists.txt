@@ -4,6 +4,7 @@
 holdfast_module(NAME execute
   SOURCES
     src/box_contact.cpp
+    src/candidate_check.cpp
     src/cvode_simbody.cpp
     src/operation_check.cpp
     src/physics_scene.cpp

@@ -14,6 +14,7 @@ holdfast_module(NAME plan
     src/access.cpp
     src/contact_regions.cpp
     src/sampler.cpp
+    src/arm_motion.cpp
   PUBLIC
     holdfast::model
   PRIVATE

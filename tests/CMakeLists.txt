@@ -22,6 +22,7 @@ endfunction()
 holdfast_test(holdfast_model_tests
   SOURCES
     model/input_error_test.cpp
+    model/output_file_test.cpp
     model/robot_model_test.cpp
     model/kinematics_test.cpp
     model/inverse_kinematics_test.cpp
@@ -44,8 +45,10 @@ holdfast_test(holdfast_plan_tests
     plan/find_stable_test.cpp
     plan/operation_graph_test.cpp
     plan/baseline_test.cpp
+    plan/stable_sequence_test.cpp
     plan/access_test.cpp
     plan/sampler_test.cpp
+    plan/arm_motion_test.cpp
   LIBS holdfast::plan)
 
 # Stability check against Debian's Clp (linked only here) and the no-allocation check.
@@ -56,13 +59,15 @@ holdfast_test(holdfast_plan_crosscheck_tests
     plan/stability_crosscheck_test.cpp
   LIBS holdfast::plan PkgConfig::CLP)
 
-# The program's subcommands, run as a user would (HOLDFAST_EXE); links nothing but GTest.
+# The program's subcommands, run as a user would (HOLDFAST_EXE, see apps/program.hpp).
 holdfast_test(holdfast_apps_tests
   SOURCES
     apps/check_scene_test.cpp
     apps/fk_test.cpp
     apps/check_stability_test.cpp
-    apps/sample_test.cpp)
+    apps/sample_test.cpp
+    apps/bench_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
 add_dependencies(holdfast_apps_tests holdfast)
 
 # The exported package: install into a temporary prefix and build a consumer against it.
@@ -75,6 +80,7 @@ set_tests_properties(package.consumer_builds_against_installed_holdfast PROPERTI
 holdfast_test(holdfast_execute_tests
   SOURCES
     execute/box_contact_test.cpp
+    execute/candidate_check_test.cpp
     execute/cvode_simbody_test.cpp
     execute/operation_check_test.cpp
     execute/robot_dynamics_test.cpp

@@ -6,6 +6,7 @@
 // counts are deterministic. Motion planning (lines 5-9) is not part of these figures yet.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -54,6 +55,7 @@ struct Row {
   int baseline_changes = -1;  // -1: the task is impossible on this Q_s
   int proposed_changes = -1;
   int impossible_operation = -1;
+  double impossible_best_margin = 0.0;  // of that operation, over the accessible candidates
   MethodFigures naive, containment;
   double search_s = 0.0;
   bool naive_matches = true;  // both methods gave the same plan
@@ -210,6 +212,7 @@ Row run_row(const Scene& scene, const RobotModel& robot, const std::string& task
     row.baseline_changes = configuration_changes(baseline);
   } else {
     row.impossible_operation = proposed.impossible_operation;
+    row.impossible_best_margin = proposed.best_margin;
   }
   row.total_planning_s = row.sampling_s + row.containment.graph_s + row.search_s;
   std::fprintf(stderr, " naive %.4f s (%lld solves), containment %.4f s (%lld solves)\n",
@@ -229,6 +232,9 @@ nlohmann::json row_json(const Row& row) {
       {"proposed_changes", changes(row.proposed_changes)},
       {"impossible_operation", row.impossible_operation < 0 ? nlohmann::json(nullptr)
                                                             : nlohmann::json(row.impossible_operation)},
+      {"impossible_best_margin", row.impossible_operation < 0 || !std::isfinite(row.impossible_best_margin)
+                                     ? nlohmann::json(nullptr)
+                                     : nlohmann::json(row.impossible_best_margin)},
       {"naive", {{"graph_s", row.naive.graph_s}, {"solves", row.naive.solves}}},
       {"containment",
        {{"graph_s", row.containment.graph_s},
@@ -255,8 +261,11 @@ std::string markdown(const std::vector<Row>& rows, const std::string& machine, i
      << "| task | Q_s size | candidates | baseline | proposed |\n|---|---|---|---|---|\n";
   for (const Row& r : rows) {
     auto changes = [&](int n) {
-      return n < 0 ? "impossible (op " + std::to_string(r.impossible_operation) + ")"
-                   : std::to_string(n);
+      if (n >= 0) return std::to_string(n);
+      char text[96];
+      std::snprintf(text, sizeof(text), "impossible (op %d, best margin %.2f)",
+                    r.impossible_operation, r.impossible_best_margin);
+      return std::string(text);
     };
     md << "| " << r.task << " | " << r.size << " | " << r.candidates << " | "
        << changes(r.baseline_changes) << " | " << changes(r.proposed_changes) << " |\n";

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -15,6 +16,7 @@
 
 #include "holdfast/command.hpp"
 #include "holdfast/model/input_error.hpp"
+#include "holdfast/model/output_file.hpp"
 #include "holdfast/model/robot_model.hpp"
 #include "holdfast/model/scene_loader.hpp"
 #include "holdfast/plan/sampler.hpp"
@@ -183,6 +185,10 @@ Command register_sample(CLI::App& app) {
 
   return {sub, [opt]() -> int {
             const Scene scene = load_scene(opt->scene);
+            const std::filesystem::path out_folder = std::filesystem::path(opt->output).parent_path();
+            if (!out_folder.empty() && !std::filesystem::is_directory(out_folder)) {
+              throw InputError(opt->output, "-o", "the folder '" + out_folder.string() + "' does not exist");
+            }
             CandidateSamplerSettings settings;
             settings.resolution = scene.settings.sampler.resolution;
             settings.seed = scene.settings.sampler.seed;
@@ -201,8 +207,6 @@ Command register_sample(CLI::App& app) {
               throw InputError("", "--threads", std::to_string(opt->threads) + " is not a thread count (expected >= 1)");
             }
             settings.threads = opt->threads;
-            std::ofstream file(opt->output);
-            if (!file) throw InputError(opt->output, "-o", "cannot write the output file");
 
             const RobotModel robot = load_urdf_file(scene.urdf_path.string());
             const SamplerInputs inputs{scene.object, scene.environment, scene.task, &robot};
@@ -219,7 +223,8 @@ Command register_sample(CLI::App& app) {
               };
             }
             const SampledCandidates out = sample_candidates(inputs, settings, progress);
-            file << candidates_json(scene, out).dump(1) << "\n";
+            // Written whole or not at all: a failed run never truncates an existing file.
+            write_file_atomically(opt->output, candidates_json(scene, out).dump(1) + "\n");
             print_counts(out, std::cout);
             return out.candidates.empty() ? kFailed : kOk;
           }};

@@ -27,11 +27,11 @@ task:
   operations:
     # One continuous cut around a 0.30 x 0.20 m rectangle centred on the board's top face,
     # split into 20 cuts of 0.05 m. Cutting force 45 N (the paper's maximum): tool x is the
-    # cutting direction, tool z points into the board; 36 N drag along the cut and 27 N
-    # pressing into the board (36^2 + 27^2 = 45^2).
+    # cutting direction, tool z points into the board. A blade in foam board is pushed mostly into the board:
+    # 40.31 N (sqrt(45^2 - 20^2)) into it and 20 N of drag along the cut (20^2 + 40.31^2 = 45^2).
     - kind: cut
       label: rectangle
-      wrench_tool: {force_N: [36.0, 0.0, 27.0], torque_Nm: [0.0, 0.0, 0.0]}
+      wrench_tool: {force_N: [20.0, 0.0, 40.311288741492746], torque_Nm: [0.0, 0.0, 0.0]}
       tool_length_m: 0.03   # the blade reaches 3 cm below the top face: 2 cm past the board
       tool_radius_m: 0.001
       path:

@@ -44,11 +44,12 @@ task:
   # open cut (up one long side, across, down the other: 0.14 + 0.04 + 0.14 = 0.32 m), split
   # into 5 cuts of 0.064 m: 4 legs x 5 = the paper's 20 cuts.
   # Cutting force 45 N (the paper's maximum): tool x is the cutting direction, tool z points into
-  # the board; 36 N along the cut and 27 N into the board (36^2 + 27^2 = 45^2).
+  # the board. A blade in foam board is pushed mostly into the board: 40.31 N (sqrt(45^2 - 20^2)) into it and
+  # 20 N of drag along the cut (20^2 + 40.31^2 = 45^2).
   operations:
     - kind: cut
       label: leg 1 cut
-      wrench_tool: {force_N: [36.0, 0.0, 27.0]}
+      wrench_tool: {force_N: [20.0, 0.0, 40.311288741492746]}
       tool_length_m: 0.03   # the blade reaches 2 cm past the board's far face
       tool_radius_m: 0.001
       path:
@@ -58,7 +59,7 @@ task:
         points_m: [[-0.21, -0.20], [-0.21, -0.06], [-0.17, -0.06], [-0.17, -0.20]]
     - kind: cut
       label: leg 2 cut
-      wrench_tool: {force_N: [36.0, 0.0, 27.0]}
+      wrench_tool: {force_N: [20.0, 0.0, 40.311288741492746]}
       tool_length_m: 0.03
       tool_radius_m: 0.001
       path:
@@ -68,7 +69,7 @@ task:
         points_m: [[-0.09, -0.20], [-0.09, -0.06], [-0.05, -0.06], [-0.05, -0.20]]
     - kind: cut
       label: leg 3 cut
-      wrench_tool: {force_N: [36.0, 0.0, 27.0]}
+      wrench_tool: {force_N: [20.0, 0.0, 40.311288741492746]}
       tool_length_m: 0.03
       tool_radius_m: 0.001
       path:
@@ -78,7 +79,7 @@ task:
         points_m: [[0.05, -0.20], [0.05, -0.06], [0.09, -0.06], [0.09, -0.20]]
     - kind: cut
       label: leg 4 cut
-      wrench_tool: {force_N: [36.0, 0.0, 27.0]}
+      wrench_tool: {force_N: [20.0, 0.0, 40.311288741492746]}
       tool_length_m: 0.03
       tool_radius_m: 0.001
       path:

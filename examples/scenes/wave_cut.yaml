@@ -41,10 +41,11 @@ task:
   operations:
     # Two periods of a sine of amplitude 4 cm along the board's long axis (u), from u = -0.22
     # to u = +0.22 m, split into 20 cuts evenly by arc length. Cutting force 45 N (the paper's
-    # maximum): 36 N along the cut (tool x) and 27 N into the board (tool z).
+    # maximum), pushed mostly into the board: 40.31 N (sqrt(45^2 - 20^2)) into it (tool z) and 20 N of drag along
+    # the cut (tool x) (20^2 + 40.31^2 = 45^2).
     - kind: cut
       label: wave
-      wrench_tool: {force_N: [36.0, 0.0, 27.0]}
+      wrench_tool: {force_N: [20.0, 0.0, 40.311288741492746]}
       tool_length_m: 0.03
       tool_radius_m: 0.001
       path:

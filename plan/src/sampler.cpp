@@ -1,5 +1,6 @@
-// The candidate sampler (Alg. 1 line 1, Sec. V): pool of (placement, robot choice) items, a
-// seeded evaluation order, chunked multi-threaded evaluation merged in pool order.
+// The candidate sampler (Alg. 1 line 1, Sec. V): placements in seeded windows along grid rows,
+// per placement a family of robot choices (none, singles, pairs) evaluated by the workers and
+// consumed in window order until the target (structured so that Def. 1 relates many candidates).
 
 #include "holdfast/plan/sampler.hpp"
 
@@ -404,6 +405,9 @@ void validate(const CandidateSamplerSettings& s) {
   auto bad = [](const std::string& what) { throw std::invalid_argument("CandidateSamplerSettings: " + what); };
   if (s.threads < 1) bad("threads must be >= 1, got " + std::to_string(s.threads));
   if (s.max_choices_per_placement < 1) bad("max_choices_per_placement must be >= 1");
+  if (s.placements_per_window < 1) bad("placements_per_window must be >= 1, got " + std::to_string(s.placements_per_window));
+  if (s.sites_per_arm < 0) bad("sites_per_arm must be >= 0, got " + std::to_string(s.sites_per_arm));
+  if (s.site_tries_per_arm < s.sites_per_arm) bad("site_tries_per_arm must be >= sites_per_arm");
   if (s.friction_edges < 3) bad("friction_edges must be >= 3, got " + std::to_string(s.friction_edges));
   if (!(s.approach_length_m >= 0.0)) bad("approach_length_m must be >= 0");
   if (s.ik_attempts < 1) bad("ik_attempts must be >= 1");
@@ -470,6 +474,15 @@ AccessObstacles candidate_obstacles(const Candidate& candidate, const SiteTable&
     Eigen::VectorXd q = robot->zero_configuration();
     set_arm_joint_values(robot->arms()[0], candidate.q_left, q);
     if (robot->arms().size() > 1) set_arm_joint_values(robot->arms()[1], candidate.q_right, q);
+    const double openings[2] = {candidate.gripper_left_m, candidate.gripper_right_m};
+    for (std::size_t a = 0; a < robot->arms().size() && a < 2; ++a) {
+      for (int j : robot->arms()[a].finger_joints) {
+        const Joint& joint = robot->joint(j);
+        if (joint.mimic || joint.q_index < 0) continue;
+        q[joint.q_index] = std::clamp(0.5 * (openings[a] - gripper.closed_gap_m), joint.limits.lower, joint.limits.upper);
+      }
+    }
+    apply_mimic_joints(*robot, q);
     forward_kinematics(*robot, ws, q);
     for (int l = 0; l < robot->num_links(); ++l) {
       for (PlacedShape shape : robot->link(l).collision_shapes) {
@@ -608,12 +621,16 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
     counts.robot_checked = true;
   }
 
-  // 2. Per placement, the sites whose gripper stays out of the supports, and the choices.
-  std::vector<PoolItem> pool;
+  // 2. Per placement, the sites whose gripper stays out of the supports (in a seeded order).
   const double tol = settings.penetration_tolerance_m;
   const std::vector<PlacedShape> press_shapes = gripper_shapes(settings.gripper, 0.0);
-  std::unique_ptr<Worker> probe = ctx.robot ? std::make_unique<Worker>(ctx) : nullptr;
-  for (std::size_t p = 0; p < placements.size(); ++p) {
+  // Placements are independent: the threads take every threads-th one, each with its own
+  // probe workspace and a per-placement seeded RNG; the lists are joined in placement order.
+  std::vector<std::vector<SiteRef>> sites_of(placements.size());
+
+  std::vector<std::size_t> pads_per_placement(placements.size(), 0);
+  std::vector<char> blocked(placements.size(), 0);
+  auto build = [&](std::size_t p, Worker* probe) {
     const Pose& T = placements[p].T_world_object;
     if (probe) {
       // The object must not collide with the robot's static links (torso, pedestal) or the
@@ -622,17 +639,16 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
       forward_kinematics(*ctx.robot, *probe->kin, probe->q);
       scene_body_poses(*ctx.collision, *probe->kin, T, probe->body_poses);
       if (in_collision(*ctx.collision, *probe->cws, probe->body_poses, ctx.base_touch).colliding) {
-        ++counts.rejected_placements;
-        --counts.placements;
-        continue;
+        blocked[p] = 1;
+        return;
       }
     }
-    std::vector<SiteRef> valid;
+    std::vector<SiteRef>& valid = sites_of[p];
     for (std::size_t i = 0; i < out.sites.grasp.size(); ++i) {
       const GraspSite& site = out.sites.grasp[i];
       if (shapes_penetrate_environment(gripper_shapes(settings.gripper, site.opening_m),
                                        T * site.T_object_gripper, in.environment, tol)) {
-        ++counts.pad_in_support;
+        ++pads_per_placement[p];
         continue;
       }
       valid.push_back({0, static_cast<int>(i)});
@@ -643,71 +659,147 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
           T.linear() * in.object.faces()[static_cast<std::size_t>(site.face)].normal;
       if (n_world.z() < settings.press_min_normal_z) continue;
       if (shapes_penetrate_environment(press_shapes, T * site.T_object_gripper, in.environment, tol)) {
-        ++counts.pad_in_support;
+        ++pads_per_placement[p];
         continue;
       }
       valid.push_back({1, static_cast<int>(i)});
     }
-    // Choices: none; one arm (left or right) at a site; both arms at two different sites.
-    const std::size_t S = valid.size();
-    const std::size_t singles = 2 * S;
-    const std::size_t pairs = S * (S > 0 ? S - 1 : 0);
-    const std::size_t budget = static_cast<std::size_t>(settings.max_choices_per_placement);
-    std::mt19937_64 rng(mix_seed(settings.seed ^ 0x5A5A5A5AULL, p));
-    auto pick = [&](std::size_t n, std::size_t k) {  // k distinct sorted values in [0, n) (Floyd)
-      std::set<std::size_t> chosen;
-      if (k >= n) {
-        for (std::size_t i = 0; i < n; ++i) chosen.insert(i);
-      } else {
-        for (std::size_t j = n - k; j < n; ++j) {
-          const std::size_t t = std::uniform_int_distribution<std::size_t>(0, j)(rng);
-          if (!chosen.insert(t).second) chosen.insert(j);
-        }
+  };
+  {
+    const int nt = settings.threads;
+    auto run = [&](int t) {
+      std::unique_ptr<Worker> probe = ctx.robot ? std::make_unique<Worker>(ctx) : nullptr;
+      for (std::size_t p = static_cast<std::size_t>(t); p < placements.size(); p += static_cast<std::size_t>(nt)) {
+        build(p, probe.get());
       }
-      return chosen;
     };
-    pool.push_back({static_cast<int>(p), SiteRef{}, SiteRef{}});
-    const std::size_t single_budget = std::min(singles, (budget > 1 ? budget - 1 : 0) / 2);
-    for (std::size_t k : pick(singles, single_budget)) {
-      PoolItem item{static_cast<int>(p), SiteRef{}, SiteRef{}};
-      (k < S ? item.left : item.right) = valid[k % S];
-      pool.push_back(item);
-    }
-    const std::size_t pair_budget = std::min(pairs, budget > 1 + single_budget ? budget - 1 - single_budget : 0);
-    for (std::size_t k : pick(pairs, pair_budget)) {
-      const std::size_t i = k / (S - 1);
-      std::size_t j = k % (S - 1);
-      if (j >= i) ++j;
-      pool.push_back({static_cast<int>(p), valid[i], valid[j]});
-    }
+    std::vector<std::thread> builders;
+    for (int t = 1; t < nt; ++t) builders.emplace_back(run, t);
+    run(0);
+    for (std::thread& th : builders) th.join();
   }
-  counts.robot_contact_choices = pool.size();
+  std::vector<std::size_t> placement_order;  // usable placements, then shuffled
+  for (std::size_t p = 0; p < placements.size(); ++p) {
+    if (blocked[p]) {
+      ++counts.rejected_placements;
+      --counts.placements;
+      continue;
+    }
+    counts.pad_in_support += pads_per_placement[p];
+    // The full choice space of the placement: none, one arm at a site, both at two sites.
+    const std::size_t S = sites_of[p].size();
+    counts.robot_contact_choices += 1 + 2 * S + S * (S > 0 ? S - 1 : 0);
+    placement_order.push_back(p);
+  }
   counts.geometry_s += seconds_since(t_geo);
 
-  // 3. Seeded evaluation order, chunks evaluated by the workers, merged in pool order.
-  std::vector<std::size_t> order(pool.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::mt19937_64 rng(settings.seed);
-  std::shuffle(order.begin(), order.end(), rng);
-
+  // 3. Structured selection (the paper's contact profiles (C_e, C_r) mapped to placements):
+  // placements in seeded windows (below); for each, its whole family of robot choices is
+  // evaluated and kept before the next placement: no robot contact; each arm alone at the first
+  // `sites_per_arm` sites (in the shared seeded site order) that pass for that arm, out
+  // of at most `site_tries_per_arm` tried; both arms at every pair of those sites (different
+  // sites). A family is a small containment lattice (none ⊆ single ⊆ pair; left@s and right@s
+  // have the same profile), which Alg. 3 prunes. Families are evaluated by the workers
+  // (one placement per worker at a time) and consumed in placement order until the target.
+  // Regions nest along a row of the placement grid (the same face and yaw, one coordinate
+  // stepping: the overhang grows or shrinks by the step), so placements are taken in windows of
+  // up to placements_per_window consecutive ones of a row; the windows in a seeded order.
+  {
+    std::vector<std::vector<std::size_t>> windows;
+    auto same_row = [&](std::size_t a, std::size_t b) {
+      const Placement& pa = placements[a];
+      const Placement& pb = placements[b];
+      if (pa.leaning != pb.leaning || pa.resting_face != pb.resting_face) return false;
+      if (!pa.T_world_object.linear().isApprox(pb.T_world_object.linear(), 1e-9)) return false;
+      const Eigen::Vector3d d = pb.T_world_object.translation() - pa.T_world_object.translation();
+      return std::abs(d.z()) < 1e-9 && (std::abs(d.x()) < 1e-9 || std::abs(d.y()) < 1e-9);
+    };
+    const std::size_t window = static_cast<std::size_t>(settings.placements_per_window);
+    for (std::size_t i = 0; i < placement_order.size(); ++i) {
+      const std::size_t p = placement_order[i];
+      if (windows.empty() || windows.back().size() >= window || !same_row(windows.back().front(), p)) {
+        windows.emplace_back();
+      }
+      windows.back().push_back(p);
+    }
+    // One seeded site order for every placement, so placements of a window (nested regions)
+    // and placements with equal regions tend to get the same robot contacts: nested or equal
+    // profiles (Def. 1). (A per-window order gave fewer relations: measured.)
+    auto site_global = [&](const SiteRef& r) {
+      return r.kind == 0 ? static_cast<std::size_t>(r.index)
+                         : out.sites.grasp.size() + static_cast<std::size_t>(r.index);
+    };
+    std::vector<std::size_t> site_rank(out.sites.grasp.size() + out.sites.press.size());
+    {
+      std::vector<std::size_t> site_order(site_rank.size());
+      std::iota(site_order.begin(), site_order.end(), std::size_t{0});
+      std::mt19937_64 site_rng(mix_seed(settings.seed ^ 0x5A5A5A5AULL, 0));
+      std::shuffle(site_order.begin(), site_order.end(), site_rng);
+      for (std::size_t r = 0; r < site_order.size(); ++r) site_rank[site_order[r]] = r;
+    }
+    for (const std::size_t p : placement_order) {
+      std::sort(sites_of[p].begin(), sites_of[p].end(), [&](const SiteRef& x, const SiteRef& y) {
+        return site_rank[site_global(x)] < site_rank[site_global(y)];
+      });
+    }
+    std::mt19937_64 rng(settings.seed);
+    std::shuffle(windows.begin(), windows.end(), rng);
+    placement_order.clear();
+    for (const auto& w : windows) placement_order.insert(placement_order.end(), w.begin(), w.end());
+  }
   const std::size_t target = steps.target_count;
   const int threads = settings.threads;
+  const std::size_t k_sites = static_cast<std::size_t>(settings.sites_per_arm);
+  const std::size_t k_tries = static_cast<std::size_t>(settings.site_tries_per_arm);
+  const std::size_t family_cap = static_cast<std::size_t>(settings.max_choices_per_placement);
   std::vector<std::unique_ptr<Worker>> workers;
   for (int t = 0; t < threads; ++t) workers.push_back(std::make_unique<Worker>(ctx));
-  std::vector<std::pair<std::size_t, ItemResult>> kept;  // (pool index, result)
-  const std::size_t chunk = 256;
-  // Environment-only candidates pass far more often than ones with robot contacts; cap their
-  // share so the set keeps a variety of robot contacts (Sec. V).
+
+  auto evaluate_family = [&](Worker& w, std::size_t p, std::vector<ItemResult>& results) {
+    results.clear();
+    const int pi = static_cast<int>(p);
+    results.push_back(evaluate(ctx, w, PoolItem{pi, SiteRef{}, SiteRef{}}));
+    const std::vector<SiteRef>& sites = sites_of[p];
+    std::vector<SiteRef> ok[2];
+    std::size_t tried[2] = {0, 0};
+    for (const SiteRef& site : sites) {
+      bool more = false;
+      for (int a = 0; a < 2; ++a) {
+        const std::size_t aa = static_cast<std::size_t>(a);
+        if (ok[aa].size() >= k_sites || tried[aa] >= k_tries) continue;
+        ++tried[aa];
+        PoolItem item{pi, SiteRef{}, SiteRef{}};
+        (a == 0 ? item.left : item.right) = site;
+        results.push_back(evaluate(ctx, w, item));
+        if (results.back().verdict == Verdict::kept) ok[aa].push_back(site);
+        more = true;
+      }
+      if (!more) break;
+    }
+    for (const SiteRef& l : ok[0]) {
+      for (const SiteRef& r : ok[1]) {
+        if (l == r) continue;
+        results.push_back(evaluate(ctx, w, PoolItem{pi, l, r}));
+      }
+    }
+  };
+
+  // (placement rank, item rank within its family) -> kept result
+  std::vector<std::pair<std::pair<std::size_t, std::size_t>, ItemResult>> kept;
+  // Environment-only candidates pass far more often than ones with robot contacts; the cap
+  // on their share (Sec. V variety) rarely binds here: a family has at most one.
   const std::size_t max_robot_free = static_cast<std::size_t>(
       std::ceil(settings.max_robot_free_share * static_cast<double>(target)));
   std::size_t robot_free = 0;
+  const std::size_t batch = 2 * static_cast<std::size_t>(threads);
   std::size_t next = 0;
-  while (next < order.size() && kept.size() < target) {
-    const std::size_t end = std::min(order.size(), next + chunk);
-    std::vector<ItemResult> results(end - next);
+  std::vector<std::vector<ItemResult>> families;
+  while (next < placement_order.size() && kept.size() < target) {
+    const std::size_t end = std::min(placement_order.size(), next + batch);
+    families.assign(end - next, {});
     auto work = [&](int t) {
       for (std::size_t i = next + static_cast<std::size_t>(t); i < end; i += static_cast<std::size_t>(threads)) {
-        results[i - next] = evaluate(ctx, *workers[static_cast<std::size_t>(t)], pool[order[i]]);
+        evaluate_family(*workers[static_cast<std::size_t>(t)], placement_order[i], families[i - next]);
       }
     };
     if (threads == 1) {
@@ -718,28 +810,34 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
       for (std::thread& th : pool_threads) th.join();
     }
     for (std::size_t i = next; i < end && kept.size() < target; ++i) {
-      ItemResult& r = results[i - next];
-      ++counts.evaluated;
-      switch (r.verdict) {
-        case Verdict::kept:
-          if (r.candidate.profile.robot.empty()) {
-            if (robot_free >= max_robot_free) {
-              ++counts.skipped_robot_free;
-              break;
+      std::size_t kept_here = 0;
+      std::vector<ItemResult>& family = families[i - next];
+      for (std::size_t j = 0; j < family.size() && kept.size() < target; ++j) {
+        ItemResult& r = family[j];
+        ++counts.evaluated;
+        switch (r.verdict) {
+          case Verdict::kept:
+            if (kept_here >= family_cap) break;
+            if (r.candidate.profile.robot.empty()) {
+              if (robot_free >= max_robot_free) {
+                ++counts.skipped_robot_free;
+                break;
+              }
+              ++robot_free;
             }
-            ++robot_free;
-          }
-          kept.emplace_back(order[i], std::move(r));
-          break;
-        case Verdict::unsupported: ++counts.unsupported; break;
-        case Verdict::out_of_reach: ++counts.out_of_reach; break;
-        case Verdict::ik_failure: ++counts.ik_failures; break;
-        case Verdict::collision: ++counts.collisions; break;
-        case Verdict::torque: ++counts.torque_rejections; break;
+            ++kept_here;
+            kept.emplace_back(std::make_pair(placement_order[i], j), std::move(r));
+            break;
+          case Verdict::unsupported: ++counts.unsupported; break;
+          case Verdict::out_of_reach: ++counts.out_of_reach; break;
+          case Verdict::ik_failure: ++counts.ik_failures; break;
+          case Verdict::collision: ++counts.collisions; break;
+          case Verdict::torque: ++counts.torque_rejections; break;
+        }
       }
     }
     next = end;
-    if (progress) progress({counts.evaluated, pool.size(), kept.size(), target});
+    if (progress) progress({counts.evaluated, counts.robot_contact_choices, kept.size(), target});
   }
   for (const auto& wk : workers) {
     counts.geometry_s += wk->times.geometry;
@@ -749,6 +847,7 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
     counts.access_s += wk->times.access;
   }
 
+  // Listed by placement (enumeration order), each family in its evaluation order.
   std::sort(kept.begin(), kept.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& [index, r] : kept) {
     out.candidates.push_back(std::move(r.candidate));

@@ -1,6 +1,7 @@
 #include "holdfast/plan/stable_sequence.hpp"
 
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -30,6 +31,28 @@ std::vector<NodeSet> access_per_operation(const std::vector<AccessMask>& access,
     }
   }
   return sets;
+}
+
+// The best stability margin (largest resisted scale of the wrench) any accessible candidate has
+// for one operation: what an impossible task reports beside the operation's index.
+double best_margin(const std::vector<Candidate>& candidates, const std::vector<NodeSet>& accessible,
+                   const ObjectModel& object, double gravity_mps2, const Operation& operation,
+                   int operation_index, const StabilitySettings& settings) {
+  double best = -std::numeric_limits<double>::infinity();
+  const ObjectMass mass{object.mass_kg(), object.com_object_m(), gravity_mps2};
+  StabilityProblem problem;
+  for (int c = 0; c < static_cast<int>(candidates.size()); ++c) {
+    if (!accessible.empty() && !accessible[static_cast<std::size_t>(operation_index)].test(c)) {
+      continue;
+    }
+    build_stability_problem(candidates[static_cast<std::size_t>(c)].profile, object.faces(), mass,
+                            operation, problem);
+    const StabilityResult result = check_stability(problem, settings, StabilityQuery{false, true});
+    if (result.status != StabilityStatus::numerical_failure && result.margin > best) {
+      best = result.margin;
+    }
+  }
+  return best;
 }
 
 }  // namespace
@@ -85,6 +108,13 @@ StableSequence plan_stable_sequence(const std::vector<Candidate>& candidates,
   SearchResult proposed = graph.search();  // Alg. 1 line 3
   stats.search_s = seconds_since(search_start);
   SearchResult baseline = plan_baseline(graph);
+  if (proposed.status == SearchStatus::operation_impossible) {
+    const int k = proposed.impossible_operation;
+    proposed.best_margin = best_margin(candidates, accessible, object, gravity_mps2,
+                                       task.operations[static_cast<std::size_t>(k)], k,
+                                       settings.stability);
+    baseline.best_margin = proposed.best_margin;
+  }
   return StableSequence{std::move(graph), std::move(proposed), std::move(baseline), stats};
 }
 

@@ -1,7 +1,5 @@
 // Runs the `holdfast` program (HOLDFAST_EXE) on scene files and checks exit codes and output.
 
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -9,77 +7,64 @@
 
 #include <gtest/gtest.h>
 
+#include "apps/program.hpp"
+
 namespace {
+
+using holdfast::test::contains;
+using holdfast::test::ProgramRun;
+using holdfast::test::run_holdfast;
+
+ProgramRun run_program(const std::string& arguments) { return run_holdfast(arguments); }
+
 
 const std::filesystem::path kData = std::filesystem::path(HOLDFAST_TEST_DATA_DIR) / "scene";
 
-struct ProgramRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-ProgramRun run_program(const std::string& arguments) {
-  const std::string command = std::string("'") + HOLDFAST_EXE + "' " + arguments + " 2>&1";
-  ProgramRun result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
-
 std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 TEST(CheckScene, PrintsASummaryAndExitsZero) {
   const ProgramRun r = run_program("check-scene " + quoted(kData / "full.yaml"));
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(contains(r.output, "urdf: " + (kData / "tiny.urdf").string())) << r.output;
-  EXPECT_TRUE(contains(r.output, "object: plank")) << r.output;
-  EXPECT_TRUE(contains(r.output, "mass: 2.000 kg, 2 boxes")) << r.output;
-  EXPECT_TRUE(contains(r.output, "material: pine, mu 0.45")) << r.output;
-  EXPECT_TRUE(contains(r.output, "environment: 2 structures")) << r.output;
-  EXPECT_TRUE(contains(r.output, "wall: 1 box, material steel (mu 0.30)")) << r.output;
-  EXPECT_TRUE(contains(r.output, "support faces: 10 (2 upward, 8 vertical)")) << r.output;
-  EXPECT_TRUE(contains(r.output, "task: 18 operations")) << r.output;
-  EXPECT_TRUE(contains(r.output, "cut: 16, |force| 45.0 N")) << r.output;
-  EXPECT_TRUE(contains(r.output, "insert: 1, |force| 16.0 N")) << r.output;
-  EXPECT_TRUE(contains(r.output, "left arm: neutral")) << r.output;
-  EXPECT_TRUE(contains(r.output, "right arm: [0.100, -0.200")) << r.output;
-  EXPECT_TRUE(contains(r.output, "stability.friction_edges: 6")) << r.output;
-  EXPECT_TRUE(contains(r.output, "sampler.resolution: fine")) << r.output;
-  EXPECT_TRUE(contains(r.output, "sampler.seed: 42")) << r.output;
-  EXPECT_TRUE(contains(r.output, "scene OK")) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.all;
+  EXPECT_TRUE(contains(r.all, "urdf: " + (kData / "tiny.urdf").string())) << r.all;
+  EXPECT_TRUE(contains(r.all, "object: plank")) << r.all;
+  EXPECT_TRUE(contains(r.all, "mass: 2.000 kg, 2 boxes")) << r.all;
+  EXPECT_TRUE(contains(r.all, "material: pine, mu 0.45")) << r.all;
+  EXPECT_TRUE(contains(r.all, "environment: 2 structures")) << r.all;
+  EXPECT_TRUE(contains(r.all, "wall: 1 box, material steel (mu 0.30)")) << r.all;
+  EXPECT_TRUE(contains(r.all, "support faces: 10 (2 upward, 8 vertical)")) << r.all;
+  EXPECT_TRUE(contains(r.all, "task: 18 operations")) << r.all;
+  EXPECT_TRUE(contains(r.all, "cut: 16, |force| 45.0 N")) << r.all;
+  EXPECT_TRUE(contains(r.all, "insert: 1, |force| 16.0 N")) << r.all;
+  EXPECT_TRUE(contains(r.all, "left arm: neutral")) << r.all;
+  EXPECT_TRUE(contains(r.all, "right arm: [0.100, -0.200")) << r.all;
+  EXPECT_TRUE(contains(r.all, "stability.friction_edges: 6")) << r.all;
+  EXPECT_TRUE(contains(r.all, "sampler.resolution: fine")) << r.all;
+  EXPECT_TRUE(contains(r.all, "sampler.seed: 42")) << r.all;
+  EXPECT_TRUE(contains(r.all, "scene OK")) << r.all;
 }
 
 TEST(CheckScene, BadValueExitsTwoNamingFileKeyLineAndValue) {
   const ProgramRun r = run_program("check-scene " + quoted(kData / "bad_mass.yaml"));
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, (kData / "bad_mass.yaml").string() + ":6: object.mass_kg: "))
-      << r.output;
-  EXPECT_TRUE(contains(r.output, "'-1.5'")) << r.output;
-  EXPECT_FALSE(contains(r.output, "scene OK")) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.all;
+  EXPECT_TRUE(contains(r.all, (kData / "bad_mass.yaml").string() + ":6: object.mass_kg: "))
+      << r.all;
+  EXPECT_TRUE(contains(r.all, "'-1.5'")) << r.all;
+  EXPECT_FALSE(contains(r.all, "scene OK")) << r.all;
 }
 
 TEST(CheckScene, MissingFileAndMissingArgumentExitTwo) {
   const ProgramRun missing = run_program("check-scene " + quoted(kData / "nope.yaml"));
-  EXPECT_EQ(missing.exit_code, 2) << missing.output;
-  EXPECT_TRUE(contains(missing.output, "nope.yaml")) << missing.output;
+  EXPECT_EQ(missing.exit_code, 2) << missing.all;
+  EXPECT_TRUE(contains(missing.all, "nope.yaml")) << missing.all;
   const ProgramRun no_argument = run_program("check-scene");
-  EXPECT_EQ(no_argument.exit_code, 2) << no_argument.output;
-  EXPECT_TRUE(contains(no_argument.output, "SCENE")) << no_argument.output;
+  EXPECT_EQ(no_argument.exit_code, 2) << no_argument.all;
+  EXPECT_TRUE(contains(no_argument.all, "SCENE")) << no_argument.all;
 }
 
 TEST(CheckScene, HelpExitsZero) {
   const ProgramRun r = run_program("check-scene --help");
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_TRUE(contains(r.output, "Validate a scene file")) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.all;
+  EXPECT_TRUE(contains(r.all, "Validate a scene file")) << r.all;
 }
 
 }  // namespace

@@ -1,7 +1,5 @@
 // Runs `holdfast check-stability` (HOLDFAST_EXE) on problem files: JSON output, exit codes, errors.
 
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -11,33 +9,18 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "apps/program.hpp"
+
 namespace {
 
+using holdfast::test::contains;
+using holdfast::test::ProgramRun;
+using holdfast::test::run_holdfast;
+
+ProgramRun run(const std::string& arguments) { return run_holdfast(arguments); }
+
+
 const std::filesystem::path kData = std::filesystem::path(HOLDFAST_TEST_DATA_DIR) / "stability";
-
-struct CommandRun {
-  int exit_code = -1;
-  std::string out;  // stdout
-  std::string all;  // stdout and stderr
-};
-
-CommandRun run(const std::string& arguments) {
-  CommandRun result;
-  for (int pass = 0; pass < 2; ++pass) {
-    const std::string command = std::string("'") + HOLDFAST_EXE + "' " + arguments +
-                                (pass == 0 ? " 2>/dev/null" : " 2>&1");
-    FILE* pipe = popen(command.c_str(), "r");
-    if (pipe == nullptr) return result;
-    std::array<char, 4096> buffer{};
-    std::string text;
-    std::size_t n = 0;
-    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    (pass == 0 ? result.out : result.all) = text;
-  }
-  return result;
-}
 
 std::string quoted(const std::filesystem::path& path) { return "'" + path.string() + "'"; }
 
@@ -49,7 +32,7 @@ std::filesystem::path write_temp(const std::string& name, const std::string& tex
 }
 
 TEST(CheckStability, StableBoxPrintsMarginAndForces) {
-  const CommandRun r = run("check-stability " + quoted(kData / "box_push.json"));
+  const ProgramRun r = run("check-stability " + quoted(kData / "box_push.json"));
   ASSERT_EQ(r.exit_code, 0) << r.all;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("stable"), true);
@@ -68,7 +51,7 @@ TEST(CheckStability, StableBoxPrintsMarginAndForces) {
 }
 
 TEST(CheckStability, UnstablePinchExitsOne) {
-  const CommandRun r = run("check-stability " + quoted(kData / "pinch_unstable.json"));
+  const ProgramRun r = run("check-stability " + quoted(kData / "pinch_unstable.json"));
   ASSERT_EQ(r.exit_code, 1) << r.all;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("stable"), false);
@@ -80,7 +63,7 @@ TEST(CheckStability, UnboundedMarginIsPrintedAsBigNumber) {
   const std::string text = R"({"mass_kg": 1, "com": [0, 0, 0.1], "gravity": [0, 0, -9.81],
     "contacts": [{"position": [0, 0, 0], "normal": [0, 0, 1], "mu": 0.5}],
     "wrench": {"force": [0, 0, -5], "torque": [0, 0, 0], "point": [0, 0, 0.2]}})";
-  const CommandRun r = run("check-stability " + quoted(write_temp("unbounded", text)));
+  const ProgramRun r = run("check-stability " + quoted(write_temp("unbounded", text)));
   ASSERT_EQ(r.exit_code, 0) << r.all;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("margin_status"), "unbounded");
@@ -113,13 +96,13 @@ TEST(CheckStability, MalformedFilesExitTwoNamingTheKey) {
   };
   for (const Case& c : cases) {
     const std::filesystem::path path = write_temp(c.name, c.text);
-    const CommandRun r = run("check-stability " + quoted(path));
+    const ProgramRun r = run("check-stability " + quoted(path));
     EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.all;
     EXPECT_NE(r.all.find(path.string()), std::string::npos) << c.name << ": " << r.all;
     EXPECT_NE(r.all.find(c.expected), std::string::npos) << c.name << ": " << r.all;
     EXPECT_TRUE(r.out.empty()) << c.name << ": " << r.out;
   }
-  const CommandRun missing = run("check-stability " + quoted(kData / "no_such_file.json"));
+  const ProgramRun missing = run("check-stability " + quoted(kData / "no_such_file.json"));
   EXPECT_EQ(missing.exit_code, 2) << missing.all;
   EXPECT_NE(missing.all.find("cannot open"), std::string::npos) << missing.all;
 }

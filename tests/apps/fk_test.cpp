@@ -1,7 +1,5 @@
 // Runs `holdfast fk` (HOLDFAST_EXE) as a user would and checks its JSON and exit codes.
 
-#include <sys/wait.h>
-
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -10,33 +8,18 @@
 
 #include <gtest/gtest.h>
 
+#include "apps/program.hpp"
+
 namespace {
 
+using holdfast::test::contains;
+using holdfast::test::ProgramRun;
+using holdfast::test::run_holdfast;
+
+ProgramRun run_fk(const std::string& arguments) { return run_holdfast("fk " + arguments); }
+
+
 const std::string kBaxter = std::string(HOLDFAST_SOURCE_DIR) + "/robots/baxter/baxter.urdf";
-
-struct FkRun {
-  int exit_code = -1;
-  std::string out;  // stdout only
-  std::string all;  // stdout and stderr
-};
-
-FkRun run_fk(const std::string& arguments) {
-  FkRun r;
-  for (int pass = 0; pass < 2; ++pass) {
-    const std::string command = std::string("'") + HOLDFAST_EXE + "' fk " + arguments +
-                                (pass == 0 ? " 2>/dev/null" : " 2>&1");
-    FILE* pipe = popen(command.c_str(), "r");
-    if (pipe == nullptr) return r;
-    std::array<char, 4096> buffer{};
-    std::string text;
-    std::size_t n = 0;
-    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) text.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    (pass == 0 ? r.out : r.all) = text;
-  }
-  return r;
-}
 
 // The numbers of the JSON array after "key": [.
 std::vector<double> array_of(const std::string& json, const std::string& key) {
@@ -57,7 +40,7 @@ std::vector<double> array_of(const std::string& json, const std::string& key) {
 }
 
 TEST(Fk, PrintsOneJsonObjectForTheLeftHandAtZero) {
-  const FkRun r = run_fk("--urdf '" + kBaxter + "' --link left_hand");
+  const ProgramRun r = run_fk("--urdf '" + kBaxter + "' --link left_hand");
   ASSERT_EQ(r.exit_code, 0) << r.all;
   // Exactly one line, one object, keys in order.
   EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << r.out;
@@ -78,7 +61,7 @@ TEST(Fk, PrintsOneJsonObjectForTheLeftHandAtZero) {
 }
 
 TEST(Fk, NamedJointsMoveTheLinkAndOthersStayAtZero) {
-  const FkRun r = run_fk("--urdf '" + kBaxter +
+  const ProgramRun r = run_fk("--urdf '" + kBaxter +
                        "' --link right_gripper --joints 'right_s1=-0.55, right_e1=0.75,right_w1=1.26'");
   ASSERT_EQ(r.exit_code, 0) << r.all;
   const std::vector<double> p = array_of(r.out, "position");
@@ -90,10 +73,10 @@ TEST(Fk, NamedJointsMoveTheLinkAndOthersStayAtZero) {
 }
 
 TEST(Fk, MimicFingerFollowsItsJoint) {
-  const FkRun r = run_fk("--urdf '" + kBaxter +
+  const ProgramRun r = run_fk("--urdf '" + kBaxter +
                        "' --link l_gripper_r_finger --joints l_gripper_l_finger_joint=0.02");
   ASSERT_EQ(r.exit_code, 0) << r.all;
-  const FkRun closed = run_fk("--urdf '" + kBaxter + "' --link l_gripper_r_finger");
+  const ProgramRun closed = run_fk("--urdf '" + kBaxter + "' --link l_gripper_r_finger");
   const std::vector<double> a = array_of(r.out, "position");
   const std::vector<double> b = array_of(closed.out, "position");
   ASSERT_EQ(a.size(), 3u);
@@ -104,38 +87,38 @@ TEST(Fk, MimicFingerFollowsItsJoint) {
 }
 
 TEST(Fk, UnknownLinkOrJointAndMalformedJointsExitTwo) {
-  const FkRun bad_link = run_fk("--urdf '" + kBaxter + "' --link left_elbow");
+  const ProgramRun bad_link = run_fk("--urdf '" + kBaxter + "' --link left_elbow");
   EXPECT_EQ(bad_link.exit_code, 2) << bad_link.all;
   EXPECT_NE(bad_link.all.find("--link: unknown link 'left_elbow'"), std::string::npos) << bad_link.all;
   EXPECT_TRUE(bad_link.out.empty()) << bad_link.out;
 
-  const FkRun joint = run_fk("--urdf '" + kBaxter + "' --link left_hand --joints left_knee=1");
+  const ProgramRun joint = run_fk("--urdf '" + kBaxter + "' --link left_hand --joints left_knee=1");
   EXPECT_EQ(joint.exit_code, 2) << joint.all;
   EXPECT_NE(joint.all.find("unknown joint 'left_knee'"), std::string::npos) << joint.all;
 
-  const FkRun form = run_fk("--urdf '" + kBaxter + "' --link left_hand --joints left_s0");
+  const ProgramRun form = run_fk("--urdf '" + kBaxter + "' --link left_hand --joints left_s0");
   EXPECT_EQ(form.exit_code, 2) << form.all;
   EXPECT_NE(form.all.find("'left_s0' is not of the form name=value"), std::string::npos)
       << form.all;
 
-  const FkRun value = run_fk("--urdf '" + kBaxter + "' --link left_hand --joints left_s0=1.2.3");
+  const ProgramRun value = run_fk("--urdf '" + kBaxter + "' --link left_hand --joints left_s0=1.2.3");
   EXPECT_EQ(value.exit_code, 2) << value.all;
   EXPECT_NE(value.all.find("'1.2.3' is not a finite number"), std::string::npos) << value.all;
 
-  const FkRun fixed_joint = run_fk("--urdf '" + kBaxter + "' --link left_hand --joints left_hand=0.1");
+  const ProgramRun fixed_joint = run_fk("--urdf '" + kBaxter + "' --link left_hand --joints left_hand=0.1");
   EXPECT_EQ(fixed_joint.exit_code, 2) << fixed_joint.all;
   EXPECT_NE(fixed_joint.all.find("'left_hand' is fixed"), std::string::npos) << fixed_joint.all;
 
-  const FkRun twice = run_fk("--urdf '" + kBaxter + "' --link left_hand --joints left_s0=1,left_s0=2");
+  const ProgramRun twice = run_fk("--urdf '" + kBaxter + "' --link left_hand --joints left_s0=1,left_s0=2");
   EXPECT_EQ(twice.exit_code, 2) << twice.all;
   EXPECT_NE(twice.all.find("given twice"), std::string::npos) << twice.all;
 }
 
 TEST(Fk, MissingOrBrokenUrdfExitsTwo) {
-  const FkRun missing = run_fk("--urdf /nonexistent/robot.urdf --link base");
+  const ProgramRun missing = run_fk("--urdf /nonexistent/robot.urdf --link base");
   EXPECT_EQ(missing.exit_code, 2) << missing.all;
   EXPECT_NE(missing.all.find("/nonexistent/robot.urdf"), std::string::npos) << missing.all;
-  const FkRun no_link = run_fk("--urdf '" + kBaxter + "'");
+  const ProgramRun no_link = run_fk("--urdf '" + kBaxter + "'");
   EXPECT_EQ(no_link.exit_code, 2) << no_link.all;
   EXPECT_NE(no_link.all.find("--link"), std::string::npos) << no_link.all;
 }

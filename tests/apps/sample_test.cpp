@@ -1,7 +1,5 @@
 // Runs `holdfast sample` (HOLDFAST_EXE) on an example scene: exit codes, counts, the JSON file.
 
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -10,25 +8,16 @@
 
 #include <gtest/gtest.h>
 
+#include "apps/program.hpp"
+
 namespace {
 
-struct ProgramRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+using holdfast::test::contains;
+using holdfast::test::ProgramRun;
+using holdfast::test::run_holdfast;
 
-ProgramRun run_sample(const std::string& arguments) {
-  const std::string command = std::string("'") + HOLDFAST_EXE + "' sample " + arguments + " 2>&1";
-  ProgramRun result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+ProgramRun run_sample(const std::string& arguments) { return run_holdfast("sample " + arguments); }
+
 
 const std::string kScene = std::string("'") + HOLDFAST_SOURCE_DIR + "/examples/scenes/rectangle_cut.yaml'";
 
@@ -36,15 +25,13 @@ std::string temp_file(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("holdfast_sample_test_" + name)).string();
 }
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
 TEST(Sample, WritesCandidatesAndPrintsCounts) {
   const std::string out = temp_file("ok.json");
   const ProgramRun r = run_sample(kScene + " --target 12 --seed 3 -q -o '" + out + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.all;
   for (const char* line : {"regions: ", "placements: ", "robot contact choices: ", "IK failures: ",
                            "collisions: ", "torque rejections: ", "kept: 12 (target 12)"}) {
-    EXPECT_TRUE(contains(r.output, line)) << line << "\n" << r.output;
+    EXPECT_TRUE(contains(r.all, line)) << line << "\n" << r.all;
   }
   std::ifstream file(out);
   const std::string json((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
@@ -68,16 +55,16 @@ TEST(Sample, WritesCandidatesAndPrintsCounts) {
 TEST(Sample, BadInputExitsTwo) {
   const std::string out = temp_file("bad.json");
   ProgramRun r = run_sample(kScene + " --resolution huge -o '" + out + "'");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "--resolution")) << r.output;
-  EXPECT_TRUE(contains(r.output, "huge")) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.all;
+  EXPECT_TRUE(contains(r.all, "--resolution")) << r.all;
+  EXPECT_TRUE(contains(r.all, "huge")) << r.all;
   r = run_sample("/nonexistent/scene.yaml -o '" + out + "'");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.all;
   r = run_sample(kScene + " --threads 0 -o '" + out + "'");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_TRUE(contains(r.output, "--threads")) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.all;
+  EXPECT_TRUE(contains(r.all, "--threads")) << r.all;
   r = run_sample(kScene + " --resolution fine --target 10 -o '" + out + "'");
-  EXPECT_EQ(r.exit_code, 2) << r.output;  // mutually exclusive
+  EXPECT_EQ(r.exit_code, 2) << r.all;  // mutually exclusive
 }
 
 }  // namespace

@@ -506,6 +506,50 @@ TEST_F(SamplerWithRobot, SameSeedSameSetAcrossThreadCounts) {
   EXPECT_EQ(a.counts.evaluated, b.counts.evaluated);
 }
 
+TEST_F(SamplerWithRobot, KeptSetIsStructuredInContainmentFamilies) {
+  // Structured selection: every kept two-arm candidate comes with each of its single-arm
+  // sub-candidates at the same placement (they pass alone first), so Def. 1 relates them.
+  const ObjectModel board = make_board();
+  const EnvironmentModel env = flat_table();
+  const TaskModel task = board_task(board);
+  SamplerInputs in{board, env, task, robot_};
+  CandidateSamplerSettings s;
+  s.target_count = 40;
+  s.seed = 3;
+  s.threads = 2;
+  const SampledCandidates out = sample_candidates(in, s);
+  ASSERT_EQ(out.candidates.size(), 40u);
+  auto same_pose = [](const Candidate& a, const Candidate& b) {
+    return a.T_world_object.isApprox(b.T_world_object, 1e-12);
+  };
+  int pairs = 0;
+  const std::size_t n = out.candidates.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Candidate& c = out.candidates[i];
+    if (c.profile.robot.size() != 2) continue;
+    // The last family may be cut by the target: only check pairs before the last placement.
+    if (same_pose(c, out.candidates.back())) continue;
+    ++pairs;
+    for (const RobotContact& rc : c.profile.robot) {
+      bool found = false;
+      for (const Candidate& d : out.candidates) {
+        found = found || (same_pose(c, d) && d.profile.robot.size() == 1 &&
+                          d.profile.robot[0].kind == rc.kind && d.profile.robot[0].site == rc.site &&
+                          d.profile.robot[0].arm == rc.arm);
+      }
+      EXPECT_TRUE(found) << "candidate " << i << " site " << rc.site;
+    }
+  }
+  EXPECT_GT(pairs, 0);
+  // Kept in families: at most 1 + 2 k + k^2 candidates per placement (k = sites_per_arm).
+  const std::size_t k = static_cast<std::size_t>(s.sites_per_arm);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t same = 0;
+    for (const Candidate& d : out.candidates) same += same_pose(out.candidates[i], d) ? 1 : 0;
+    EXPECT_LE(same, 1 + 2 * k + k * k);
+  }
+}
+
 TEST_F(SamplerWithRobot, UnreachableTableKeepsNothingWithTheRobot) {
   // A table 3 m in front of the robot: every robot contact is out of reach; only candidates
   // without robot contact (that rest stably alone) can be kept.

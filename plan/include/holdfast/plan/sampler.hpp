@@ -15,10 +15,16 @@
 //     not inside a support; then the kinematic filter (IK within joint limits, collision-free
 //     except the intended contacts, force polytope within the joint torque limits after gravity).
 //  3. Operation access of each kept candidate (access.hpp).
-// Deterministic for a seed, independent of the thread count: the pool of candidate choices is
-// enumerated in a fixed order, shuffled by a seeded std::mt19937_64, and evaluated in chunks
-// whose results are merged in pool order (the first `target` valid items in shuffled order are
-// kept, then listed in pool order). IK restarts are seeded from (seed, placement, arm, site), and
+// Selection is structured like the paper's Q_s (contact profiles (C_e, C_r) mapped to
+// placements), so that containment (Def. 1) relates many candidates: the placements are taken
+// in windows of consecutive placements along a grid row (nested overhang regions), windows in a
+// seeded order (std::mt19937_64); for each placement its family of robot choices is evaluated
+// and kept before the next: no robot contact; each arm alone at the first sites_per_arm sites
+// (in one seeded site order shared by all placements) that pass for it; both arms at every
+// pair of those sites. Families are evaluated by the workers one placement each and
+// consumed in window order until `target` candidates are kept; the kept set is listed by
+// placement (enumeration order), each family in evaluation order.
+// Deterministic for a seed, independent of the thread count. IK restarts are seeded from (seed, placement, arm, site), and
 // per-arm results (reach, IK, torque) are memoized under that key, so neither the thread count
 // nor the evaluation timing changes any answer.
 
@@ -186,7 +192,7 @@ struct SamplerSteps {
   double position_step_m = 0.05;  ///< placement grid on the supports
   int yaw_steps = 4;              ///< yaws in [0, 2 pi)
   double site_step_m = 0.05;      ///< robot sites along edges / over faces
-  std::size_t target_count = 560; ///< candidates kept (the pool is evaluated until reached)
+  std::size_t target_count = 560; ///< candidates kept (placements are evaluated until reached)
 };
 
 /// The resolution presets: coarse / medium / fine aim at the paper's |Q_s| = 144, 560, 1172.
@@ -198,7 +204,7 @@ struct CandidateSamplerSettings {
   SamplerResolution resolution = SamplerResolution::medium;
   /// 0: the resolution's own target and steps; N > 0: keep N candidates, with the steps of the
   /// coarsest preset whose target is >= N, or beyond 1172 the fine steps refined by
-  /// sqrt(N / 1172) so the pool is large enough (scaling studies, 10,000+).
+  /// sqrt(N / 1172) so there are enough placements (scaling studies, 10,000+).
   std::size_t target_count = 0;
   std::uint64_t seed = 1;
   int threads = 2;  ///< worker threads (>= 1); the result does not depend on it
@@ -208,11 +214,25 @@ struct CandidateSamplerSettings {
   double min_tipping_angle_rad = 0.1745;  // 10 degrees
   /// Smallest share of the resting face that must overlap its primary support.
   double min_support_fraction = 0.3;
-  /// Robot choices (none / left site / right site / both) kept per placement at most; a seeded
-  /// subset when there are more.
+  /// Robot choices (none / left site / right site / both) kept per placement at most.
   int max_choices_per_placement = 48;
-  /// At most this share of the kept set may have no robot contact (those pass far more often;
-  /// further ones are skipped and counted).
+  /// Structured selection (see sample_candidates): per placement, each arm alone at up to this
+  /// many sites that pass for it, and both arms at every pair of them (different sites): a
+  /// family of at most 1 + 2 k + k^2 candidates forming a containment lattice. 1 measured best
+  /// (solve ratio and fewest impossible tasks on the four examples; 2 and 3 keep fewer
+  /// placements and lose variety).
+  int sites_per_arm = 1;
+  /// Placements are taken in windows of up to this many consecutive placements of one grid row
+  /// (same face and yaw; the overhang steps, so the regions nest), windows in a seeded order.
+  /// 4 measured best (8: slightly higher solve ratio, but one more impossible task at coarse).
+  int placements_per_window = 4;
+  /// Sites tried per arm and placement (in the shared seeded site order) to find them.
+  int site_tries_per_arm = 12;
+  /// At most this share of the kept set may have no robot contact (further ones are skipped and
+  /// counted). With the structured selection a placement contributes at most one robot-free
+  /// candidate (1 of up to 1 + 2 k + k^2 = 4 kept for k = 1), so the cap binds only where the
+  /// arms reach little (then further placements fill the set with robot contacts). Kept at
+  /// 25 %: above it, robot-free candidates (which pass far more often) would crowd the set.
   double max_robot_free_share = 0.25;
   double site_margin_m = 0.02;
   /// Press sites are spaced this many site steps apart, so that presses (a face grid) do not
@@ -250,8 +270,8 @@ struct SamplerCounts {
   std::size_t rejected_placements = 0;  ///< penetrating a support or too little support
   std::size_t grasp_sites = 0;  ///< site table sizes
   std::size_t press_sites = 0;
-  std::size_t robot_contact_choices = 0;  ///< pool size: (placement, left, right) choices
-  std::size_t evaluated = 0;    ///< pool items evaluated before the target was reached
+  std::size_t robot_contact_choices = 0;  ///< choice space: (placement, left, right) choices
+  std::size_t evaluated = 0;    ///< choices evaluated before the target was reached
   std::size_t unsupported = 0;  ///< the object would not stay (unstable under gravity)
   std::size_t pad_in_support = 0;  ///< a pad/fingertip/gripper penetrates a support
   std::size_t out_of_reach = 0; ///< wrist beyond the arm's reach bound (no IK attempted)

@@ -46,7 +46,9 @@ struct StableSequence {
 };
 
 /// Builds the operation graph of `task` over `candidates` (with their per-operation access
-/// masks; empty = all accessible) and searches it from q0. The object's faces and mass come from
+/// masks; empty = all accessible) and searches it from q0. When an operation has no stable,
+/// accessible candidate, the results say which (impossible_operation) and carry the best margin
+/// any accessible candidate has for it (-inf when none is accessible). The object's faces and mass come from
 /// `object`; gravity's magnitude from `gravity_mps2`. Deterministic for the settings' seed.
 /// Throws std::invalid_argument when `access` is neither empty nor one mask per candidate.
 [[nodiscard]] StableSequence plan_stable_sequence(const std::vector<Candidate>& candidates,

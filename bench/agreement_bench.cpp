@@ -1,0 +1,302 @@
+// Measured agreement (issue 10): the QP verdict (Eq. 2 margin >= 1 at the applied scale) against
+// the simulated verdict (check_candidate_operation: settle, ramp, hold, ramp down, drift) on
+// real sampled candidates of the four example scenes (coarse resolution, with the robot's
+// kinematic filter). Pairs (candidate, accessible operation) with a finite positive QP margin m
+// at scale 1 are drawn seeded, stratified by the margin at the applied scale: for a target t
+// drawn uniformly in a stratum the operation is scaled by m / t, so its margin there is t.
+// Plain program: agreement_bench [pairs_per_scene_and_stratum=10] [seed=7] [limit|planned] [pad_face_m]
+// (press force mode, see candidate_check.hpp); agreement_bench debug SCENE CAND OP SCALE.
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "holdfast/execute/candidate_check.hpp"
+#include "holdfast/model/robot_model.hpp"
+#include "holdfast/model/scene_loader.hpp"
+#include "holdfast/plan/candidate.hpp"
+#include "holdfast/plan/sampler.hpp"
+#include "holdfast/plan/stability.hpp"
+
+namespace {
+
+using namespace holdfast;
+
+const char* const kScenes[] = {"rectangle_cut", "stool", "chair_assembly", "wave_cut"};
+struct Stratum {
+  const char* name;
+  double lo, hi;
+};
+const Stratum kStrata[] = {{"< 0.7", 0.3, 0.7},     {"0.7-0.9", 0.7, 0.9}, {"0.9-1.1", 0.9, 1.1},
+                           {"1.1-1.3", 1.1, 1.3},   {"> 1.3", 1.3, 2.5}};
+
+struct PoolEntry {
+  std::size_t candidate = 0;
+  std::size_t operation = 0;
+  double margin = 0.0;  // at scale 1
+};
+
+struct PairResult {
+  int scene = 0;
+  int stratum = 0;
+  std::size_t candidate = 0;
+  std::size_t operation = 0;
+  double margin_applied = 0.0;
+  double scale = 0.0;
+  bool qp_stable = false;
+  bool qp_status_stable = false;  // check_stability's status at the applied scale
+  bool sim_stable = false;
+  OperationCheckResult sim;
+  double wall_s = 0.0;
+  std::string robot;  // e.g. "L:grasp R:press"
+};
+
+std::string robot_summary(const Candidate& c) {
+  std::string s;
+  for (const RobotContact& r : c.profile.robot) {
+    if (!s.empty()) s += ' ';
+    s += (r.arm == Arm::left ? "L:" : "R:");
+    s += to_string(r.kind);
+  }
+  return s.empty() ? "-" : s;
+}
+
+void print_row(const char* label, const std::vector<const PairResult*>& rows) {
+  int n = 0, agree = 0, qp_s = 0, sim_s = 0, qs_su = 0, qu_ss = 0;
+  double wall = 0.0;
+  for (const PairResult* r : rows) {
+    ++n;
+    agree += r->qp_stable == r->sim_stable;
+    qp_s += r->qp_stable;
+    sim_s += r->sim_stable;
+    qs_su += r->qp_stable && !r->sim_stable;
+    qu_ss += !r->qp_stable && r->sim_stable;
+    wall += r->wall_s;
+  }
+  if (n == 0) {
+    std::printf("%-22s %5d\n", label, 0);
+    return;
+  }
+  std::printf("%-22s %5d %7d %7d %7d %7d %9.1f %% %10.3f\n", label, n, qp_s, sim_s, qs_su, qu_ss,
+              100.0 * agree / n, wall / n);
+}
+
+}  // namespace
+
+// agreement_bench debug SCENE_INDEX CANDIDATE OPERATION SCALE: one pair in both press modes.
+int debug_pair(int si, std::size_t c, std::size_t k, double scale) {
+  const Scene scene = load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" +
+                                 kScenes[si] + ".yaml");
+  const RobotModel robot = load_urdf_file(scene.urdf_path.string());
+  CandidateSamplerSettings ss;
+  ss.resolution = SamplerResolution::coarse;
+  ss.seed = 1;
+  ss.threads = 2;
+  const SampledCandidates sampled =
+      sample_candidates({scene.object, scene.environment, scene.task, &robot}, ss);
+  const Candidate& cand = sampled.candidates.at(c);
+  const Operation& op = scene.task.operations.at(k);
+  const PlannedPressForces p = planned_press_forces(scene.object, scene.environment, cand, op, scale);
+  std::printf("margin %.4f ok %d\n", p.qp_margin, p.ok);
+  for (std::size_t i = 0; i < p.loaded_N.size(); ++i)
+    std::printf("robot %zu %s f0 %.3f f1 %.3f\n", i, to_string(cand.profile.robot[i].kind),
+                p.gravity_only_N[i], p.loaded_N[i]);
+  std::printf("env contacts %zu\n", cand.profile.environment.size());
+  const Eigen::Vector3d to = cand.T_world_object.translation();
+  std::printf("T_world_object t %.3f %.3f %.3f\n", to.x(), to.y(), to.z());
+  std::cout << "R_wo\n" << cand.T_world_object.linear() << "\n";
+  for (const RobotContact& rc : cand.profile.robot)
+    for (const PointContact& pc : rc.points_object)
+      std::printf("robot pt obj %.3f %.3f %.3f n %.2f %.2f %.2f  world %.3f %.3f %.3f\n",
+                  pc.position_m.x(), pc.position_m.y(), pc.position_m.z(), pc.normal.x(),
+                  pc.normal.y(), pc.normal.z(), (cand.T_world_object * pc.position_m).x(),
+                  (cand.T_world_object * pc.position_m).y(), (cand.T_world_object * pc.position_m).z());
+  for (const EnvironmentContact& e : cand.profile.environment) {
+    const BoxFace& f = scene.object.faces().at(e.object_face);
+    for (const auto& uv : e.region_face_m) {
+      const Eigen::Vector3d pw = cand.T_world_object * f.point_m(uv);
+      std::printf("env vertex world %.3f %.3f %.3f mu %.2f\n", pw.x(), pw.y(), pw.z(), e.mu);
+    }
+  }
+  const Eigen::Vector3d tp = cand.T_world_object * op.T_object_tool.translation();
+  const Eigen::Vector3d fw = cand.T_world_object.linear() * op.T_object_tool.linear() * op.wrench_tool.force_N;
+  std::printf("tool at world %.3f %.3f %.3f force world %.2f %.2f %.2f\n", tp.x(), tp.y(), tp.z(),
+              fw.x(), fw.y(), fw.z());
+  for (PressForce mode : {PressForce::planned, PressForce::limit}) {
+    for (double s : {0.0, scale}) {
+      CandidatePadSettings pads;
+      pads.press_force = mode;
+      const OperationCheckResult r =
+          check_candidate_operation(scene.object, scene.environment, cand, op, s, pads);
+      std::printf("%s scale %.3f: stable %d drift %.3f mm rot %.3f deg speed %.2e\n",
+                  mode == PressForce::planned ? "planned" : "limit", s, r.stable, 1e3 * r.drift_m,
+                  r.rotation_rad * 180 / M_PI, r.final_speed_mps);
+    }
+  }
+  for (int comp = 0; comp < 3; ++comp) {
+    Operation o2 = op;
+    for (int i = 0; i < 3; ++i) if (i != comp) o2.wrench_tool.force_N[i] = 0.0;
+    CandidatePadSettings pads;
+    pads.press_force = PressForce::limit;
+    const OperationCheckResult r =
+        check_candidate_operation(scene.object, scene.environment, cand, o2, scale, pads);
+    std::printf("limit, tool force component %d only: stable %d drift %.3f mm rot %.3f deg\n", comp,
+                r.stable, 1e3 * r.drift_m, r.rotation_rad * 180 / M_PI);
+  }
+  CandidatePadSettings none;
+  none.include_robot_contacts = false;
+  const OperationCheckResult r0 =
+      check_candidate_operation(scene.object, scene.environment, cand, op, 0.0, none);
+  std::printf("no robot, scale 0: stable %d drift %.3f mm\n", r0.stable, 1e3 * r0.drift_m);
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  if (argc > 5 && std::string(argv[1]) == "debug")
+    return debug_pair(std::atoi(argv[2]), std::strtoul(argv[3], nullptr, 10),
+                      std::strtoul(argv[4], nullptr, 10), std::atof(argv[5]));
+  const int per_cell = argc > 1 ? std::atoi(argv[1]) : 10;
+  const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 7;
+  CandidatePadSettings pads;
+  pads.press_force =
+      argc > 3 && std::string(argv[3]) == "planned" ? PressForce::planned : PressForce::limit;
+  if (argc > 4) pads.pad_face_m = std::atof(argv[4]);
+  std::mt19937_64 rng(seed);
+  std::vector<PairResult> results;
+  long infinite_margin = 0, nonpositive_margin = 0, pool_total = 0;
+
+  for (int si = 0; si < 4; ++si) {
+    const std::string name = kScenes[si];
+    const Scene scene =
+        load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" + name + ".yaml");
+    const RobotModel robot = load_urdf_file(scene.urdf_path.string());
+    CandidateSamplerSettings ss;
+    ss.resolution = SamplerResolution::coarse;
+    ss.seed = 1;
+    ss.threads = 2;
+    const auto t0 = std::chrono::steady_clock::now();
+    const SampledCandidates sampled =
+        sample_candidates({scene.object, scene.environment, scene.task, &robot}, ss);
+    const double sample_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    // QP margins of every accessible (candidate, operation) pair at scale 1.
+    const double g = scene.environment.gravity_world_m_s2().norm();
+    StabilityWorkspace ws;
+    StabilityQuery query;
+    query.want_margin = true;
+    std::vector<PoolEntry> pool;
+    for (std::size_t c = 0; c < sampled.candidates.size(); ++c) {
+      for (std::size_t k = 0; k < scene.task.operations.size(); ++k) {
+        if (!sampled.access[c].test(k)) continue;
+        const StabilityProblem problem = build_stability_problem(
+            sampled.candidates[c].profile, scene.object, g, scene.task.operations[k]);
+        const StabilityResult r = check_stability(problem, scene.settings.stability, ws, query);
+        if (std::isinf(r.margin) && r.margin > 0) {
+          ++infinite_margin;
+        } else if (std::isfinite(r.margin) && r.margin > 0.0) {
+          pool.push_back({c, k, r.margin});
+        } else {
+          ++nonpositive_margin;
+        }
+      }
+    }
+    pool_total += static_cast<long>(pool.size());
+    std::printf("# %s: %zu candidates (coarse, sampled in %.1f s), %zu pairs with finite margin\n",
+                name.c_str(), sampled.candidates.size(), sample_s, pool.size());
+    std::fflush(stdout);
+    if (pool.empty()) continue;
+
+    std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
+    for (int st = 0; st < 5; ++st) {
+      std::uniform_real_distribution<double> target(kStrata[st].lo, kStrata[st].hi);
+      for (int j = 0; j < per_cell; ++j) {
+        const PoolEntry e = pool[pick(rng)];
+        PairResult r;
+        r.scene = si;
+        r.stratum = st;
+        r.candidate = e.candidate;
+        r.operation = e.operation;
+        r.margin_applied = target(rng);
+        r.scale = e.margin / r.margin_applied;
+        r.qp_stable = r.margin_applied >= 1.0;
+        const Candidate& cand = sampled.candidates[e.candidate];
+        const Operation& op = scene.task.operations[e.operation];
+        {
+          Operation scaled = op;
+          scaled.wrench_tool.force_N *= r.scale;
+          scaled.wrench_tool.torque_Nm *= r.scale;
+          const StabilityResult q = check_stability(
+              build_stability_problem(cand.profile, scene.object, g, scaled),
+              scene.settings.stability, ws);
+          r.qp_status_stable = q.stable();
+        }
+        r.robot = robot_summary(cand);
+        const auto w0 = std::chrono::steady_clock::now();
+        r.sim = check_candidate_operation(scene.object, scene.environment, cand, op, r.scale, pads,
+                                          {}, {}, scene.settings.stability);
+        r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        r.sim_stable = r.sim.stable;
+        results.push_back(r);
+      }
+    }
+  }
+
+  std::printf("\n# %zu pairs (pad face %.3f m, press force: %s; seed %llu; pool %ld finite-margin pairs, %ld with infinite margin and "
+              "%ld with no positive scale left out)\n",
+              results.size(), pads.pad_face_m, pads.press_force == PressForce::limit ? "limit" : "planned",
+              static_cast<unsigned long long>(seed), pool_total, infinite_margin,
+              nonpositive_margin);
+  std::printf("%-22s %5s %7s %7s %7s %7s %11s %10s\n", "group", "pairs", "QP-st", "sim-st",
+              "QPs/simU", "QPu/simS", "agreement", "wall/pair s");
+  std::vector<const PairResult*> all, far, near;
+  for (const PairResult& r : results) {
+    all.push_back(&r);
+    (std::abs(r.margin_applied - 1.0) > 0.1 ? far : near).push_back(&r);
+  }
+  for (int st = 0; st < 5; ++st) {
+    std::vector<const PairResult*> rows;
+    for (const PairResult& r : results)
+      if (r.stratum == st) rows.push_back(&r);
+    print_row((std::string("margin ") + kStrata[st].name).c_str(), rows);
+  }
+  for (int si = 0; si < 4; ++si) {
+    std::vector<const PairResult*> rows;
+    for (const PairResult& r : results)
+      if (r.scene == si) rows.push_back(&r);
+    print_row(kScenes[si], rows);
+  }
+  for (const char* kind : {"none", "grasp only", "press only", "grasp+press"}) {
+    std::vector<const PairResult*> rows;
+    for (const PairResult& r : results) {
+      const bool g = r.robot.find("grasp") != std::string::npos;
+      const bool p = r.robot.find("press") != std::string::npos;
+      const std::string k = g && p ? "grasp+press" : g ? "grasp only" : p ? "press only" : "none";
+      if (k == kind) rows.push_back(&r);
+    }
+    print_row((std::string("robot: ") + kind).c_str(), rows);
+  }
+  print_row("|margin-1| > 0.1", far);
+  print_row("|margin-1| <= 0.1", near);
+  print_row("all", all);
+
+  int status_mismatch = 0;
+  for (const PairResult& r : results) status_mismatch += r.qp_status_stable != r.qp_stable;
+  std::printf("\nQP status at the applied scale differs from (margin >= 1) in %d pairs\n",
+              status_mismatch);
+  std::printf("\n# disagreements\n%-15s %5s %4s %-14s %7s %7s %9s %8s %9s %s\n", "scene", "cand",
+              "op", "robot", "margin", "scale", "drift_mm", "rot_deg", "speed", "sim status");
+  for (const PairResult& r : results) {
+    if (r.qp_stable == r.sim_stable) continue;
+    std::printf("%-15s %5zu %4zu %-14s %7.3f %7.3f %9.3f %8.3f %9.2e %s\n", kScenes[r.scene],
+                r.candidate, r.operation, r.robot.c_str(), r.margin_applied, r.scale,
+                1e3 * r.sim.drift_m, r.sim.rotation_rad * 180.0 / M_PI, r.sim.final_speed_mps,
+                r.sim.status == SimulationStatus::Completed ? "completed" : r.sim.message.c_str());
+  }
+  return 0;
+}

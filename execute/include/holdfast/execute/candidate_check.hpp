@@ -1,0 +1,114 @@
+#pragma once
+// The execution check on one sampled candidate (issue 10, "Measured agreement"): the candidate's
+// object pose on the environment's structures, its robot contacts as finger pads, and one task
+// operation (scaled by a factor) through check_operation (settle, ramp, hold, ramp down, drift).
+//
+// How a robot contact is modelled (no Baxter arm: the pads stand in for the fingers):
+//  - Every point contact of a RobotContact becomes one small square pad (a box, contact face
+//    pad_face_m x pad_face_m) on a slider along the point's inward normal, fixed laterally to
+//    the ground (the arm taken as rigid), so its friction is that of a fixed fingertip. The QP
+//    models a robot contact as POINT contacts; the pad is small so that its patch adds little
+//    moment or torsional friction the QP does not have.
+//  - Both kinds push with the commanded force F = force_fraction * max_normal_force_N along the
+//    slider (the pads start at the equilibrium penetration F / (k A), so there is no impact).
+//  - press (one pad): force-controlled, kp = 0: it pushes with its commanded force whatever the
+//    object does (a retreating object is followed, a pushing object pushes the pad back). In
+//    check_candidate_operation the commanded press force is by default the LIMIT F
+//    (PressForce::limit). PressForce::planned uses instead the press point's normal force in the QP's min-norm distribution
+//    (Eq. 2a) under gravity alone (f0) and under the applied operation (f1; when the QP is
+//    unstable there, at 0.999 x its margin instead), interpolated f0 + lambda (f1 - f0) with the
+//    operation's ramp fraction lambda(t). The feasible (scale, forces) set is convex, so every
+//    intermediate commanded force is feasible for the intermediate load (falls back to F when
+//    the QP has no distribution). Measured: the min-norm press sits ON the tipping boundary
+//    (no robustness), so it agrees worse than the limit (bench/agreement_bench.cpp).
+//  - grasp (two pads pinching): each pad also has a stiff PD (grasp_kp) holding it where it
+//    started, i.e. a parallel gripper whose coupled fingers squeeze with F and whose body is held
+//    by the arm: the sum of the two normal forces stays 2 F, an axial load shifts F + f/2 and
+//    F - f/2 between them.
+// Relation to the QP: the QP lets each robot point's normal force be ANY value in
+// [0, max_normal_force_N]; a grasp in simulation squeezes with F (= the limit by default). The
+// squeeze is internal, so the friction capacity 2 mu F equals the QP's largest; axially the
+// simulated gripper holds up to 2 F where the QP allows F (simulation more capable). A press at
+// the limit always pushes with F where the QP may choose less: a press whose full force would
+// tip the object (e.g. on an overhang beyond the edge) is stable in the QP and fails in
+// simulation. Friction: the QP uses an inscribed pyramid of
+// StabilitySettings::friction_edges edges (cos(pi/k) of the cone), the simulation the full
+// Coulomb cone with mu = min(mu of the two surfaces); pads get the contact's mu.
+
+#include <functional>
+#include <vector>
+
+#include <holdfast/execute/operation_check.hpp>
+#include <holdfast/execute/physics_scene.hpp>
+#include <holdfast/execute/simulation.hpp>
+#include <holdfast/model/environment.hpp>
+#include <holdfast/model/object.hpp>
+#include <holdfast/model/task.hpp>
+#include <holdfast/plan/candidate.hpp>
+#include <holdfast/plan/stability.hpp>
+
+namespace holdfast {
+
+enum class PressForce {
+  planned,  ///< the QP's min-norm press force, following the operation's ramp (see above)
+  limit,    ///< force_fraction * max_normal_force_N throughout
+};
+
+struct CandidatePadSettings {
+  double pad_face_m = 0.006;       ///< edge of the square contact face
+  double pad_thickness_m = 0.006;  ///< along the slider
+  double pad_mass_kg = 0.02;
+  /// Commanded push of every pad as a share of the contact's max_normal_force_N, in (0, 1].
+  double force_fraction = 1.0;
+  double grasp_kp_N_per_m = 2e5;   ///< position hold of grasp pads (drift f / kp)
+  double grasp_kd_N_s_per_m = 200.0;
+  double press_kd_N_s_per_m = 20.0;
+  /// mu_dynamic / mu_static of every surface (1: plain Coulomb, the QP's law).
+  double dynamic_over_static = 1.0;
+  /// false: the candidate's robot contacts are left out (the object on the environment only).
+  bool include_robot_contacts = true;
+  PressForce press_force = PressForce::limit;  ///< used by check_candidate_operation
+};
+
+/// Throws std::invalid_argument naming the field and value (sizes, mass <= 0, force_fraction
+/// outside (0, 1], gains < 0, dynamic_over_static outside (0, 1]).
+void validate_candidate_pad_settings(const CandidatePadSettings& settings);
+
+/// The PhysicsScene of `candidate`: object at candidate.T_world_object, every structure box a
+/// support, each robot point contact a pad as described above (named "<arm>_<kind>_<i>").
+/// No loads. `robot_force_N` (empty, or one entry per profile.robot contact; an empty function
+/// keeps the default) overrides the commanded push of that contact's pads as a function of time;
+/// the default is the constant force_fraction * max_normal_force_N. Pads start at the
+/// penetration of their force at t = 0. Throws std::invalid_argument for bad settings, a robot
+/// contact without points, or a robot_force_N of the wrong size (expected vs actual).
+[[nodiscard]] PhysicsScene physics_scene_from_candidate(
+    const ObjectModel& object, const EnvironmentModel& environment, const Candidate& candidate,
+    const CandidatePadSettings& pads = {},
+    const std::vector<std::function<double(double)>>& robot_force_N = {});
+
+/// The planned press forces of check_candidate_operation under PressForce::planned, per
+/// profile.robot contact (0 for grasps): normal force of the contact's first point in the
+/// min-norm distribution under gravity alone and under `scale` x the operation (or 0.999 x the
+/// margin when that is smaller). ok = false when the QP has no distribution for either.
+struct PlannedPressForces {
+  bool ok = false;
+  std::vector<double> gravity_only_N;
+  std::vector<double> loaded_N;
+  double qp_margin = 0.0;  ///< margin of the operation at scale 1
+};
+[[nodiscard]] PlannedPressForces planned_press_forces(const ObjectModel& object,
+                                                      const EnvironmentModel& environment,
+                                                      const Candidate& candidate,
+                                                      const Operation& operation, double scale,
+                                                      const StabilitySettings& stability = {});
+
+/// check_operation on physics_scene_from_candidate(...) with the operation's wrench_tool
+/// multiplied by `scale` (>= 0, else std::invalid_argument), at its T_object_tool. Presses push
+/// as pads.press_force says (`stability` is the QP's settings for the planned forces).
+[[nodiscard]] OperationCheckResult check_candidate_operation(
+    const ObjectModel& object, const EnvironmentModel& environment, const Candidate& candidate,
+    const Operation& operation, double scale, const CandidatePadSettings& pads = {},
+    const OperationCheckSettings& check = {}, const IntegratorSettings& integrator = {},
+    const StabilitySettings& stability = {});
+
+}  // namespace holdfast

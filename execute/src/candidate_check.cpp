@@ -1,0 +1,196 @@
+#include "holdfast/execute/candidate_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "holdfast/execute/scene_builders.hpp"
+
+namespace holdfast {
+namespace {
+
+[[noreturn]] void fail(const std::string& field, double value, const std::string& need) {
+  std::ostringstream s;
+  s << "CandidatePadSettings." << field << ": need " << need << ", got " << value;
+  throw std::invalid_argument(s.str());
+}
+
+// A rotation whose z axis is `z` (unit).
+Eigen::Matrix3d frame_with_z(const Eigen::Vector3d& z) {
+  const Eigen::Vector3d helper =
+      std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d x = (helper - helper.dot(z) * z).normalized();
+  Eigen::Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  return R;
+}
+
+}  // namespace
+
+void validate_candidate_pad_settings(const CandidatePadSettings& p) {
+  if (!(p.pad_face_m > 0.0)) fail("pad_face_m", p.pad_face_m, "> 0");
+  if (!(p.pad_thickness_m > 0.0)) fail("pad_thickness_m", p.pad_thickness_m, "> 0");
+  if (!(p.pad_mass_kg > 0.0)) fail("pad_mass_kg", p.pad_mass_kg, "> 0");
+  if (!(p.force_fraction > 0.0 && p.force_fraction <= 1.0))
+    fail("force_fraction", p.force_fraction, "in (0, 1]");
+  if (!(p.grasp_kp_N_per_m >= 0.0)) fail("grasp_kp_N_per_m", p.grasp_kp_N_per_m, ">= 0");
+  if (!(p.grasp_kd_N_s_per_m >= 0.0)) fail("grasp_kd_N_s_per_m", p.grasp_kd_N_s_per_m, ">= 0");
+  if (!(p.press_kd_N_s_per_m >= 0.0)) fail("press_kd_N_s_per_m", p.press_kd_N_s_per_m, ">= 0");
+  if (!(p.dynamic_over_static > 0.0 && p.dynamic_over_static <= 1.0))
+    fail("dynamic_over_static", p.dynamic_over_static, "in (0, 1]");
+}
+
+PhysicsScene physics_scene_from_candidate(
+    const ObjectModel& object, const EnvironmentModel& environment, const Candidate& candidate,
+    const CandidatePadSettings& pads,
+    const std::vector<std::function<double(double)>>& robot_force_N) {
+  validate_candidate_pad_settings(pads);
+  if (!robot_force_N.empty() && robot_force_N.size() != candidate.profile.robot.size()) {
+    throw std::invalid_argument("physics_scene_from_candidate: robot_force_N needs " +
+                                std::to_string(candidate.profile.robot.size()) +
+                                " entries (one per robot contact), got " +
+                                std::to_string(robot_force_N.size()));
+  }
+  PhysicsScene scene = physics_scene_from(object, candidate.T_world_object, environment,
+                                          pads.dynamic_over_static);
+  if (!pads.include_robot_contacts) return scene;
+  // Pads start at their equilibrium penetration d = F / (k A) under the commanded force.
+  const double k = resolve_contact(scene).stiffness_N_per_m3;
+  const double area_m2 = pads.pad_face_m * pads.pad_face_m;
+  const Pose& T_wo = candidate.T_world_object;
+  for (std::size_t c = 0; c < candidate.profile.robot.size(); ++c) {
+    const RobotContact& contact = candidate.profile.robot[c];
+    if (contact.points_object.empty()) {
+      throw std::invalid_argument(std::string("robot contact of arm ") + to_string(contact.arm) +
+                                  ": expected >= 1 point contact, got 0");
+    }
+    const double limit_N = pads.force_fraction * contact.max_normal_force_N;
+    std::function<double(double)> force = [limit_N](double) { return limit_N; };
+    if (!robot_force_N.empty() && robot_force_N[c]) force = robot_force_N[c];
+    const double depth_m = std::max(0.0, force(0.0)) / (k * area_m2);
+    for (std::size_t i = 0; i < contact.points_object.size(); ++i) {
+      const PointContact& point = contact.points_object[i];
+      const Eigen::Vector3d n_world = (T_wo.linear() * point.normal).normalized();  // into object
+      const Eigen::Vector3d p_world = T_wo * point.position_m;
+      PhysicsFingerPad pad;
+      pad.name = std::string(to_string(contact.arm)) + "_" + to_string(contact.kind) + "_" +
+                 std::to_string(i);
+      pad.size_m = Eigen::Vector3d(pads.pad_face_m, pads.pad_face_m, pads.pad_thickness_m);
+      pad.T_world_pad.linear() = frame_with_z(n_world);
+      // The pad's +z face lies depth_m inside the object's surface at the contact point.
+      pad.T_world_pad.translation() = p_world - (0.5 * pads.pad_thickness_m - depth_m) * n_world;
+      pad.press_direction_world = n_world;
+      pad.mass_kg = pads.pad_mass_kg;
+      pad.friction.mu_static = contact.mu;
+      pad.friction.mu_dynamic = pads.dynamic_over_static * contact.mu;
+      pad.force_N = force;
+      if (contact.kind == RobotContactKind::grasp) {
+        pad.kp_N_per_m = pads.grasp_kp_N_per_m;  // set point 0: where it started
+        pad.kd_N_s_per_m = pads.grasp_kd_N_s_per_m;
+      } else {
+        pad.kp_N_per_m = 0.0;
+        pad.kd_N_s_per_m = pads.press_kd_N_s_per_m;
+      }
+      scene.pads.push_back(std::move(pad));
+    }
+  }
+  return scene;
+}
+
+PlannedPressForces planned_press_forces(const ObjectModel& object,
+                                        const EnvironmentModel& environment,
+                                        const Candidate& candidate, const Operation& operation,
+                                        double scale, const StabilitySettings& stability) {
+  PlannedPressForces out;
+  const std::size_t n_robot = candidate.profile.robot.size();
+  out.gravity_only_N.assign(n_robot, 0.0);
+  out.loaded_N.assign(n_robot, 0.0);
+  const double g = environment.gravity_world_m_s2().norm();
+  StabilityWorkspace ws;
+  StabilityQuery margin_query;
+  margin_query.want_margin = true;
+  const StabilityProblem unit = build_stability_problem(candidate.profile, object, g, operation);
+  out.qp_margin = check_stability(unit, stability, ws, margin_query).margin;
+  // Eq. 2a at scale s: the min-norm distribution; the press's normal force is its first point's.
+  auto press_forces_at = [&](double s, std::vector<double>& forces_N) {
+    Operation scaled = operation;
+    scaled.wrench_tool.force_N *= s;
+    scaled.wrench_tool.torque_Nm *= s;
+    StabilityQuery q;
+    q.want_forces = true;
+    const StabilityResult r = check_stability(
+        build_stability_problem(candidate.profile, object, g, scaled), stability, ws, q);
+    if (!r.stable() || r.forces.empty()) return false;
+    std::size_t index = 0;
+    for (const EnvironmentContact& e : candidate.profile.environment) index += e.region_face_m.size();
+    for (std::size_t c = 0; c < n_robot; ++c) {
+      const RobotContact& rc = candidate.profile.robot[c];
+      if (rc.kind == RobotContactKind::press && !rc.points_object.empty()) {
+        forces_N[c] = std::max(0.0, r.forces.at(index).dot(rc.points_object[0].normal.normalized()));
+      }
+      index += rc.points_object.size();
+    }
+    return true;
+  };
+  double s_loaded = scale;
+  if (std::isfinite(out.qp_margin) && out.qp_margin < scale) s_loaded = 0.999 * out.qp_margin;
+  out.ok = s_loaded >= 0.0 && press_forces_at(0.0, out.gravity_only_N) &&
+           press_forces_at(s_loaded, out.loaded_N);
+  return out;
+}
+
+OperationCheckResult check_candidate_operation(const ObjectModel& object,
+                                               const EnvironmentModel& environment,
+                                               const Candidate& candidate,
+                                               const Operation& operation, double scale,
+                                               const CandidatePadSettings& pads,
+                                               const OperationCheckSettings& check,
+                                               const IntegratorSettings& integrator,
+                                               const StabilitySettings& stability) {
+  if (!(scale >= 0.0) || !std::isfinite(scale)) {
+    throw std::invalid_argument("check_candidate_operation: scale must be finite and >= 0, got " +
+                                std::to_string(scale));
+  }
+  std::vector<std::function<double(double)>> robot_force_N;
+  bool has_press = false;
+  for (const RobotContact& rc : candidate.profile.robot) has_press |= rc.kind == RobotContactKind::press;
+  if (pads.press_force == PressForce::planned && has_press && pads.include_robot_contacts) {
+    const PlannedPressForces planned =
+        planned_press_forces(object, environment, candidate, operation, scale, stability);
+    if (planned.ok) {
+      validate_operation_check_settings(check);
+      // The operation's ramp fraction lambda(t), as check_operation applies it.
+      const double t_up = check.settle_s;
+      const double t_hold = t_up + check.ramp_up_s;
+      const double t_down = t_hold + check.hold_s;
+      const double t_off = t_down + check.ramp_down_s;
+      robot_force_N.resize(candidate.profile.robot.size());
+      for (std::size_t c = 0; c < candidate.profile.robot.size(); ++c) {
+        if (candidate.profile.robot[c].kind != RobotContactKind::press) continue;
+        const double f0 = planned.gravity_only_N[c];
+        const double f1 = planned.loaded_N[c];
+        robot_force_N[c] = [=](double t) {
+          double lambda = 0.0;
+          if (t >= t_up && t < t_hold) lambda = (t - t_up) / check.ramp_up_s;
+          else if (t >= t_hold && t < t_down) lambda = 1.0;
+          else if (t >= t_down && t < t_off) lambda = 1.0 - (t - t_down) / check.ramp_down_s;
+          return f0 + lambda * (f1 - f0);
+        };
+      }
+    }
+  }
+  const PhysicsScene scene =
+      physics_scene_from_candidate(object, environment, candidate, pads, robot_force_N);
+  Wrench wrench;
+  wrench.force_N = scale * operation.wrench_tool.force_N;
+  wrench.torque_Nm = scale * operation.wrench_tool.torque_Nm;
+  return check_operation(scene, operation.T_object_tool, wrench, check, integrator);
+}
+
+}  // namespace holdfast
