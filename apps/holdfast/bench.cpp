@@ -60,6 +60,7 @@ struct Row {
   double search_s = 0.0;
   bool naive_matches = true;  // both methods gave the same plan
   double total_planning_s = 0.0;
+  std::string sequence;  // the proposed sequence, described (for --show-plan)
 };
 
 std::vector<std::string> split_list(const std::string& text) {
@@ -150,6 +151,40 @@ Candidate initial_candidate(const Scene& scene, const RobotModel& robot) {
   return q0;
 }
 
+// One line per configuration of a sequence: where the object rests, what the grippers do, and
+// which operations it holds the object for.
+std::string describe_sequence(const Scene& scene, const SampledCandidates& sampled,
+                              const SearchResult& result) {
+  std::ostringstream text;
+  const auto& faces = scene.environment.support_faces();
+  const auto& operations = scene.task.operations;
+  char line[256];
+  for (std::size_t j = 0; j < result.segments.size(); ++j) {
+    const Segment& segment = result.segments[j];
+    const Candidate& q = sampled.candidates[static_cast<std::size_t>(segment.candidate)];
+    const Eigen::Vector3d p = q.T_world_object.translation();
+    const double yaw = std::atan2(q.T_world_object.linear()(1, 0), q.T_world_object.linear()(0, 0));
+    std::snprintf(line, sizeof(line), "q%zu (candidate %d): object at (%.3f, %.3f, %.3f) m, yaw %.2f rad, on",
+                  j + 1, segment.candidate, p.x(), p.y(), p.z(), yaw);
+    text << line;
+    for (const EnvironmentContact& contact : q.profile.environment) {
+      const SupportFace& face = faces[static_cast<std::size_t>(contact.support_face)];
+      text << " " << scene.environment.structures()[face.structure_index].name << " ("
+           << to_string(face.side) << " face)";
+    }
+    if (q.profile.robot.empty()) text << "; no gripper";
+    for (const RobotContact& contact : q.profile.robot) {
+      text << "; " << to_string(contact.arm) << " " << to_string(contact.kind) << " at site "
+           << contact.site;
+    }
+    text << "\n    holds operations " << segment.first_operation + 1 << "-"
+         << segment.last_operation + 1 << ": "
+         << operations[static_cast<std::size_t>(segment.first_operation)].label << " ... "
+         << operations[static_cast<std::size_t>(segment.last_operation)].label << "\n";
+  }
+  return text.str();
+}
+
 Row run_row(const Scene& scene, const RobotModel& robot, const std::string& task, const Size& size,
             int repeat, std::uint64_t seed, int threads) {
   Row row;
@@ -210,6 +245,7 @@ Row run_row(const Scene& scene, const RobotModel& robot, const std::string& task
   if (proposed.found()) {
     row.proposed_changes = configuration_changes(proposed);
     row.baseline_changes = configuration_changes(baseline);
+    row.sequence = describe_sequence(scene, sampled, proposed);
   } else {
     row.impossible_operation = proposed.impossible_operation;
     row.impossible_best_margin = proposed.best_margin;
@@ -307,6 +343,7 @@ Command register_bench(CLI::App& app) {
     int threads = 2;
     std::string json_path;
     std::string markdown_path;
+    bool show_plan = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -326,6 +363,9 @@ Command register_bench(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--json", opt->json_path, "Also write the rows as JSON to this file");
   sub->add_option("--markdown", opt->markdown_path, "Also write the tables to this file");
+  sub->add_flag("--show-plan", opt->show_plan,
+                "Also print each row's proposed sequence of configurations and the operations "
+                "each one holds");
 
   return {sub, [opt]() -> int {
             if (opt->repeat < 1) {
@@ -353,6 +393,13 @@ Command register_bench(CLI::App& app) {
             }
             const std::string tables = markdown(rows, machine, opt->repeat);
             std::cout << tables;
+            if (opt->show_plan) {
+              for (const Row& row : rows) {
+                std::cout << "\nProposed sequence, " << row.task << " " << row.size << ":\n"
+                          << (row.sequence.empty() ? "  none (the task is impossible on this Q_s)\n"
+                                                   : row.sequence);
+              }
+            }
             if (!opt->markdown_path.empty()) write_file_atomically(opt->markdown_path, tables);
             if (!opt->json_path.empty()) {
               nlohmann::json out = {{"machine", machine}, {"repeat", opt->repeat},
