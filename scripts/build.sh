@@ -6,7 +6,9 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${HOLDFAST_BUILD_DIR:-$root/build}
 jobs=${HOLDFAST_JOBS:-2}
 
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >"$build.configure.log" 2>&1 || {
-  cat "$build.configure.log" >&2; echo "build: cmake configure failed (log: $build.configure.log)" >&2; exit 1; }
+mkdir -p "$build"
+log="$build/configure.log"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release "$@" >"$log" 2>&1 || {
+  cat "$log" >&2; echo "build: cmake configure failed (log: $log)" >&2; exit 1; }
 echo "build: compiling into $build with $jobs jobs"
 cmake --build "$build" -j"$jobs"
