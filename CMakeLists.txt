@@ -18,6 +18,7 @@ option(HOLDFAST_BUILD_TESTS "Build the test suite" ON)
 option(HOLDFAST_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(HOLDFAST_BUILD_EXAMPLES "Build the example programs" ON)
 set(HOLDFAST_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+option(HOLDFAST_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/HoldfastDependencies.cmake)
@@ -40,6 +41,9 @@ if(HOLDFAST_BUILD_TESTS)
 endif()
 if(HOLDFAST_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(HOLDFAST_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # Data files: the project's robot models and the example scenes keep their relative layout

@@ -33,6 +33,7 @@ holdfast_test(holdfast_model_tests
     model/scene_loader_test.cpp
     model/collision_test.cpp
     model/scene_collision_test.cpp
+    model/fuzz_regression_test.cpp
   LIBS holdfast::model)
 
 holdfast_test(holdfast_plan_tests
@@ -49,6 +50,7 @@ holdfast_test(holdfast_plan_tests
     plan/access_test.cpp
     plan/sampler_test.cpp
     plan/arm_motion_test.cpp
+    plan/fuzz_regression_test.cpp
   LIBS holdfast::plan)
 
 # Stability check against Debian's Clp (linked only here) and the no-allocation check.

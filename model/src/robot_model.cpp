@@ -368,7 +368,69 @@ void apply_mimic_joints(const RobotModel& model, Eigen::VectorXd& q) {
   }
 }
 
+namespace {
+
+// Deepest element nesting accepted in a URDF. Real robot files nest 3-4 levels; TinyXML (which
+// urdfdom uses) recurses once per level without a limit, so ~100k nested elements overflow the
+// stack (found by fuzz/fuzz_urdf, tests/data/fuzz/urdf/deep_nesting.urdf).
+constexpr int kMaxUrdfElementDepth = 256;
+
+// Skips past `end` starting at `from`; returns npos when it never appears.
+std::size_t skip_past(const std::string& xml, std::size_t from, const char* end) {
+  const std::size_t at = xml.find(end, from);
+  return at == std::string::npos ? at : at + std::char_traits<char>::length(end);
+}
+
+// Throws InputError when elements nest deeper than kMaxUrdfElementDepth. Malformed markup is
+// left to urdfdom to reject: the scan only counts start tags minus end tags.
+void check_urdf_nesting(const std::string& xml, const std::string& name_for_messages) {
+  int depth = 0;
+  std::size_t i = 0;
+  while ((i = xml.find('<', i)) != std::string::npos) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skip_past(xml, i + 4, "-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skip_past(xml, i + 9, "]]>");
+    } else if (xml.compare(i, 2, "<?") == 0) {
+      i = skip_past(xml, i + 2, "?>");
+    } else if (xml.compare(i, 2, "<!") == 0) {
+      i = skip_past(xml, i + 2, ">");
+    } else if (xml.compare(i, 2, "</") == 0) {
+      --depth;
+      i = skip_past(xml, i + 2, ">");
+    } else {
+      // A start tag: find its closing '>' outside quoted attribute values.
+      char quote = 0;
+      std::size_t j = i + 1;
+      for (; j < xml.size(); ++j) {
+        const char c = xml[j];
+        if (quote != 0) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '>') {
+          break;
+        }
+      }
+      if (j >= xml.size()) return;  // unterminated tag: urdfdom reports it
+      if (xml[j - 1] != '/' && ++depth > kMaxUrdfElementDepth) {
+        const auto line = 1 + std::count(xml.begin(),
+                                         xml.begin() + static_cast<std::ptrdiff_t>(i), '\n');
+        throw InputError(name_for_messages, "robot",
+                         "XML elements nest deeper than " +
+                             std::to_string(kMaxUrdfElementDepth) + " levels",
+                         static_cast<int>(line));
+      }
+      i = j + 1;
+    }
+    if (i == std::string::npos) return;
+  }
+}
+
+}  // namespace
+
 RobotModel load_urdf_string(const std::string& xml, const std::string& name_for_messages) {
+  check_urdf_nesting(xml, name_for_messages);
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml);
   if (!urdf) {
     throw InputError(name_for_messages, "robot",

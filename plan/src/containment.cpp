@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -501,42 +503,186 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
   g.robot_up_.assign(n_rob, NodeSet(n));
   g.robot_down_.assign(n_rob, NodeSet(n));
 
-  // 3. Pairwise env-profile containment inside each class (bounding boxes reject most pairs).
-  struct Box2 {
-    Eigen::Vector2d lo, hi;
-  };
+  // 3. Pairwise env-profile containment inside each class (Def. 1 item 2), on per-profile data
+  // computed once. Necessary conditions first, valid for any number of contacts:
+  //  - every vertex of a lies within tol of some region of b (polygon_contains), so the box of
+  //    all of a's vertices lies inside the box of all of b's vertices grown by tol;
+  //  - every (object face, material) of a is one of b's (bitmask subset, bit = a hash mod 64).
+  // Members of a class are sorted by box lo.x, so the possible containers b of a are a prefix
+  // (B.lo.x <= A.lo.x + tol), scanned over flat arrays. Pairs passing go to the exact test,
+  // per contact: same face/material/mu, contact box inside, then the half-planes of b's edges
+  // precomputed (the same arithmetic as polygon_contains, a few multiply-adds per vertex).
   std::vector<std::vector<std::size_t>> class_envs(class_rep.size());
   for (std::size_t e = 0; e < n_env; ++e) {
     class_envs[static_cast<std::size_t>(env_class[e])].push_back(e);
   }
-  // Per env profile: the union box of its regions per face is not a valid filter (a contact of
-  // a must fit inside ONE contact of b), so filter on single-contact profiles only.
+  const double tol = settings.region_tolerance_m;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  struct Box2 {
+    double lo_x = kInf, lo_y = kInf, hi_x = -kInf, hi_y = -kInf;
+    void add(const Eigen::Vector2d& v) {
+      lo_x = std::min(lo_x, v.x());
+      lo_y = std::min(lo_y, v.y());
+      hi_x = std::max(hi_x, v.x());
+      hi_y = std::max(hi_y, v.y());
+    }
+    // True when `inner` lies inside this box grown by t (empty inner: true).
+    bool holds(const Box2& inner, double t) const {
+      return !(inner.lo_x < lo_x - t || inner.lo_y < lo_y - t || inner.hi_x > hi_x + t ||
+               inner.hi_y > hi_y + t);
+    }
+  };
+  struct HalfPlane {
+    double px, py, ex, ey, min_cross;  // inside: ex*(vy-py) - ey*(vx-px) >= min_cross
+  };
+  // Flat copies (no pointer chasing in the pair loop): face, material id, mu, box, the region's
+  // vertices in `verts` and, for >= 3 vertices, the half-planes of its edges in `planes`.
+  struct PreparedContact {
+    const EnvironmentContact* contact = nullptr;
+    int face = -1;
+    int material = -1;
+    double mu = 0.0;
+    Box2 box;
+    std::size_t plane_begin = 0, plane_end = 0;
+    std::size_t vert_begin = 0, vert_end = 0;
+    bool polygon = false;  // >= 3 vertices: half-planes; otherwise polygon_contains
+  };
+  std::vector<HalfPlane> planes;
+  std::vector<Eigen::Vector2d> verts;
+  std::unordered_map<std::string, int> material_ids;
+  std::vector<PreparedContact> prepared;
+  std::vector<std::size_t> contact_begin(n_env + 1, 0);
   std::vector<Box2> env_box(n_env);
+  std::vector<std::uint64_t> env_faces(n_env, 0);
   std::vector<char> env_single(n_env, 0);
   std::vector<char> env_rect(n_env, 0);  // single region equal to its axis-aligned box
   for (std::size_t e = 0; e < n_env; ++e) {
+    contact_begin[e] = prepared.size();
     const auto& envs = env_rep[e]->environment;
+    for (const EnvironmentContact& c : envs) {
+      PreparedContact pc;
+      pc.contact = &c;
+      pc.face = c.object_face;
+      pc.mu = c.mu;
+      pc.material =
+          material_ids.emplace(c.material, static_cast<int>(material_ids.size())).first->second;
+      pc.vert_begin = verts.size();
+      verts.insert(verts.end(), c.region_face_m.begin(), c.region_face_m.end());
+      pc.vert_end = verts.size();
+      for (const Eigen::Vector2d& v : c.region_face_m) pc.box.add(v);
+      const std::size_t nv = c.region_face_m.size();
+      pc.polygon = nv >= 3;
+      pc.plane_begin = planes.size();
+      if (pc.polygon) {
+        for (std::size_t i = 0; i < nv; ++i) {
+          const Eigen::Vector2d& p = c.region_face_m[i];
+          const Eigen::Vector2d edge = c.region_face_m[(i + 1) % nv] - p;
+          const double len = edge.norm();
+          if (len == 0.0) continue;  // as polygon_contains: repeated vertex
+          planes.push_back(HalfPlane{p.x(), p.y(), edge.x(), edge.y(), -tol * len});
+        }
+      }
+      pc.plane_end = planes.size();
+      env_box[e].lo_x = std::min(env_box[e].lo_x, pc.box.lo_x);
+      env_box[e].lo_y = std::min(env_box[e].lo_y, pc.box.lo_y);
+      env_box[e].hi_x = std::max(env_box[e].hi_x, pc.box.hi_x);
+      env_box[e].hi_y = std::max(env_box[e].hi_y, pc.box.hi_y);
+      const std::size_t bit =
+          (std::hash<std::string>{}(c.material) * 31U + static_cast<std::size_t>(c.object_face)) &
+          63U;
+      env_faces[e] |= std::uint64_t{1} << bit;
+      prepared.push_back(pc);
+    }
     if (envs.size() == 1 && !envs[0].region_face_m.empty()) {
       env_single[e] = 1;
-      Box2 b{envs[0].region_face_m[0], envs[0].region_face_m[0]};
-      for (const Eigen::Vector2d& v : envs[0].region_face_m) {
-        b.lo = b.lo.cwiseMin(v);
-        b.hi = b.hi.cwiseMax(v);
-      }
-      env_box[e] = b;
       const auto& poly = envs[0].region_face_m;
+      const Box2& b = env_box[e];
       if (poly.size() == 4) {
         bool corners = true;
         for (const Eigen::Vector2d& v : poly) {
-          corners = corners && (v.x() == b.lo.x() || v.x() == b.hi.x()) &&
-                    (v.y() == b.lo.y() || v.y() == b.hi.y());
+          corners = corners && (v.x() == b.lo_x || v.x() == b.hi_x) &&
+                    (v.y() == b.lo_y || v.y() == b.hi_y);
         }
         // Four corners of the box, all distinct, in convex order (validated CCW before).
-        corners = corners && b.lo.x() < b.hi.x() && b.lo.y() < b.hi.y();
+        corners = corners && b.lo_x < b.hi_x && b.lo_y < b.hi_y;
         env_rect[e] = corners ? 1 : 0;
       }
     }
   }
+  contact_begin[n_env] = prepared.size();
+  // Per profile and object face: the box of the regions on that face (a's contacts on face f
+  // lie inside b's contacts on face f, hence inside b's box for f: a sharper necessary
+  // condition than the whole-profile box when profiles have several contacts).
+  struct FaceBox {
+    int face;
+    Box2 box;
+  };
+  std::vector<FaceBox> face_boxes;
+  std::vector<std::size_t> face_begin(n_env + 1, 0);
+  for (std::size_t e = 0; e < n_env; ++e) {
+    face_begin[e] = face_boxes.size();
+    for (std::size_t k = contact_begin[e]; k < contact_begin[e + 1]; ++k) {
+      const int face = prepared[k].contact->object_face;
+      FaceBox* slot = nullptr;
+      for (std::size_t j = face_begin[e]; j < face_boxes.size(); ++j) {
+        if (face_boxes[j].face == face) slot = &face_boxes[j];
+      }
+      if (slot == nullptr) {
+        face_boxes.push_back(FaceBox{face, Box2{}});
+        slot = &face_boxes.back();
+      }
+      const Box2& c = prepared[k].box;
+      slot->box.lo_x = std::min(slot->box.lo_x, c.lo_x);
+      slot->box.lo_y = std::min(slot->box.lo_y, c.lo_y);
+      slot->box.hi_x = std::max(slot->box.hi_x, c.hi_x);
+      slot->box.hi_y = std::max(slot->box.hi_y, c.hi_y);
+    }
+  }
+  face_begin[n_env] = face_boxes.size();
+  // Every face box of a inside b's box of the same face (false when b lacks the face).
+  auto face_boxes_fit = [&](std::size_t ia, std::size_t ib) {
+    for (std::size_t ja = face_begin[ia]; ja < face_begin[ia + 1]; ++ja) {
+      bool fits = false;
+      for (std::size_t jb = face_begin[ib]; jb < face_begin[ib + 1]; ++jb) {
+        if (face_boxes[jb].face == face_boxes[ja].face) {
+          fits = face_boxes[jb].box.holds(face_boxes[ja].box, tol);
+          break;
+        }
+      }
+      if (!fits) return false;
+    }
+    return true;
+  };
+  // region of ca inside region of cb (polygon_contains(cb, ca, tol), same result).
+  auto region_covered = [&](const PreparedContact& ca, const PreparedContact& cb) {
+    if (ca.vert_begin == ca.vert_end) return true;
+    if (!cb.box.holds(ca.box, tol)) return false;  // necessary: inner vertices near outer's box
+    if (!cb.polygon) {
+      return polygon_contains(cb.contact->region_face_m, ca.contact->region_face_m, tol);
+    }
+    for (std::size_t k = cb.plane_begin; k < cb.plane_end; ++k) {
+      const HalfPlane& h = planes[k];
+      for (std::size_t i = ca.vert_begin; i < ca.vert_end; ++i) {
+        const Eigen::Vector2d& v = verts[i];
+        if (!(h.ex * (v.y() - h.py) - h.ey * (v.x() - h.px) >= h.min_cross)) return false;
+      }
+    }
+    return true;
+  };
+  // env_profile_contained(a, b) on the prepared data.
+  auto env_contained = [&](std::size_t ia, std::size_t ib) {
+    for (std::size_t ka = contact_begin[ia]; ka < contact_begin[ia + 1]; ++ka) {
+      const PreparedContact& ca = prepared[ka];
+      bool covered = false;
+      for (std::size_t kb = contact_begin[ib]; kb < contact_begin[ib + 1] && !covered; ++kb) {
+        const PreparedContact& cb = prepared[kb];
+        covered = ca.face == cb.face && ca.material == cb.material &&
+                  near(ca.mu, cb.mu, settings.value_tolerance) && region_covered(ca, cb);
+      }
+      if (!covered) return false;
+    }
+    return true;
+  };
   // Node lists as runs of consecutive indices: candidates sharing a profile tend to be adjacent.
   auto runs_of = [](const std::vector<int>& nodes) {
     std::vector<std::pair<int, int>> runs;
@@ -551,35 +697,87 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
   };
   std::vector<std::vector<std::pair<int, int>>> env_runs(n_env);
   for (std::size_t e = 0; e < n_env; ++e) env_runs[e] = runs_of(env_nodes[e]);
-  const double tol = settings.region_tolerance_m;
   std::vector<std::pair<int, int>> contained_pairs;  // (container, contained)
+  std::vector<std::size_t> sorted;
+  // Extents along the diagonals (1,1) and (1,-1) of all of a profile's vertices: a vertex within
+  // tol of b projects within sqrt(2) tol of b's extent (an 8-sided hull instead of the box).
+  // Slack 2 tol + 1e-12 m covers that and the rounding of x +- y.
+  struct Diag {
+    double lo_p = kInf, hi_p = -kInf, lo_m = kInf, hi_m = -kInf;
+  };
+  std::vector<Diag> env_diag(n_env);
+  for (std::size_t e = 0; e < n_env; ++e) {
+    for (std::size_t k = contact_begin[e]; k < contact_begin[e + 1]; ++k) {
+      for (std::size_t i = prepared[k].vert_begin; i < prepared[k].vert_end; ++i) {
+        const double sp = verts[i].x() + verts[i].y(), sm = verts[i].x() - verts[i].y();
+        Diag& d = env_diag[e];
+        d.lo_p = std::min(d.lo_p, sp);
+        d.hi_p = std::max(d.hi_p, sp);
+        d.lo_m = std::min(d.lo_m, sm);
+        d.hi_m = std::max(d.hi_m, sm);
+      }
+    }
+  }
+  const double diag_slack = 2.0 * tol + 1e-12;
+  std::vector<double> s_lo_x, s_lo_y, s_hi_x, s_hi_y;
+  std::vector<Diag> s_diag;
+  std::vector<std::uint64_t> s_faces;
   for (const std::vector<std::size_t>& members : class_envs) {
+    sorted = members;
+    std::sort(sorted.begin(), sorted.end(), [&](std::size_t x, std::size_t y) {
+      return env_box[x].lo_x < env_box[y].lo_x || (env_box[x].lo_x == env_box[y].lo_x && x < y);
+    });
+    const std::size_t m = sorted.size();
+    s_lo_x.resize(m);
+    s_lo_y.resize(m);
+    s_hi_x.resize(m);
+    s_hi_y.resize(m);
+    s_faces.resize(m);
+    s_diag.resize(m);
+    for (std::size_t k = 0; k < m; ++k) {
+      s_diag[k] = env_diag[sorted[k]];
+      const Box2& b = env_box[sorted[k]];
+      s_lo_x[k] = b.lo_x;
+      s_lo_y[k] = b.lo_y;
+      s_hi_x[k] = b.hi_x;
+      s_hi_y[k] = b.hi_y;
+      s_faces[k] = env_faces[sorted[k]];
+    }
     for (std::size_t ia : members) {
-      for (std::size_t ib : members) {
+      const Box2& A = env_box[ia];
+      const std::uint64_t faces_a = env_faces[ia];
+      const Diag& DA = env_diag[ia];
+      // Containers b need B.lo.x - tol <= A.lo.x: a prefix of the sorted order.
+      const std::size_t end = static_cast<std::size_t>(
+          std::upper_bound(s_lo_x.begin(), s_lo_x.end(), A.lo_x + tol) - s_lo_x.begin());
+      for (std::size_t k = 0; k < end; ++k) {
+        if (A.lo_x < s_lo_x[k] - tol || A.lo_y < s_lo_y[k] - tol || A.hi_x > s_hi_x[k] + tol ||
+            A.hi_y > s_hi_y[k] + tol || (faces_a & ~s_faces[k]) != 0) {
+          continue;
+        }
+        const Diag& DB = s_diag[k];
+        if (DA.lo_p < DB.lo_p - diag_slack || DA.hi_p > DB.hi_p + diag_slack ||
+            DA.lo_m < DB.lo_m - diag_slack || DA.hi_m > DB.hi_m + diag_slack) {
+          continue;
+        }
+        const std::size_t ib = sorted[k];
+        const bool several = face_begin[ia + 1] - face_begin[ia] > 1 ||
+                             face_begin[ib + 1] - face_begin[ib] > 1;
+        if (several && !face_boxes_fit(ia, ib)) continue;
         bool contained = false;
         if (ia == ib) {
           contained = true;
         } else {
-          if (env_single[ia] && env_single[ib]) {
-            const Box2& A = env_box[ia];
-            const Box2& B = env_box[ib];
-            if (A.lo.x() < B.lo.x() - tol || A.lo.y() < B.lo.y() - tol ||
-                A.hi.x() > B.hi.x() + tol || A.hi.y() > B.hi.y() + tol) {
-              continue;
-            }
-          }
           ++g.stats_.environment_pair_tests;
           if (env_single[ia] && env_rect[ib]) {
             // b's region is its box and a's box lies inside it (tested above): a ⊆ b, given
             // the same face and material — the polygon test would say the same.
-            const EnvironmentContact& ca = env_rep[ia]->environment[0];
-            const EnvironmentContact& cb = env_rep[ib]->environment[0];
-            contained = ca.object_face == cb.object_face &&
-                        near(ca.mu, cb.mu, settings.value_tolerance) &&
-                        ca.material == cb.material;
+            const PreparedContact& ca = prepared[contact_begin[ia]];
+            const PreparedContact& cb = prepared[contact_begin[ib]];
+            contained = ca.face == cb.face && ca.material == cb.material &&
+                        near(ca.mu, cb.mu, settings.value_tolerance);
           } else {
-            contained = env_profile_contained(env_rep[ia]->environment,
-                                              env_rep[ib]->environment, settings);
+            contained = env_contained(ia, ib);
           }
         }
         if (!contained) continue;

@@ -99,8 +99,10 @@ StabilityProblemFile read_stability_problem(const std::string& path) {
   if (!in) throw InputError(path, "", "cannot open the file for reading");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  return parse_stability_problem(buffer.str(), path);
+}
 
+StabilityProblemFile parse_stability_problem(const std::string& text, const std::string& path) {
   json root;
   try {
     root = json::parse(text);

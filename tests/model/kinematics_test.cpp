@@ -33,6 +33,19 @@ void note_allocation() {
   }
 }
 }  // namespace
+// Not under AddressSanitizer, which owns malloc itself (an interposed malloc runs before ASan's
+// shadow memory exists and segfaults); the allocation test then skips.
+#if defined(__SANITIZE_ADDRESS__)
+#define HOLDFAST_KINEMATICS_TEST_COUNT_MALLOC 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define HOLDFAST_KINEMATICS_TEST_COUNT_MALLOC 0
+#endif
+#endif
+#ifndef HOLDFAST_KINEMATICS_TEST_COUNT_MALLOC
+#define HOLDFAST_KINEMATICS_TEST_COUNT_MALLOC 1
+#endif
+#if HOLDFAST_KINEMATICS_TEST_COUNT_MALLOC
 extern "C" __attribute__((weak)) void* malloc(std::size_t size) {
   note_allocation();
   return __libc_malloc(size);
@@ -45,6 +58,7 @@ extern "C" __attribute__((weak)) void* realloc(void* p, std::size_t size) {
   note_allocation();
   return __libc_realloc(p, size);
 }
+#endif
 
 namespace holdfast {
 namespace {

@@ -371,6 +371,89 @@ TEST(ContainmentTest, GraphAgreesWithPairwiseDefinition) {
   EXPECT_GT(relations, 300);  // the instance has real structure
 }
 
+// The fast build (sorted box sweep, per-face boxes, face/material masks, precomputed
+// half-planes) against the brute-force pairwise Def. 1 on a set built to stress it: many equal
+// and nested regions, 0-3 contacts per profile, polygons of 3-6 vertices, degenerate regions
+// (points, segments, empty), face ids 4 and 68 (equal modulo 64), near-equal mu, two materials,
+// vertices nudged just inside / outside the tolerance.
+TEST(ContainmentTest, FastBuildMatchesBruteForceOnNestedRegions) {
+  Rng rng(20261212);
+  const std::vector<BoxFace> faces = synthetic_box_faces(0.3, 0.2, 0.1);
+  const std::vector<int> face_ids = {4, 5, 68};
+  const std::vector<Eigen::Vector3d> gravities = {-Eigen::Vector3d::UnitZ(),
+                                                  Eigen::Vector3d::UnitY()};
+  std::vector<RobotContact> robots;
+  for (int k = 0; k < 3; ++k) robots.push_back(random_robot_contact(rng, k % 2 ? Arm::right : Arm::left, k));
+  std::vector<Poly> pool;
+  auto next_region = [&]() -> Poly {
+    const double r = rng.uniform(0, 1);
+    if (pool.empty() || r < 0.15) {
+      pool.push_back(random_region(rng, faces[4]));
+      return pool.back();
+    }
+    const Poly& from = pool[static_cast<std::size_t>(rng.integer(0, static_cast<int>(pool.size()) - 1))];
+    if (r < 0.40) return from;  // equal region
+    if (r < 0.85) {
+      pool.push_back(random_subregion(rng, from));  // nested
+      return pool.back();
+    }
+    if (r < 0.90) return {from.front()};                // a point on a vertex
+    if (r < 0.94) return {from[0], from[1]};             // an edge as a segment
+    if (r < 0.95) return {};                             // empty region
+    Poly nudged = from;  // one vertex pushed out by 0.5 or 50 times the tolerance
+    const double step = rng.chance(0.5) ? 0.5e-9 : 50e-9;
+    nudged[0] += step * (nudged[0] - nudged[1]).normalized();
+    return hull(nudged).size() == nudged.size() ? nudged : from;
+  };
+  std::vector<ContactProfile> profiles;
+  for (int i = 0; i < 500; ++i) {
+    ContactProfile p;
+    p.gravity_dir_object = gravities[static_cast<std::size_t>(rng.chance(0.8) ? 0 : 1)];
+    const int n_env = rng.chance(0.05) ? 0 : rng.integer(1, 3);
+    for (int k = 0; k < n_env; ++k) {
+      EnvironmentContact e;
+      e.object_face = face_ids[static_cast<std::size_t>(rng.chance(0.6) ? 0 : rng.integer(1, 2))];
+      e.region_face_m = next_region();
+      e.mu = rng.chance(0.9) ? 0.5 : (rng.chance(0.5) ? 0.5 + 1e-13 : 0.5 + 1e-6);
+      e.material = rng.chance(0.9) ? "wood" : "steel";
+      p.environment.push_back(e);
+    }
+    for (const RobotContact& r : robots) {
+      if (rng.chance(0.2)) p.robot.push_back(r);
+    }
+    profiles.push_back(p);
+    if (rng.chance(0.2)) profiles.push_back(p);  // equal profiles on adjacent nodes
+  }
+  const ContainmentGraph g = ContainmentGraph::build(profiles);
+  const int n = g.size();
+  ASSERT_EQ(n, static_cast<int>(profiles.size()));
+  std::int64_t relations = 0, multi_contact_relations = 0;
+  NodeSet up, down;
+  for (int a = 0; a < n; ++a) {
+    g.containers_of(a, up);
+    g.contained_in(a, down);
+    for (int b = 0; b < n; ++b) {
+      const ContactProfile& pa = profiles[static_cast<std::size_t>(a)];
+      const ContactProfile& pb = profiles[static_cast<std::size_t>(b)];
+      const bool expected = is_contained(pa, pb);
+      ASSERT_EQ(g.contains(b, a), expected) << "a " << a << " b " << b;
+      ASSERT_EQ(up.test(b), expected) << "a " << a << " b " << b;
+      ASSERT_EQ(down.test(b), is_contained(pb, pa)) << "a " << a << " b " << b;
+      if (a != b && expected) {
+        ++relations;
+        if (pa.environment.size() > 1) ++multi_contact_relations;
+      }
+    }
+  }
+  EXPECT_EQ(g.count_relations(), relations);
+  // The instance has real structure: many relations, also between multi-contact profiles, and
+  // the sweep skips most pairs.
+  EXPECT_GT(relations, 2000);
+  EXPECT_GT(multi_contact_relations, 200);
+  const std::int64_t env = g.stats().environment_profiles;
+  EXPECT_LT(g.stats().environment_pair_tests, env * (env - 1) / 2);
+}
+
 TEST(ContainmentTest, BadRegionsAndGravityAreReported) {
   std::vector<ContactProfile> profiles{simple_profile(), simple_profile()};
   std::reverse(profiles[1].environment[0].region_face_m.begin(),

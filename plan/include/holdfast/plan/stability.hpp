@@ -148,5 +148,9 @@ struct StabilityProblemFile {
 /// types, non-finite numbers, non-unit normals (|n| - 1 > 1e-6), negative mu, mass or limits,
 /// friction_edges < 3.
 [[nodiscard]] StabilityProblemFile read_stability_problem(const std::string& path);
+/// As read_stability_problem, from JSON text already in memory; `name_for_messages` stands for
+/// the file in InputError messages.
+[[nodiscard]] StabilityProblemFile parse_stability_problem(const std::string& text,
+                                                           const std::string& name_for_messages);
 
 }  // namespace holdfast

@@ -1,0 +1,2 @@
+object: [1, 2
+  mass_kg: {
