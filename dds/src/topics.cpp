@@ -118,13 +118,18 @@ struct Writer<Message>::Impl {
   }
 };
 
+// The topic of Message on a participant; writers and readers each own their topic handle.
+template <class Message>
+dds_entity_t create_topic(dds_entity_t participant) {
+  return check("create topic", dds_create_topic(participant, detail::Idl<Message>::descriptor(),
+                                                TopicTraits<Message>::kName, nullptr, nullptr));
+}
+
 template <class Message>
 Writer<Message>::Writer(Participant& participant, const TopicQos& qos)
     : impl_(std::make_unique<Impl>()) {
   const dds_entity_t p = participant.impl().participant;
-  impl_->topic = check("create topic",
-                       dds_create_topic(p, detail::Idl<Message>::descriptor(),
-                                        TopicTraits<Message>::kName, nullptr, nullptr));
+  impl_->topic = create_topic<Message>(p);
   QosHandle q;
   apply(qos, true, q.qos);
   impl_->writer = check("create writer", dds_create_writer(p, impl_->topic, q.qos, nullptr));
@@ -192,9 +197,7 @@ template <class Message>
 Reader<Message>::Reader(Participant& participant, const TopicQos& qos)
     : impl_(std::make_unique<Impl>()) {
   const dds_entity_t p = participant.impl().participant;
-  impl_->topic = check("create topic",
-                       dds_create_topic(p, detail::Idl<Message>::descriptor(),
-                                        TopicTraits<Message>::kName, nullptr, nullptr));
+  impl_->topic = create_topic<Message>(p);
   QosHandle q;
   apply(qos, false, q.qos);
   impl_->reader = check("create reader", dds_create_reader(p, impl_->topic, q.qos, nullptr));
