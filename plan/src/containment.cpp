@@ -298,35 +298,28 @@ bool same_gravity(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
   return (a - b).norm() <= s.gravity_tolerance_rad;
 }
 
+// True when every contact of `a` is matched by some contact of `b` under `matches`.
+template <class Contact, class Matches>
+bool every_contact_matched(const std::vector<Contact>& a, const std::vector<Contact>& b,
+                           Matches matches) {
+  return std::all_of(a.begin(), a.end(), [&](const Contact& ca) {
+    return std::any_of(b.begin(), b.end(), [&](const Contact& cb) { return matches(ca, cb); });
+  });
+}
+
 bool env_profile_contained(const std::vector<EnvironmentContact>& a,
                            const std::vector<EnvironmentContact>& b,
                            const ContainmentSettings& s) {
-  for (const EnvironmentContact& ca : a) {
-    bool covered = false;
-    for (const EnvironmentContact& cb : b) {
-      if (env_contact_covered(ca, cb, s)) {
-        covered = true;
-        break;
-      }
-    }
-    if (!covered) return false;
-  }
-  return true;
+  return every_contact_matched(a, b, [&](const EnvironmentContact& ca, const EnvironmentContact& cb) {
+    return env_contact_covered(ca, cb, s);
+  });
 }
 
 bool robot_profile_contained(const std::vector<RobotContact>& a,
                              const std::vector<RobotContact>& b, const ContainmentSettings& s) {
-  for (const RobotContact& ca : a) {
-    bool present = false;
-    for (const RobotContact& cb : b) {
-      if (robot_contact_equal(ca, cb, s)) {
-        present = true;
-        break;
-      }
-    }
-    if (!present) return false;
-  }
-  return true;
+  return every_contact_matched(a, b, [&](const RobotContact& ca, const RobotContact& cb) {
+    return robot_contact_equal(ca, cb, s);
+  });
 }
 
 // Byte keys for exact de-duplication of profiles.
