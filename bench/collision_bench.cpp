@@ -128,7 +128,9 @@ const StoolFixture& fixture() {
   return f;
 }
 
-void BM_FullCheck(benchmark::State& state) {
+// One full check per iteration (FK, body poses, FCL query) over a cycle of configurations.
+void run_full_checks(benchmark::State& state, const std::vector<Eigen::VectorXd>& configurations,
+                     const std::vector<AllowedPair>& allowed) {
   const StoolFixture& f = fixture();
   KinematicsWorkspace kinematics(f.robot);
   CollisionWorkspace ws(f.model);
@@ -137,68 +139,36 @@ void BM_FullCheck(benchmark::State& state) {
   long colliding = 0, checks = 0;
   const long allocations_before = g_allocations.load();
   for (auto _ : state) {
-    forward_kinematics(f.robot, kinematics, f.configurations[k]);
+    forward_kinematics(f.robot, kinematics, configurations[k]);
     scene_body_poses(f.model, kinematics, f.scene.initial.T_world_object, poses);
-    const CollisionResult r = in_collision(f.model, ws, poses, f.resting);
+    const CollisionResult r = in_collision(f.model, ws, poses, allowed);
     benchmark::DoNotOptimize(r);
     colliding += r.colliding ? 1 : 0;
     ++checks;
-    k = (k + 1) % f.configurations.size();
+    k = (k + 1) % configurations.size();
   }
   state.SetItemsProcessed(checks);
   state.counters["colliding_share"] = static_cast<double>(colliding) / static_cast<double>(checks);
   state.counters["allocs_per_check"] =
       static_cast<double>(g_allocations.load() - allocations_before) / static_cast<double>(checks);
 }
+
+void BM_FullCheck(benchmark::State& state) {
+  run_full_checks(state, fixture().configurations, fixture().resting);
+}
 BENCHMARK(BM_FullCheck);
 
 void BM_FullCheckNearNeutral(benchmark::State& state) {
-  const StoolFixture& f = fixture();
-  KinematicsWorkspace kinematics(f.robot);
-  CollisionWorkspace ws(f.model);
-  std::vector<Pose> poses = f.model.default_poses();
-  std::size_t k = 0;
-  long colliding = 0, checks = 0;
-  const long allocations_before = g_allocations.load();
-  for (auto _ : state) {
-    forward_kinematics(f.robot, kinematics, f.near_neutral[k]);
-    scene_body_poses(f.model, kinematics, f.scene.initial.T_world_object, poses);
-    const CollisionResult r = in_collision(f.model, ws, poses, f.resting);
-    benchmark::DoNotOptimize(r);
-    colliding += r.colliding ? 1 : 0;
-    ++checks;
-    k = (k + 1) % f.near_neutral.size();
-  }
-  state.SetItemsProcessed(checks);
-  state.counters["colliding_share"] = static_cast<double>(colliding) / static_cast<double>(checks);
-  state.counters["allocs_per_check"] =
-      static_cast<double>(g_allocations.load() - allocations_before) / static_cast<double>(checks);
+  run_full_checks(state, fixture().near_neutral, fixture().resting);
 }
 BENCHMARK(BM_FullCheckNearNeutral);
 
 // The same without the resting board's intended contact being measured: the board removed
 // from the query by ignoring its pairs with the supports (what FCL costs for the robot alone).
 void BM_FullCheckNearNeutralBoardIgnored(benchmark::State& state) {
-  const StoolFixture& f = fixture();
-  std::vector<AllowedPair> ignored = f.resting;
+  std::vector<AllowedPair> ignored = fixture().resting;
   for (AllowedPair& p : ignored) p.rule = PairRule::kIgnore;
-  KinematicsWorkspace kinematics(f.robot);
-  CollisionWorkspace ws(f.model);
-  std::vector<Pose> poses = f.model.default_poses();
-  std::size_t k = 0;
-  long checks = 0;
-  const long allocations_before = g_allocations.load();
-  for (auto _ : state) {
-    forward_kinematics(f.robot, kinematics, f.near_neutral[k]);
-    scene_body_poses(f.model, kinematics, f.scene.initial.T_world_object, poses);
-    const CollisionResult r = in_collision(f.model, ws, poses, ignored);
-    benchmark::DoNotOptimize(r);
-    ++checks;
-    k = (k + 1) % f.near_neutral.size();
-  }
-  state.SetItemsProcessed(checks);
-  state.counters["allocs_per_check"] =
-      static_cast<double>(g_allocations.load() - allocations_before) / static_cast<double>(checks);
+  run_full_checks(state, fixture().near_neutral, ignored);
 }
 BENCHMARK(BM_FullCheckNearNeutralBoardIgnored);
 
