@@ -15,6 +15,7 @@ holdfast_module(NAME plan
     src/contact_regions.cpp
     src/sampler.cpp
     src/arm_motion.cpp
+    src/plan.cpp
   PUBLIC
     holdfast::model
   PRIVATE

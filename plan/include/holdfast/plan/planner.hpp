@@ -1,0 +1,98 @@
+#pragma once
+// The whole planner (Alg. 1, issue 6): sample Q_s (line 1), build the operation graph (line 2),
+// search it (line 3), plan every configuration change (lines 4-6); when a change cannot be
+// planned within its budget, forbid that link and search again (lines 7-9). The result is a
+// Plan (plan.hpp), written as plan.json by plan_io.hpp.
+//
+// Typical use:
+//   const Scene scene = load_scene("examples/scenes/stool.yaml");
+//   const PlanResult result = plan_task(scene);
+//   if (result.ok()) write_plan_file(result.plan, "plan.json");
+
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "holdfast/model/robot_model.hpp"
+#include "holdfast/model/scene.hpp"
+#include "holdfast/model/settings.hpp"
+#include "holdfast/plan/find_stable.hpp"
+#include "holdfast/plan/manipulation.hpp"
+#include "holdfast/plan/plan.hpp"
+#include "holdfast/plan/sampler.hpp"
+
+namespace holdfast {
+
+/// Wall-clock budgets (s); infinity = none. When one runs out the planner stops cleanly with the
+/// best result so far, Plan::complete = false and PlanStatus::budget_exhausted.
+struct PlanBudgets {
+  double total_s = std::numeric_limits<double>::infinity();
+  double sample_s = std::numeric_limits<double>::infinity();
+  double graph_s = std::numeric_limits<double>::infinity();   ///< graph building + searches
+  double motion_s = std::numeric_limits<double>::infinity();  ///< all configuration changes
+};
+
+struct PlannerOptions {
+  FindStableMethod strategy = FindStableMethod::containment;
+  std::optional<SamplerResolution> resolution;  ///< nullopt: the scene's settings.sampler
+  std::optional<std::uint64_t> seed;            ///< nullopt: the scene's settings.sampler.seed
+  std::size_t target_count = 0;                 ///< 0: the resolution's own |Q_s|
+  int threads = 2;                              ///< sampler workers; the plan does not depend on it
+  ManipulationSettings manipulation;            ///< motion budgets and limits
+  /// Alg. 1 lines 7-9: at most this many links removed before giving up.
+  int max_removed_links = 200;
+  PlanBudgets budgets;
+  /// Also run the paper's baseline on the same Q_s (fills PlanStatistics::baseline_changes).
+  bool run_baseline = true;
+};
+
+/// Throws std::invalid_argument naming the field and value for options out of range.
+void validate(const PlannerOptions& options);
+
+/// Progress of a stage: `fraction` in [0, 1] of that stage; `detail` a short human text.
+struct PlanProgress {
+  std::string stage;  ///< "sample", "graph", "search", "motion"
+  double fraction = 0.0;
+  std::string detail;
+};
+using PlanProgressCallback = std::function<void(const PlanProgress&)>;
+
+enum class PlanStatus {
+  planned,
+  operation_impossible,  ///< no candidate is stable and accessible for some operation
+  no_feasible_sequence,  ///< every sequence needs a change that cannot be planned
+  budget_exhausted,      ///< a time budget ran out (plan incomplete)
+};
+/// "planned", "operation_impossible", "no_feasible_sequence", "budget_exhausted".
+[[nodiscard]] const char* to_string(PlanStatus status);
+
+struct PlanResult {
+  PlanStatus status = PlanStatus::no_feasible_sequence;
+  /// Human-readable: for an impossible operation its index, label and best margin; for no
+  /// feasible sequence the changes that failed; for a budget the stage that ran out.
+  std::string message;
+  int impossible_operation = -1;
+  double best_margin = std::numeric_limits<double>::quiet_NaN();
+  /// The plan (complete when status == planned; otherwise the best so far, complete = false).
+  Plan plan;
+
+  [[nodiscard]] bool ok() const { return status == PlanStatus::planned; }
+};
+
+/// Alg. 1 on `scene` with `robot` (the scene's URDF, loaded by the caller). Deterministic for
+/// the seed: the same scene, options and seed give the same plan whatever `threads` is (unless a
+/// wall-clock budget cuts a stage). Throws std::invalid_argument for invalid options.
+[[nodiscard]] PlanResult plan_task(const Scene& scene, const RobotModel& robot,
+                                   const PlannerOptions& options = {},
+                                   const PlanProgressCallback& progress = {});
+
+/// The same, loading the robot from scene.urdf_path (InputError when it cannot be read).
+[[nodiscard]] PlanResult plan_task(const Scene& scene, const PlannerOptions& options = {},
+                                   const PlanProgressCallback& progress = {});
+
+/// q0 of Alg. 1 from the scene: the initial object pose, the arms at their initial joints
+/// (neutral where not given), no contact the graph could share.
+[[nodiscard]] Candidate initial_configuration(const Scene& scene, const RobotModel& robot);
+
+}  // namespace holdfast
