@@ -26,8 +26,9 @@ include(cmake/HoldfastTargets.cmake)
 
 add_subdirectory(model)
 add_subdirectory(plan)
+add_subdirectory(view)   # pictures and the 3-D viewer of a plan (links holdfast::plan)
 add_subdirectory(execute)
-add_subdirectory(dds)   # links holdfast::plan; link holdfast::execute when dds converts its types
+add_subdirectory(dds)   # links holdfast::execute
 add_subdirectory(apps)
 
 if(HOLDFAST_BUILD_TESTS)

@@ -51,3 +51,14 @@ target_compile_definitions(holdfast_bench_agreement PRIVATE HOLDFAST_SOURCE_DIR=
 add_executable(holdfast_bench_arm_motion arm_motion_bench.cpp)
 target_link_libraries(holdfast_bench_arm_motion PRIVATE holdfast::plan benchmark::benchmark)
 target_compile_definitions(holdfast_bench_arm_motion PRIVATE HOLDFAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Verifying whole plans (issue 10): wall time per plan, rhs evaluations and steps per simulated
+# second; CVODE vs Simbody's integrators on one plan (a plain program: see the file).
+add_executable(holdfast_bench_verify verify_bench.cpp)
+target_link_libraries(holdfast_bench_verify PRIVATE holdfast::execute)
+
+# The whole planner (plan_task: sampling, operation graph, search, motions) on the four example
+# tasks at the fine (~1172) size: total time and the per-stage split (issue 6: <= 2 s per task).
+add_executable(holdfast_bench_plan plan_bench.cpp)
+target_link_libraries(holdfast_bench_plan PRIVATE holdfast::plan benchmark::benchmark)
+target_compile_definitions(holdfast_bench_plan PRIVATE HOLDFAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

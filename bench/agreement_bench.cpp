@@ -5,6 +5,7 @@
 // at scale 1 are drawn seeded, stratified by the margin at the applied scale: for a target t
 // drawn uniformly in a stratum the operation is scaled by m / t, so its margin there is t.
 // Plain program: agreement_bench [pairs_per_scene_and_stratum=10] [seed=7] [limit|planned] [pad_face_m]
+// [capped|uncapped]
 // (press force mode, see candidate_check.hpp); agreement_bench debug SCENE CAND OP SCALE.
 
 #include <chrono>
@@ -166,6 +167,8 @@ int main(int argc, char** argv) {
   pads.press_force =
       argc > 3 && std::string(argv[3]) == "planned" ? PressForce::planned : PressForce::limit;
   if (argc > 4) pads.pad_face_m = std::atof(argv[4]);
+  // "uncapped": the grasp model before the cap (candidate_check.hpp, cap_grasp_at_limit).
+  if (argc > 5 && std::string(argv[5]) == "uncapped") pads.cap_grasp_at_limit = false;
   std::mt19937_64 rng(seed);
   std::vector<PairResult> results;
   long infinite_margin = 0, nonpositive_margin = 0, pool_total = 0;
@@ -247,6 +250,7 @@ int main(int argc, char** argv) {
     }
   }
 
+  std::printf("\n# grasp pads %s at the force limit\n", pads.cap_grasp_at_limit ? "capped" : "NOT capped");
   std::printf("\n# %zu pairs (pad face %.3f m, press force: %s; seed %llu; pool %ld finite-margin pairs, %ld with infinite margin and "
               "%ld with no positive scale left out)\n",
               results.size(), pads.pad_face_m, pads.press_force == PressForce::limit ? "limit" : "planned",

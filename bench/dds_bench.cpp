@@ -47,35 +47,40 @@ hd::Participant loopback() {
 
 constexpr int kPlanPoints = 200;
 
+// A holdfast::Plan of the size of a long task; statistics.total_s carries the send time.
 hd::PlanMessage big_plan() {
-  hd::PlanMessage plan;
-  plan.request_id = "bench-plan";
-  plan.scene = "bench";
+  hd::PlanMessage message;
+  message.request_id = "bench-plan";
+  holdfast::Plan& plan = message.plan;
+  plan.scene_name = "bench";
   for (int c = 0; c < 20; ++c) {
-    hd::ConfigurationMessage config;
-    config.left_rad.fill(0.1 * c);
-    config.right_rad.fill(-0.1 * c);
-    for (int k = 0; k < 3; ++k) {
-      hd::ContactMessage contact;
-      contact.site = "site-" + std::to_string(k);
-      contact.region_object_m.assign(4, Eigen::Vector3d(0.1, 0.2, 0.3));
-      config.contacts.push_back(contact);
+    holdfast::PlannedConfiguration config;
+    config.q.q_left.fill(0.1 * c);
+    config.q.q_right.fill(-0.1 * c);
+    for (int k = 0; k < 2; ++k) {
+      holdfast::EnvironmentContact contact;
+      contact.material = "wood/foam";
+      contact.region_face_m.assign(4, Eigen::Vector2d(0.1, 0.2));
+      config.q.profile.environment.push_back(contact);
     }
+    holdfast::RobotContact grasp;
+    grasp.points_object.resize(4);
+    config.q.profile.robot.push_back(grasp);
     plan.configurations.push_back(config);
-    hd::SegmentMessage segment;
-    segment.configuration = static_cast<std::uint32_t>(c);
-    segment.first_operation = static_cast<std::uint32_t>(3 * c);
-    segment.last_operation = static_cast<std::uint32_t>(3 * c + 2);
+    holdfast::PlanSegment segment;
+    segment.configuration = c;
+    segment.first_operation = 3 * c;
+    segment.last_operation = 3 * c + 2;
     segment.margins = {1.5, 1.25, 2.0};
     plan.segments.push_back(segment);
   }
   for (int t = 0; t < 19; ++t) {
-    hd::TrajectoryMessage trajectory;
-    trajectory.from_configuration = static_cast<std::uint32_t>(t);
-    trajectory.to_configuration = static_cast<std::uint32_t>(t + 1);
+    holdfast::Trajectory trajectory;
+    trajectory.from = t;
+    trajectory.to = t + 1;
     for (int st = 0; st < 5; ++st) {
-      hd::StepMessage step;
-      step.kind = static_cast<hd::StepKind>(st);
+      holdfast::TrajectoryStep step;
+      step.kind = static_cast<holdfast::StepKind>(st);
       step.points.resize(kPlanPoints);
       for (int k = 0; k < kPlanPoints; ++k) step.points[k].t_s = 0.01 * k;
       trajectory.steps.push_back(step);
@@ -83,8 +88,7 @@ hd::PlanMessage big_plan() {
     plan.trajectories.push_back(trajectory);
   }
   plan.operations.resize(60);
-  plan.statistics.stage_times = {{"sent_at_s", 0.0}};
-  return plan;
+  return message;
 }
 
 int subscriber(long n) {
@@ -127,13 +131,13 @@ int subscriber(long n) {
     std::printf("subscriber: no plan\n");
     return 1;
   }
-  const double plan_latency_s = now_s() - plan.statistics.stage_times.at(0).seconds;
+  const double plan_latency_s = now_s() - plan.plan.statistics.total_s;
   std::size_t points = 0;
-  for (const auto& t : plan.trajectories)
+  for (const auto& t : plan.plan.trajectories)
     for (const auto& st : t.steps) points += st.points.size();
   std::printf("plan      : %zu configurations, %zu trajectory points (about %.1f MB of CDR) "
               "written to decoded in %.1f ms\n",
-              plan.configurations.size(), points, points * 192.0 / 1e6, plan_latency_s * 1e3);
+              plan.plan.configurations.size(), points, points * 192.0 / 1e6, plan_latency_s * 1e3);
   return in_order ? 0 : 1;
 }
 
@@ -179,7 +183,7 @@ int publisher(long n, double rate_hz) {
   hd::Writer<hd::PlanMessage> plans(participant);
   if (plans.wait_for_readers(1, 20s) != hd::WaitStatus::kOk) return 1;
   hd::PlanMessage plan = big_plan();
-  plan.statistics.stage_times[0].seconds = now_s();
+  plan.plan.statistics.total_s = now_s();
   if (plans.write(plan) != hd::WriteStatus::kOk) return 1;
   return plans.wait_for_acks(30s) == hd::WaitStatus::kOk ? 0 : 1;
 }

@@ -1,8 +1,7 @@
 # holdfast::dds — holdfast's DDS topics (Plan, ExecutionState, PlanRequest, PlanStatus) over
 # Cyclone DDS's C API (issue 7). Owns Cyclone DDS (private: no Cyclone header is public).
-# Links holdfast::plan now. TODO(issue 7): add holdfast::execute to PUBLIC when
-# src/conversion.cpp converts from execute's state types (the module exists; nothing in dds uses
-# it yet, so linking it now would only pull Simbody into every dds consumer's build).
+# Links holdfast::execute (the layer below: ExecutionSample of execute/plan_verify.hpp is what the
+# state stream carries).
 
 # IDL -> C (holdfast.c/.h in the binary dir). The interface target only carries the generated
 # sources and include dir into holdfast_dds, so it is linked for the build tree only and the
@@ -18,10 +17,11 @@ holdfast_module(NAME dds
   SOURCES
     src/conversion.cpp
     src/participant.cpp
+    src/service.cpp
     src/topics.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/loopback_config.cpp
   PUBLIC
-    holdfast::plan
+    holdfast::execute
   PRIVATE
     CycloneDDS::ddsc $<BUILD_INTERFACE:holdfast_dds_idl>
 )

@@ -11,3 +11,7 @@ function(holdfast_example name)
 endfunction()
 
 holdfast_example(01_load_scene holdfast::model)
+holdfast_example(02_plan_task holdfast::plan)
+# Needs a running `holdfast serve`: no smoke test here; tests/dds/serve_client.sh runs it.
+add_executable(03_dds_client 03_dds_client.cpp)
+target_link_libraries(03_dds_client PRIVATE holdfast::dds)

@@ -8,6 +8,7 @@ holdfast_module(NAME execute
     src/cvode_simbody.cpp
     src/operation_check.cpp
     src/physics_scene.cpp
+    src/plan_verify.cpp
     src/robot_dynamics.cpp
     src/robot_tree.cpp
     src/scene_builders.cpp

@@ -14,8 +14,13 @@ holdfast_module(NAME plan
     src/access.cpp
     src/contact_regions.cpp
     src/sampler.cpp
+    src/sampler_reach.cpp
     src/arm_motion.cpp
+    src/manipulation.cpp
     src/plan.cpp
+    src/plan_io.cpp
+    src/plan_check.cpp
+    src/planner.cpp
   PUBLIC
     holdfast::model
   PRIVATE

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang, ASan+UBSan) and runs each for SECONDS (default 120).
-# Seed corpora: examples/scenes, robots/baxter/baxter.urdf, tests/data (incl. tests/data/fuzz).
+# Targets: every holdfast_fuzzer(...) in fuzz/CMakeLists.txt (or $FUZZERS).
+# Seed corpora: examples/scenes, robots/baxter/baxter.urdf, tests/data (incl. tests/data/fuzz/<x>
+# for target fuzz_<x> or <x>_fuzzer).
 # Working corpora and crash files go to $build/fuzz-work/<target>/; a crash input found should be
 # copied to tests/data/fuzz/<parser>/ as a regression case (tests/model/fuzz_regression_test.cpp).
 # Usage: bash scripts/fuzz.sh [SECONDS]   (env: HOLDFAST_FUZZ_BUILD_DIR, HOLDFAST_JOBS, FUZZERS)
@@ -9,7 +11,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=${1:-120}
 build=${HOLDFAST_FUZZ_BUILD_DIR:-$root/build-fuzz}
 jobs=${HOLDFAST_JOBS:-2}
-fuzzers=${FUZZERS:-fuzz_scene_yaml fuzz_urdf fuzz_stability_json}
+all_fuzzers=$(sed -n 's/^holdfast_fuzzer(\([A-Za-z0-9_]*\).*/\1/p' "$root/fuzz/CMakeLists.txt" | tr '\n' ' ')
+fuzzers=${FUZZERS:-$all_fuzzers}
 
 CC=${CC:-clang} CXX=${CXX:-clang++} cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DHOLDFAST_BUILD_FUZZERS=ON -DHOLDFAST_SANITIZE=address,undefined \
@@ -22,7 +25,9 @@ seed_dirs() {  # target -> seed folders/files
   case "$1" in
     fuzz_scene_yaml) echo "$root/examples/scenes $root/tests/data/scene $root/tests/data/fuzz/scene" ;;
     fuzz_urdf) echo "$root/robots/baxter $root/tests/data/scene/tiny.urdf $root/tests/data/fuzz/urdf" ;;
-    fuzz_stability_json) echo "$root/tests/data/stability $root/tests/data/fuzz/stability" ;;
+    fuzz_stability_json) echo "$root/tests/data/stability $root/tests/data/degenerate $root/tests/data/fuzz/stability" ;;
+    *) local stem=${1#fuzz_}; stem=${stem%_fuzzer}
+       echo "$root/tests/data/$stem $root/tests/data/fuzz/$stem" ;;
   esac
 }
 ext_of() {
@@ -52,9 +57,9 @@ for f in $fuzzers; do
   "$build/fuzz/$f" "$work/corpus" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
     -max_len=262144 -print_final_stats=1 -artifact_prefix="$work/artifacts/" \
     >"$work/log.txt" 2>&1 || rc=$?
-  grep -E "stat::number_of_executed_units|Done [0-9]+ runs" "$work/log.txt" | tail -2 || true
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/log.txt" | tail -1)
   crashes=$(ls "$work/artifacts" | wc -l)
-  echo "$f: exit $rc, artifacts $crashes (in $work/artifacts, log $work/log.txt)"
+  echo "$f: ${seconds} s, ${execs:-?} executions, exit $rc, artifacts $crashes (in $work/artifacts, log $work/log.txt)"
   [ "$rc" -eq 0 ] || status=1
 done
 exit "$status"

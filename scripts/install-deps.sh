@@ -20,7 +20,15 @@ packages=(
   iproute2 util-linux
   # an independent DDS vendor for the interop test (fastddsgen needs Java)
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  # the 3-D viewer's browser test (headless Chromium driven by playwright-core from npm)
+  chromium
 )
+# The viewer's JavaScript is bundled at build time with node and npm (viewer/, view/CMakeLists.txt).
+# Debian's nodejs and npm only where no node is installed (a NodeSource node brings its own npm,
+# which Debian's npm package would conflict with).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -34,6 +34,7 @@ holdfast_test(holdfast_model_tests
     model/collision_test.cpp
     model/scene_collision_test.cpp
     model/fuzz_regression_test.cpp
+    model/degenerate_scene_test.cpp
   LIBS holdfast::model)
 
 holdfast_test(holdfast_plan_tests
@@ -50,7 +51,18 @@ holdfast_test(holdfast_plan_tests
     plan/access_test.cpp
     plan/sampler_test.cpp
     plan/arm_motion_test.cpp
+    plan/manipulation_test.cpp
     plan/fuzz_regression_test.cpp
+    plan/degenerate_test.cpp
+    plan/plan_io_test.cpp
+    plan/plan_check_test.cpp
+  LIBS holdfast::plan)
+
+# The whole planner (Alg. 1, plan_task) on real scenes with real motion planning: its own
+# executable, so the plan suite stays quick (these take tens of seconds).
+holdfast_test(holdfast_planner_tests
+  SOURCES
+    plan/planner_test.cpp
   LIBS holdfast::plan)
 
 # Stability check against Debian's Clp (linked only here) and the no-allocation check.
@@ -69,6 +81,8 @@ holdfast_test(holdfast_apps_tests
     apps/check_stability_test.cpp
     apps/sample_test.cpp
     apps/bench_test.cpp
+    apps/plan_test.cpp
+    apps/verify_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(holdfast_apps_tests holdfast)
 
@@ -85,6 +99,7 @@ holdfast_test(holdfast_execute_tests
     execute/candidate_check_test.cpp
     execute/cvode_simbody_test.cpp
     execute/operation_check_test.cpp
+    execute/plan_verify_test.cpp
     execute/robot_dynamics_test.cpp
     execute/robot_grasp_test.cpp
     execute/scene_builders_test.cpp
@@ -96,4 +111,36 @@ target_include_directories(holdfast_execute_tests PRIVATE ${PROJECT_SOURCE_DIR}/
 # private network namespace (tests/dds/netns.sh).
 if(TARGET holdfast_dds)
   add_subdirectory(dds)
+endif()
+
+# Pictures and the 3-D viewer (issue 8): SVG writer unit tests, `holdfast render` on a plan file,
+# and viewer.html in headless Chromium (skipped, not passed, when Chromium is missing).
+holdfast_test(holdfast_view_tests
+  SOURCES
+    view/svg_test.cpp
+    view/render_test.cpp
+    view/synthetic_plan.cpp
+  LIBS holdfast::view nlohmann_json::nlohmann_json)
+add_dependencies(holdfast_view_tests holdfast)
+add_executable(holdfast_view_fixture view/write_fixture_plan.cpp view/synthetic_plan.cpp)
+target_link_libraries(holdfast_view_fixture PRIVATE holdfast::plan)
+target_include_directories(holdfast_view_fixture PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(holdfast_view_fixture PRIVATE ${HOLDFAST_TEST_DEFINES})
+set(HOLDFAST_VIEW_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/view_browser)
+add_test(NAME view.fixture_plan COMMAND holdfast_view_fixture ${HOLDFAST_VIEW_TEST_DIR})
+set_tests_properties(view.fixture_plan PROPERTIES FIXTURES_SETUP view_plan)
+add_test(NAME view.render_command
+  COMMAND holdfast render ${HOLDFAST_VIEW_TEST_DIR}/plan.json -o ${HOLDFAST_VIEW_TEST_DIR}/out)
+set_tests_properties(view.render_command PROPERTIES FIXTURES_REQUIRED view_plan FIXTURES_SETUP view_html
+  PASS_REGULAR_EXPRESSION "configuration_2.svg")
+if(HOLDFAST_BUILD_VIEWER)
+  add_test(NAME view.browser
+    COMMAND ${HOLDFAST_NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/view/viewer_browser_test.mjs
+      --html ${HOLDFAST_VIEW_TEST_DIR}/out/viewer.html --node-modules ${HOLDFAST_VIEWER_NODE_MODULES}
+      --configurations 3 --operations 28 --screenshot ${HOLDFAST_VIEW_TEST_DIR}/out/viewer.png)
+  set_tests_properties(view.browser PROPERTIES FIXTURES_REQUIRED view_html SKIP_RETURN_CODE 77 TIMEOUT 180)
+else()
+  add_test(NAME view.browser COMMAND sh -c
+    "echo 'SKIPPED: built with HOLDFAST_BUILD_VIEWER=OFF (node/npm missing): no viewer.html to test'; exit 77")
+  set_tests_properties(view.browser PROPERTIES SKIP_RETURN_CODE 77)
 endif()

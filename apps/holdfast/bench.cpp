@@ -24,6 +24,7 @@
 #include "holdfast/model/output_file.hpp"
 #include "holdfast/model/robot_model.hpp"
 #include "holdfast/model/scene_loader.hpp"
+#include "holdfast/plan/planner.hpp"
 #include "holdfast/plan/sampler.hpp"
 #include "holdfast/plan/stable_sequence.hpp"
 
@@ -125,32 +126,6 @@ std::string machine_description() {
   return text;
 }
 
-// The q0 of Alg. 1: the scene's initial object pose, arms at their initial joints, no contact
-// the graph could share (so leaving it costs a change, as in the paper's counts).
-Candidate initial_candidate(const Scene& scene, const RobotModel& robot) {
-  Candidate q0;
-  q0.T_world_object = scene.initial.T_world_object;
-  auto arm_joints = [&](const ArmJoints& given, const char* side) {
-    Eigen::Matrix<double, 7, 1> q = Eigen::Matrix<double, 7, 1>::Zero();
-    if (given) {
-      for (int i = 0; i < 7; ++i) q[i] = (*given)[static_cast<std::size_t>(i)];
-    } else {
-      for (const ArmChain& arm : robot.arms()) {
-        if (arm.name == side) q = arm.neutral;
-      }
-    }
-    return q;
-  };
-  q0.q_left = arm_joints(scene.initial.left_arm_rad, "left");
-  q0.q_right = arm_joints(scene.initial.right_arm_rad, "right");
-  q0.gripper_left_m = scene.initial.left_gripper_opening_m;
-  q0.gripper_right_m = scene.initial.right_gripper_opening_m;
-  q0.profile.gravity_dir_object =
-      scene.initial.T_world_object.linear().transpose() *
-      scene.environment.gravity_world_m_s2().normalized();
-  return q0;
-}
-
 // One line per configuration of a sequence: where the object rests, what the grippers do, and
 // which operations it holds the object for.
 std::string describe_sequence(const Scene& scene, const SampledCandidates& sampled,
@@ -206,7 +181,7 @@ Row run_row(const Scene& scene, const RobotModel& robot, const std::string& task
   row.sampling_s = sampled.counts.wall_s;
   std::fprintf(stderr, " %d candidates in %.2f s;", row.candidates, row.sampling_s);
 
-  const Candidate q0 = initial_candidate(scene, robot);
+  const Candidate q0 = initial_configuration(scene, robot);
   const double gravity_mps2 = scene.environment.gravity_world_m_s2().norm();
   auto run_method = [&](FindStableMethod method, MethodFigures& figures) {
     StableSequenceSettings settings;

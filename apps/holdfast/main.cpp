@@ -18,7 +18,11 @@ Command register_check_scene(CLI::App& app);
 Command register_fk(CLI::App& app);
 Command register_check_stability(CLI::App& app);
 Command register_sample(CLI::App& app);
+Command register_plan(CLI::App& app);
 Command register_bench(CLI::App& app);
+Command register_render(CLI::App& app);
+Command register_verify(CLI::App& app);
+Command register_serve(CLI::App& app);
 }  // namespace holdfast::app
 
 int main(int argc, char** argv) {
@@ -34,7 +38,11 @@ int main(int argc, char** argv) {
       register_fk,
       register_check_stability,
       register_sample,
+      register_plan,
       register_bench,
+      register_render,
+      register_verify,
+      register_serve,
   };
   std::map<const CLI::App*, CommandRun> runs;
   for (CommandRegistrar registrar : kCommands) {

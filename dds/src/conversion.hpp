@@ -41,14 +41,16 @@ template <class Message>
 struct Scratch {};
 template <>
 struct Scratch<PlanMessage> {
+  std::vector<holdfast_Operation> operations;
   std::vector<holdfast_Configuration> configurations;
-  std::vector<holdfast_Contact> contacts;      // all configurations' contacts, in order
-  std::vector<holdfast_Vector3> vertices;      // all contacts' region vertices, in order
+  std::vector<holdfast_EnvironmentContact> environment;  // all configurations', in order
+  std::vector<holdfast_Vector2> vertices;                 // all environment regions', in order
+  std::vector<holdfast_RobotContact> robot;   // configurations' contacts, then steps' holding
+  std::vector<holdfast_PointContact> points_object;       // all robot contacts' points
   std::vector<holdfast_Segment> segments;
   std::vector<holdfast_Trajectory> trajectories;
   std::vector<holdfast_Step> steps;            // all trajectories' steps, in order
   std::vector<holdfast_TrajectoryPoint> points;  // all steps' points, in order
-  std::vector<holdfast_Operation> operations;
   std::vector<holdfast_StageTime> stage_times;
 };
 

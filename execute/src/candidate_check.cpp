@@ -93,6 +93,8 @@ PhysicsScene physics_scene_from_candidate(
       if (contact.kind == RobotContactKind::grasp) {
         pad.kp_N_per_m = pads.grasp_kp_N_per_m;  // set point 0: where it started
         pad.kd_N_s_per_m = pads.grasp_kd_N_s_per_m;
+        // A finger pushes at most with the gripper's force limit (the QP's per-point bound).
+        if (pads.cap_grasp_at_limit) pad.max_drive_force_N = contact.max_normal_force_N;
       } else {
         pad.kp_N_per_m = 0.0;
         pad.kd_N_s_per_m = pads.press_kd_N_s_per_m;

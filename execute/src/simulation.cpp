@@ -1,5 +1,6 @@
 #include "holdfast/execute/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -164,6 +165,7 @@ class SceneForce : public SimTK::Force::Custom::Implementation {
       double f = pad.force_N ? pad.force_N(t) : 0.0;
       const double q_ref = pad.position_m ? pad.position_m(t) : 0.0;
       f += pad.kp_N_per_m * (q_ref - q) - pad.kd_N_s_per_m * u;
+      if (pad.max_drive_force_N > 0.0) f = std::min(f, pad.max_drive_force_N);
       f -= pad.mass_kg * scene_.gravity_world_mps2.dot(pad.press_direction_world);
       model_.pads[p].applyOneMobilityForce(state, 0, f, mobility_forces);
     }
@@ -184,8 +186,9 @@ class SceneForce : public SimTK::Force::Custom::Implementation {
         const Pose T_wt = T_wo * load.T_object_tool;
         const Wrench w_tool = load.wrench_tool(t);
         Wrench w_world;  // about the tool origin, world axes
-        w_world.force_N = T_wt.linear() * w_tool.force_N;
-        w_world.torque_Nm = T_wt.linear() * w_tool.torque_Nm;
+        w_world.force_N = load.world_axes ? w_tool.force_N : Eigen::Vector3d(T_wt.linear() * w_tool.force_N);
+        w_world.torque_Nm =
+            load.world_axes ? w_tool.torque_Nm : Eigen::Vector3d(T_wt.linear() * w_tool.torque_Nm);
         body_forces[object_index] += spatial_force(w_world, T_wt.translation(), T_wo.translation());
       }
     }

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -89,8 +91,14 @@ class Reader {
     if (!std::isfinite(value)) {
       fail(key, node, "expected a finite number, got '" + text + "'");
     }
+    // Larger magnitudes overflow the products made of them (mass times gravity, size cubed):
+    // no physical scene in SI units needs them (docs/degenerate-inputs.md).
+    if (std::abs(value) > kMaxMagnitude) {
+      fail(key, node, "expected a number of magnitude at most 1e100, got '" + text + "'");
+    }
     return value;
   }
+  static constexpr double kMaxMagnitude = 1e100;
   double positive(const YAML::Node& node, const std::string& key) const {
     const double value = number(node, key);
     if (!(value > 0.0)) fail(key, node, "must be > 0, got " + describe(node));
@@ -242,7 +250,7 @@ std::vector<PlacedShape> read_boxes(const Reader& r, const YAML::Node& node,
   return boxes;
 }
 
-ObjectModel read_object(const Reader& r, const YAML::Node& node) {
+ObjectModel read_object_unchecked(const Reader& r, const YAML::Node& node) {
   const Map map(r, node, "object",
                 {"name", "material", "boxes", "mass_kg", "density_kg_m3", "com_object_m",
                  "inertia_com_object_kgm2"});
@@ -294,6 +302,38 @@ ObjectModel read_object(const Reader& r, const YAML::Node& node) {
   }
   mass.inertia_com_object_kgm2 = I;
   return ObjectModel(name, std::move(boxes), mass, material);
+}
+
+// The object, with its derived mass properties checked: sizes and densities that are each
+// finite can still give a volume that underflows to 0 (three sizes of 1e-150 m) or a mass or
+// inertia that overflows (density 1e100 kg/m^3 of a 1e10 m box); ObjectModel then throws
+// std::invalid_argument, which is bad input here, not a programming error.
+ObjectModel read_object(const Reader& r, const YAML::Node& node) {
+  std::optional<ObjectModel> object;
+  try {
+    object.emplace(read_object_unchecked(r, node));
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    r.fail("object", node, std::string("the boxes and mass give no usable mass properties: ") +
+                               e.what());
+  }
+  const MassProperties& m = object->mass_properties();
+  const double volume_m3 = object->volume_m3();
+  if (!(volume_m3 > 0.0) || !std::isfinite(volume_m3)) {
+    r.fail("object.boxes", node["boxes"],
+           "the boxes' total volume must be > 0 and finite, got " + format_number(volume_m3) +
+               " m^3");
+  }
+  if (!std::isfinite(m.mass_kg) || !m.com_object_m.allFinite() ||
+      !m.inertia_com_object_kgm2.allFinite()) {
+    r.fail("object", node,
+           "the mass properties overflow: mass " + format_number(m.mass_kg) +
+               " kg, inertia diagonal " + format_number(m.inertia_com_object_kgm2(0, 0)) + ", " +
+               format_number(m.inertia_com_object_kgm2(1, 1)) + ", " +
+               format_number(m.inertia_com_object_kgm2(2, 2)) + " kg m^2");
+  }
+  return std::move(*object);
 }
 
 EnvironmentModel read_environment(const Reader& r, const YAML::Node& node) {
@@ -418,7 +458,14 @@ FacePath read_path_shape(const Reader& r, const Map& path) {
     const Eigen::Vector2d end = r.vector<2>(end_node, path.child("end_m"));
     if ((end - start).norm() <= 0.0) r.fail(path.child("end_m"), end_node, "must differ from start_m");
     const double amplitude = r.number(path.get("amplitude_m"), path.child("amplitude_m"));
-    const double periods = r.positive(path.get("periods"), path.child("periods"));
+    const YAML::Node periods_node = path.get("periods");
+    const double periods = r.positive(periods_node, path.child("periods"));
+    // 256 path pieces per period: a cap keeps the path's memory bounded (and the piece count
+    // inside an int; 1e12 periods was undefined behaviour and then an out-of-memory abort).
+    if (periods > 1000.0) {
+      r.fail(path.child("periods"), periods_node,
+             "must be at most 1000, got " + describe(periods_node));
+    }
     return sine_path(start, end, amplitude, periods);
   }
   r.fail(path.child("shape"), shape_node,

@@ -544,4 +544,87 @@ ArmMotionResult plan_arm_motion(const RobotModel& robot, const CollisionModel& c
   return finish(ArmMotionStatus::solved, {});
 }
 
+namespace {
+
+const ArmChain& chain_of(const RobotModel& robot, Arm arm, const char* caller) {
+  const auto arm_index = static_cast<std::size_t>(arm);
+  if (arm_index >= robot.arms().size() || robot.arms()[arm_index].name != to_string(arm)) {
+    throw std::invalid_argument(std::string(caller) + ": the robot has no " + to_string(arm) +
+                                " arm");
+  }
+  return robot.arms()[arm_index];
+}
+
+}  // namespace
+
+ArmPathCheck check_arm_path(const RobotModel& robot, const CollisionModel& collision_model,
+                            const ArmMotionScene& scene, Arm arm,
+                            const std::vector<ArmVector>& path,
+                            const std::vector<AllowedPair>& extra_allowed,
+                            const ArmMotionSettings& settings) {
+  validate(settings);
+  if (scene.q_robot.size() != robot.num_q()) {
+    throw std::invalid_argument("check_arm_path: scene.q_robot has " +
+                                std::to_string(scene.q_robot.size()) + " entries, expected " +
+                                std::to_string(robot.num_q()) + " (RobotModel::num_q)");
+  }
+  const ArmChain& chain = chain_of(robot, arm, "check_arm_path");
+  ArmPathCheck result;
+  if (path.empty()) return result;
+  MotionContext ctx(robot, collision_model, chain);
+  ctx.q = scene.q_robot;
+  ctx.T_world_object = scene.T_world_object;
+  ctx.T_gripper_object = scene.T_gripper_object;
+  ctx.allowed = extra_allowed;
+  ctx.max_link_step_m = settings.max_link_step_m;
+  ctx.max_joint_step_rad = settings.max_joint_step_rad;
+  if (scene.T_gripper_object) {
+    const int object = object_body(collision_model);
+    if (object >= 0) {
+      for (int b : hand_bodies(collision_model, robot, chain)) {
+        ctx.allowed.push_back({b, object, PairRule::kTouch});
+      }
+    }
+  }
+  const auto fail = [&](std::string message) {
+    result.free = false;
+    result.message = std::move(message);
+    result.checks = ctx.checks;
+    return result;
+  };
+  for (std::size_t w = 0; w < path.size(); ++w) {
+    if (!ctx.in_limits(path[w])) {
+      return fail("waypoint " + std::to_string(w) + " outside the joint limits");
+    }
+  }
+  if (!ctx.collision_free(path.front())) return fail("waypoint 0: " + ctx.describe_collision());
+  ctx.compute_reach();
+  for (std::size_t w = 1; w < path.size(); ++w) {
+    const ArmVector& a = path[w - 1];
+    const ArmVector& b = path[w];
+    const int n = ctx.edge_steps(a, b);
+    for (int k = 1; k <= n; ++k) {
+      const double f = static_cast<double>(k) / n;
+      if (!ctx.collision_free(k == n ? b : ArmVector(a + f * (b - a)))) {
+        std::ostringstream os;
+        os << "segment " << w - 1 << "-" << w << " at " << f << ": " << ctx.describe_collision();
+        return fail(os.str());
+      }
+    }
+  }
+  result.checks = ctx.checks;
+  return result;
+}
+
+std::vector<ArmTrajectoryPoint> time_arm_path(const RobotModel& robot, Arm arm,
+                                              const std::vector<ArmVector>& path,
+                                              const ArmMotionSettings& settings,
+                                              double& duration_s) {
+  validate(settings);
+  const ArmChain& chain = chain_of(robot, arm, "time_arm_path");
+  const ArmVector velocity_limit = velocity_limits(robot, chain, settings.velocity_scale);
+  return time_path(path, velocity_limit, settings.acceleration_limit_rad_s2,
+                   settings.sample_period_s, duration_s);
+}
+
 }  // namespace holdfast

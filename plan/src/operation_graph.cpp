@@ -127,6 +127,10 @@ OperationGraph::OperationGraph(const std::vector<Candidate>& candidates, const C
     left_key_[node] = dense_id(arm_ids, arm_key(c, Arm::left));
     right_key_[node] = dense_id(arm_ids, arm_key(c, Arm::right));
   }
+  // Placements: the environment key, except that q0 (when not in Q_s) is its own placement.
+  placement_ = env_key_;
+  placement_count_ = static_cast<int>(env_ids.size());
+  if (start_node_ == n_) placement_[static_cast<std::size_t>(n_)] = placement_count_++;
   if (arm_ids.size() >= (std::size_t{1} << 16)) {
     throw std::invalid_argument("OperationGraph: more than 65535 distinct arm contacts");
   }
@@ -158,6 +162,10 @@ int OperationGraph::node_of(int candidate_or_start) const {
                             " outside [0, " + std::to_string(n_) + ")");
   }
   return candidate_or_start;
+}
+
+int OperationGraph::placement(int candidate_or_start) const {
+  return placement_[static_cast<std::size_t>(node_of(candidate_or_start))];
 }
 
 int OperationGraph::weight(int from, int to) const {
@@ -208,6 +216,28 @@ SearchResult OperationGraph::search(const SearchOptions& options) const {
     forbidden.insert(pair_key(a, b));
     has_forbidden_in[static_cast<std::size_t>(b)] = 1;
   }
+  // Forbidden placement pairs (a hash set; a flag per placement that has one coming in).
+  std::unordered_set<std::uint64_t> place_forbidden;
+  std::vector<char> place_has_forbidden_in(static_cast<std::size_t>(placement_count_), 0);
+  for (const auto& [pa, pb] : options.forbidden_placements) {
+    if (pa < 0 || pb < 0 || pa >= placement_count_ || pb >= placement_count_) {
+      throw std::out_of_range("OperationGraph::search: forbidden placement pair (" +
+                              std::to_string(pa) + ", " + std::to_string(pb) +
+                              ") outside [0, " + std::to_string(placement_count_) + ")");
+    }
+    if (pa == pb) continue;
+    place_forbidden.insert(pair_key(pa, pb));
+    place_has_forbidden_in[static_cast<std::size_t>(pb)] = 1;
+  }
+  // Whether the link a -> b (a != b) may be used.
+  const auto allowed = [&](int a, int b) {
+    const int pb = placement_[static_cast<std::size_t>(b)];
+    if (place_has_forbidden_in[static_cast<std::size_t>(pb)] &&
+        place_forbidden.count(pair_key(placement_[static_cast<std::size_t>(a)], pb)) != 0) {
+      return false;
+    }
+    return !has_forbidden_in[static_cast<std::size_t>(b)] || forbidden.count(pair_key(a, b)) == 0;
+  };
 
   // Layer state: cost of each node of the previous / current column (stamped by layer).
   std::vector<int> prev_w(nodes, kInf), prev_s(nodes, kInf), prev_stamp(nodes, -1);
@@ -250,27 +280,32 @@ SearchResult OperationGraph::search(const SearchOptions& options) const {
       Cost bestc;
       const bool in_prev = prev_stamp[ub] == layer && prev_w[ub] < kInf;
       if (in_prev) bestc = Cost{prev_w[ub], prev_s[ub], 0, b};  // stay: weight 0
-      if (has_forbidden_in[ub]) {
-        // Rare: scan the previous column, skipping forbidden links.
+      // The best switch by the group minima (exact: every node of P is in the group of the keys
+      // it shares with b, at its true weight).
+      Cost switch_c;
+      for (int s = 0; s < 8; ++s) {
+        const std::size_t g = static_cast<std::size_t>(group_[s][ub]);
+        if (best_stamp[static_cast<std::size_t>(s)][g] != layer) continue;
+        const Cost& slot = best[static_cast<std::size_t>(s)][g];
+        // Matching on the keys of s, differing (at most) on the others.
+        const int w = 3 - __builtin_popcount(static_cast<unsigned>(s));
+        const Cost c{slot.weight + w, slot.switches + 1, 1, slot.pred};
+        if (c < switch_c) switch_c = c;
+      }
+      // The minimum is unique (ties end on the predecessor id): if it is allowed it is the best
+      // allowed one; else (rare) scan the previous column, skipping forbidden links.
+      if (switch_c < bestc && switch_c.weight < kInf && !allowed(switch_c.pred, b)) {
         for (int a : P) {
           const std::size_t ua = static_cast<std::size_t>(a);
           if (a == b || prev_stamp[ua] != layer || prev_w[ua] >= kInf) continue;
-          if (forbidden.count(pair_key(a, b)) != 0) continue;
+          if (!allowed(a, b)) continue;
           const int w = (env_key_[ua] != env_key_[ub]) + (left_key_[ua] != left_key_[ub]) +
                         (right_key_[ua] != right_key_[ub]);
           const Cost c{prev_w[ua] + w, prev_s[ua] + 1, 1, a};
           if (c < bestc) bestc = c;
         }
-      } else {
-        for (int s = 0; s < 8; ++s) {
-          const std::size_t g = static_cast<std::size_t>(group_[s][ub]);
-          if (best_stamp[static_cast<std::size_t>(s)][g] != layer) continue;
-          const Cost& slot = best[static_cast<std::size_t>(s)][g];
-          // Matching on the keys of s, differing (at most) on the others.
-          const int w = 3 - __builtin_popcount(static_cast<unsigned>(s));
-          const Cost c{slot.weight + w, slot.switches + 1, 1, slot.pred};
-          if (c < bestc) bestc = c;
-        }
+      } else if (switch_c < bestc) {
+        bestc = switch_c;
       }
       cur_stamp[ub] = layer + 1;
       cur_w[ub] = bestc.weight;

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
 #include <map>
 #include <mutex>
 #include <unordered_map>
@@ -17,6 +19,7 @@
 #include <string>
 #include <thread>
 #include <tuple>
+#include <variant>
 
 #include "holdfast/model/collision.hpp"
 #include "holdfast/model/inverse_kinematics.hpp"
@@ -54,6 +57,9 @@ struct SiteRef {
 struct PoolItem {
   int placement = -1;
   SiteRef left, right;
+  /// Stable under gravity is already known (a family member with a subset of these contacts
+  /// is: Def. 1, adding robot contacts only adds forces), so the check is skipped.
+  bool known_stable = false;
 };
 
 enum class Verdict {
@@ -62,6 +68,7 @@ enum class Verdict {
 
 struct ItemResult {
   Verdict verdict = Verdict::unsupported;
+  bool gravity_stable = false;  ///< passed (or skipped as known) the gravity check
   Candidate candidate;
   AccessMask access;
 };
@@ -77,6 +84,210 @@ const Pose& site_gripper_pose(const SiteTable& sites, const SiteRef& ref) {
 
 double site_opening(const SiteTable& sites, const SiteRef& ref) {
   return ref.kind == 0 ? sites.grasp.at(static_cast<std::size_t>(ref.index)).opening_m : 0.0;
+}
+
+// ---- support penetration with a prefilter --------------------------------------------------
+
+// A support box with its inverse pose and half sizes, for the sphere prefilter.
+struct SupportBox {
+  Pose T_world_box = Pose::Identity();
+  Pose T_box_world = Pose::Identity();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half_m = Eigen::Vector3d::Zero();
+};
+
+// A set of solid shapes in one frame (a gripper at a site), as boxes with enclosing spheres.
+struct ShapeSet {
+  std::vector<Pose> T_frame_shape;
+  std::vector<Eigen::Vector3d> size_m;
+  std::vector<double> radius_m;  // half the box diagonal
+  std::vector<double> min_half_m;  // smallest half size
+  Eigen::Vector3d centre_frame_m = Eigen::Vector3d::Zero();  // a sphere around all of them
+  double enclosing_radius_m = 0.0;
+};
+
+// The bounding box of a shape (boxes themselves; a cylinder along its z; a sphere's cube), as
+// shapes_penetrate_environment takes it.
+Eigen::Vector3d bounding_box_size(const Shape& shape) {
+  if (const auto* box = std::get_if<BoxShape>(&shape)) return box->size_m;
+  if (const auto* cyl = std::get_if<CylinderShape>(&shape)) {
+    return {2.0 * cyl->radius_m, 2.0 * cyl->radius_m, cyl->length_m};
+  }
+  const double d = 2.0 * std::get<SphereShape>(shape).radius_m;
+  return {d, d, d};
+}
+
+std::vector<SupportBox> support_boxes(const EnvironmentModel& environment) {
+  std::vector<SupportBox> out;
+  for (const Structure& structure : environment.structures()) {
+    for (const PlacedShape& box : structure.boxes) {
+      SupportBox b;
+      b.T_world_box = box.T_parent_shape;
+      b.T_box_world = box.T_parent_shape.inverse();
+      b.size_m = bounding_box_size(box.shape);
+      b.half_m = 0.5 * b.size_m;
+      out.push_back(b);
+    }
+  }
+  return out;
+}
+
+ShapeSet shape_set(const std::vector<PlacedShape>& shapes) {
+  ShapeSet set;
+  for (const PlacedShape& shape : shapes) {
+    set.T_frame_shape.push_back(shape.T_parent_shape);
+    set.size_m.push_back(bounding_box_size(shape.shape));
+    set.radius_m.push_back(0.5 * set.size_m.back().norm());
+    set.min_half_m.push_back(0.5 * set.size_m.back().minCoeff());
+  }
+  // The sphere around the box corners' bounding box.
+  Eigen::AlignedBox3d bounds;
+  for (std::size_t i = 0; i < set.T_frame_shape.size(); ++i) {
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d corner((k & 1 ? 0.5 : -0.5) * set.size_m[i].x(), (k & 2 ? 0.5 : -0.5) * set.size_m[i].y(),
+                                   (k & 4 ? 0.5 : -0.5) * set.size_m[i].z());
+      bounds.extend(set.T_frame_shape[i] * corner);
+    }
+  }
+  if (!bounds.isEmpty()) {
+    set.centre_frame_m = bounds.center();
+    set.enclosing_radius_m = 0.5 * bounds.diagonal().norm();
+  }
+  return set;
+}
+
+// True when the sphere (centre in the object frame) stays clear of every support box, given
+// the boxes' poses in the object frame: then no shape inside it penetrates a support.
+bool sphere_clear_of_supports(const Eigen::Vector3d& centre_object_m, double radius_m,
+                              const std::vector<Pose>& T_box_object,
+                              const std::vector<SupportBox>& supports, double tolerance_m) {
+  const double reach = radius_m + std::abs(tolerance_m) + 1e-7;
+  for (std::size_t b = 0; b < supports.size(); ++b) {
+    const Eigen::Vector3d p = T_box_object[b] * centre_object_m;
+    const Eigen::Vector3d outside = (p.cwiseAbs() - supports[b].half_m).cwiseMax(0.0);
+    if (outside.squaredNorm() <= reach * reach) return false;
+  }
+  return true;
+}
+
+// Consecutive sites of one kind whose grippers share an orientation (a grasp row along one edge
+// of one face, a press row of one face), with one box around all their gripper shapes. When
+// the box penetrates no support, neither does any shape inside it (the penetration depth of a
+// box is at least that of a box it contains), so the whole row is clear at once.
+struct SiteGroup {
+  int kind = 0;  // 0 grasp, 1 press
+  std::size_t first = 0, last = 0;  // [first, last) in the kind's table
+  int face = -1;                    // press: the face (for the normal test)
+  Pose T_object_box = Pose::Identity();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;
+};
+
+template <class SiteT, class KeyF, class ShapesF>
+void append_site_groups(int kind, const std::vector<SiteT>& sites, KeyF key, ShapesF shapes_of,
+                        std::vector<SiteGroup>& out) {
+  std::size_t i = 0;
+  while (i < sites.size()) {
+    std::size_t j = i + 1;
+    while (j < sites.size() && key(sites[j]) == key(sites[i])) ++j;
+    SiteGroup g;
+    g.kind = kind;
+    g.first = i;
+    g.last = j;
+    const Pose T_object_ref = sites[i].T_object_gripper;
+    const Pose T_ref_object = T_object_ref.inverse();
+    Eigen::AlignedBox3d bounds;
+    for (std::size_t k = i; k < j; ++k) {
+      const ShapeSet& set = shapes_of(k);
+      for (std::size_t n = 0; n < set.T_frame_shape.size(); ++n) {
+        const Pose T_ref_shape = T_ref_object * sites[k].T_object_gripper * set.T_frame_shape[n];
+        for (int c = 0; c < 8; ++c) {
+          const Eigen::Vector3d corner((c & 1 ? 0.5 : -0.5) * set.size_m[n].x(), (c & 2 ? 0.5 : -0.5) * set.size_m[n].y(),
+                                       (c & 4 ? 0.5 : -0.5) * set.size_m[n].z());
+          bounds.extend(T_ref_shape * corner);
+        }
+      }
+    }
+    // A little slack so that rounding in the corner transforms cannot shrink the box.
+    const Eigen::Vector3d slack = Eigen::Vector3d::Constant(1e-9);
+    g.T_object_box = T_object_ref;
+    g.T_object_box.translation() = T_object_ref * bounds.center();
+    g.size_m = bounds.sizes() + 2.0 * slack;
+    g.radius_m = 0.5 * g.size_m.norm();
+    out.push_back(g);
+    i = j;
+  }
+}
+
+// Same answer as shapes_penetrate_environment (the same boxes_penetrate calls on the same
+// poses), but a pair whose shape sphere misses the support box is skipped without the
+// separating-axis test: no allocation, and most pairs are far apart.
+bool penetrates_supports(const ShapeSet& set, const Pose& T_world_frame,
+                         const std::vector<SupportBox>& supports, double tolerance_m) {
+  for (std::size_t i = 0; i < set.T_frame_shape.size(); ++i) {
+    const Pose T_world_shape = T_world_frame * set.T_frame_shape[i];
+    const double reach = set.radius_m[i] + std::abs(tolerance_m) + 1e-9;
+    for (const SupportBox& box : supports) {
+      const Eigen::Vector3d p = box.T_box_world * T_world_shape.translation();
+      const Eigen::Vector3d outside = (p.cwiseAbs() - box.half_m).cwiseMax(0.0);
+      if (outside.squaredNorm() > reach * reach) continue;  // sphere clear of the box
+      // The shape's centre inside the box: then every axis of the separating-axis test sees
+      // an overlap of at least the shape's smallest half size, so boxes_penetrate says yes.
+      if ((p.cwiseAbs() - box.half_m).maxCoeff() < 0.0 && set.min_half_m[i] > std::abs(tolerance_m) + 1e-9) return true;
+      if (boxes_penetrate(T_world_shape, set.size_m[i], box.T_world_box, box.size_m, tolerance_m)) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// An access obstacle (access.hpp) with its enclosing sphere, for the prefilter.
+struct AccessObstacle {
+  Shape shape;
+  Pose T_world_shape = Pose::Identity();
+  double radius_m = 0.0;
+};
+
+// Radius of a sphere around the shape's origin that encloses it (a cylinder as its capsule).
+double enclosing_radius(const Shape& shape) {
+  if (const auto* box = std::get_if<BoxShape>(&shape)) return 0.5 * box->size_m.norm();
+  if (const auto* cyl = std::get_if<CylinderShape>(&shape)) return 0.5 * cyl->length_m + cyl->radius_m;
+  return std::get<SphereShape>(shape).radius_m;
+}
+
+// A robot link's collision shape in the link frame.
+struct LinkShape {
+  int link = -1;
+  Shape shape;
+  Pose T_link_shape = Pose::Identity();
+  double radius_m = 0.0;
+};
+
+// operation_access(task, T_world_object, obstacles, approach) for these obstacles, with the
+// same sweep_hits_shape calls, except that an obstacle whose enclosing sphere stays farther
+// than the tool radius from the sweep is skipped (it cannot be hit): the same mask.
+AccessMask access_with_prefilter(const TaskModel& task, const Pose& T_world_object,
+                                 const std::vector<AccessObstacle>& obstacles, double approach_length_m) {
+  AccessMask mask(task.operations.size());
+  for (std::size_t k = 0; k < task.operations.size(); ++k) {
+    const ToolSweep sweep = tool_sweep(task.operations[k], T_world_object, approach_length_m);
+    const Eigen::Vector3d d = sweep.end_world_m - sweep.start_world_m;
+    const double dd = d.squaredNorm();
+    bool blocked = false;
+    for (const AccessObstacle& o : obstacles) {
+      const Eigen::Vector3d c = o.T_world_shape.translation();
+      const double t = dd > 0.0 ? std::clamp((c - sweep.start_world_m).dot(d) / dd, 0.0, 1.0) : 0.0;
+      const double clearance = o.radius_m + sweep.radius_m + 1e-7;
+      if ((sweep.start_world_m + t * d - c).squaredNorm() > clearance * clearance) continue;
+      if (sweep_hits_shape(sweep, o.shape, o.T_world_shape)) {
+        blocked = true;
+        break;
+      }
+    }
+    mask.set(k, !blocked);
+  }
+  return mask;
 }
 
 // Everything built once per run, shared read-only by the workers.
@@ -97,9 +308,19 @@ struct Context {
   std::array<Eigen::Vector3d, 2> shoulder_world;  // s0 joint origins
   std::array<double, 2> reach_m{{0.0, 0.0}};       // bound on |w2 - s0|
   std::array<double, 2> wrist_to_tip_m{{0.0, 0.0}};
+  std::array<ArmReachBound, 2> reach_bound;
   std::array<ArmVector, 2> effort;
   struct ArmMemo* memo = nullptr;
   std::array<std::vector<int>, 2> finger_joints;
+  // Geometry prepared once: support boxes (pad prefilter), gripper shapes per grasp site and
+  // for a press, the structure boxes and robot link shapes as access obstacles.
+  std::vector<SupportBox> supports;
+  std::vector<ShapeSet> grasp_shapes;
+  ShapeSet press_shapes;
+  std::vector<AccessObstacle> structure_obstacles;
+  std::vector<LinkShape> link_shapes;
+  // Robot contacts per arm (left, right) and site.
+  std::array<std::vector<RobotContact>, 2> grasp_contacts, press_contacts;
 };
 
 // Per-thread mutable state.
@@ -119,6 +340,9 @@ struct Worker {
   std::vector<Pose> body_poses;
   std::vector<AllowedPair> extra;
   std::vector<Eigen::Matrix<double, 6, 1>> vertices;
+  std::vector<AccessObstacle> obstacles;
+  ContactProfile profile;      // scratch profile of the item being evaluated
+  int profile_placement = -1;  // whose environmental contacts `profile` holds
   Eigen::VectorXd q;
   StageTimes times;
 };
@@ -209,17 +433,39 @@ struct ArmMemo {
   std::unordered_map<std::uint64_t, ArmOutcome> map;
 };
 
+// endpoint_targets(ctx, T_world_object, ref).front(), by the same operations, without the vector.
+Pose front_endpoint_target(const Context& ctx, const Pose& T_world_object, const SiteRef& ref) {
+  const GripperGeometry& g = ctx.settings.gripper;
+  const Pose T_world_site = T_world_object * site_gripper_pose(ctx.sites, ref);
+  Pose T_site_endpoint = Pose::Identity();
+  T_site_endpoint.translation().z() = ref.kind == 0 ? g.endpoint_beyond_pad_m : -g.endpoint_behind_tip_m;
+  Pose R = Pose::Identity();
+  R.linear() = Eigen::AngleAxisd(0.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return T_world_site * R * T_site_endpoint;
+}
+
+// The reach pre-filters of arm `a` for its first endpoint target (the alternatives turn about
+// the tip's z axis, so they share the answer).
+bool within_reach(const Context& ctx, const Pose& T_front, int a) {
+  const std::size_t aa = static_cast<std::size_t>(a);
+  // The w2 joint sits wrist_to_tip_m behind the tip along its z axis, and no configuration
+  // puts it farther than reach_m from the s0 joint (polyline bound).
+  const Eigen::Vector3d w2 = T_front.translation() - ctx.wrist_to_tip_m[aa] * T_front.linear().col(2);
+  if ((w2 - ctx.shoulder_world[aa]).norm() > ctx.reach_m[aa]) return false;
+  // The tighter bound through the s1 and w1 joints (sampler.hpp, ArmReachBound). The slack
+  // covers the IK's tolerances (1e-4 m, 1e-3 rad at ~0.4 m from w1), so no target IK could
+  // solve is dropped.
+  constexpr double kReachSlack_m = 2e-3;
+  return arm_reach_excess_m(ctx.reach_bound[aa], T_front) <= kReachSlack_m;
+}
+
 ArmOutcome arm_check_uncached(const Context& ctx, Worker& w, const Pose& T_wo, int a,
                               const SiteRef& ref, const RobotContact& contact, std::uint64_t key) {
   ArmOutcome out;
   const RobotModel& robot = *ctx.robot;
   const ArmChain& arm = robot.arms().at(static_cast<std::size_t>(a));
   const std::vector<Pose> targets = endpoint_targets(ctx, T_wo, ref);
-  // Reach: the w2 joint sits wrist_to_tip_m behind the tip along its z axis, and no
-  // configuration puts it farther than reach_m from the s0 joint (polyline bound).
-  const Eigen::Vector3d w2 =
-      targets.front().translation() - ctx.wrist_to_tip_m[static_cast<std::size_t>(a)] * targets.front().linear().col(2);
-  if ((w2 - ctx.shoulder_world[static_cast<std::size_t>(a)]).norm() > ctx.reach_m[static_cast<std::size_t>(a)]) {
+  if (!within_reach(ctx, targets.front(), a)) {
     out.verdict = Verdict::out_of_reach;
     return out;
   }
@@ -301,33 +547,52 @@ ItemResult evaluate(const Context& ctx, Worker& w, const PoolItem& item) {
   ItemResult result;
   const Placement& placement = ctx.placements[static_cast<std::size_t>(item.placement)];
   const ObjectModel& object = ctx.in.object;
-  const GripperGeometry& g = ctx.settings.gripper;
   const Pose& T_wo = placement.T_world_object;
   auto t0 = Clock::now();
 
   Candidate& c = result.candidate;
   c.T_world_object = T_wo;
-  c.profile.environment = placement.environment;
+  // The profile is assembled in the worker's scratch profile (the placement's environmental
+  // contacts are copied once per placement) and copied into the candidate only if it is kept.
+  ContactProfile& profile = w.profile;
+  if (w.profile_placement != item.placement) {
+    profile.environment = placement.environment;
+    w.profile_placement = item.placement;
+  }
   const Eigen::Vector3d gravity = ctx.in.environment.gravity_world_m_s2();
-  c.profile.gravity_dir_object = (T_wo.linear().transpose() * gravity).normalized();
+  profile.gravity_dir_object = (T_wo.linear().transpose() * gravity).normalized();
   const SiteRef refs[2] = {item.left, item.right};
+  std::size_t n_robot = 0;
   for (int a = 0; a < 2; ++a) {
     const SiteRef& r = refs[a];
     if (r.none()) continue;
-    const Arm arm = a == 0 ? Arm::left : Arm::right;
-    c.profile.robot.push_back(
-        r.kind == 0 ? grasp_contact(ctx.sites.grasp[static_cast<std::size_t>(r.index)], r.index, arm, object, g)
-                    : press_contact(ctx.sites.press[static_cast<std::size_t>(r.index)], r.index, arm, object, g));
+    const std::size_t aa = static_cast<std::size_t>(a);
+    const RobotContact& rc = r.kind == 0 ? ctx.grasp_contacts[aa][static_cast<std::size_t>(r.index)]
+                                         : ctx.press_contacts[aa][static_cast<std::size_t>(r.index)];
+    if (profile.robot.size() <= n_robot) profile.robot.push_back(rc); else profile.robot[n_robot] = rc;
+    ++n_robot;
   }
+  profile.robot.resize(n_robot);
   c.gripper_left_m = item.left.none() ? 0.0 : site_opening(ctx.sites, item.left);
   c.gripper_right_m = item.right.none() ? 0.0 : site_opening(ctx.sites, item.right);
   c.q_left = ctx.settings.park_left;
   c.q_right = ctx.settings.park_right;
 
+  // Cheapest first: an arm that cannot reach its site (no IK needed to tell), before the
+  // gravity check (a small LP); the set kept does not depend on the order of the tests.
+  if (ctx.robot) {
+    for (int a = 0; a < 2; ++a) {
+      if (refs[a].none()) continue;
+      if (!within_reach(ctx, front_endpoint_target(ctx, T_wo, refs[a]), a)) {
+        result.verdict = Verdict::out_of_reach;
+        return result;
+      }
+    }
+  }
   // The object stays where the profile says: stable under gravity alone with these contacts.
-  {
+  if (!item.known_stable) {
     const ObjectMass mass{object.mass_kg(), object.com_object_m(), gravity.norm()};
-    build_stability_problem(c.profile, object.faces(), mass, Wrench{}, Pose::Identity(), w.problem);
+    build_stability_problem(profile, object.faces(), mass, Wrench{}, Pose::Identity(), w.problem);
     StabilitySettings ss;
     ss.friction_edges = ctx.settings.friction_edges;
     const StabilityResult sr = check_stability(w.problem, ss, w.stability);
@@ -337,12 +602,13 @@ ItemResult evaluate(const Context& ctx, Worker& w, const PoolItem& item) {
       return result;
     }
   }
+  result.gravity_stable = true;
 
   if (ctx.robot) {
     ArmVector q_arm[2] = {ctx.settings.park_left, ctx.settings.park_right};
     for (int a = 0; a < 2; ++a) {
       if (refs[a].none()) continue;
-      const ArmOutcome outcome = arm_check(ctx, w, item.placement, a, refs[a], c.profile.robot);
+      const ArmOutcome outcome = arm_check(ctx, w, item.placement, a, refs[a], profile.robot);
       if (outcome.verdict != Verdict::kept) {
         result.verdict = outcome.verdict;
         return result;
@@ -373,11 +639,27 @@ ItemResult evaluate(const Context& ctx, Worker& w, const PoolItem& item) {
 
   }
 
+  // Access: the obstacles of candidate_obstacles (structures, grippers in contact, robot links
+  // at the candidate's joints: w.kin holds their FK from the collision check, same q).
   auto t_acc = Clock::now();
-  const AccessObstacles obstacles =
-      candidate_obstacles(c, ctx.sites, ctx.in.environment, g, ctx.robot);
-  result.access = operation_access(ctx.in.task, T_wo, obstacles, ctx.settings.approach_length_m);
+  w.obstacles.assign(ctx.structure_obstacles.begin(), ctx.structure_obstacles.end());
+  for (int a = 0; a < 2; ++a) {
+    const SiteRef& r = refs[a];
+    if (r.none()) continue;
+    const ShapeSet& set = r.kind == 0 ? ctx.grasp_shapes[static_cast<std::size_t>(r.index)] : ctx.press_shapes;
+    const Pose T_world_gripper = T_wo * site_gripper_pose(ctx.sites, r);
+    for (std::size_t i = 0; i < set.T_frame_shape.size(); ++i) {
+      w.obstacles.push_back({BoxShape{set.size_m[i]}, T_world_gripper * set.T_frame_shape[i], set.radius_m[i]});
+    }
+  }
+  if (ctx.robot) {
+    for (const LinkShape& ls : ctx.link_shapes) {
+      w.obstacles.push_back({ls.shape, w.kin->T_world_link[static_cast<std::size_t>(ls.link)] * ls.T_link_shape, ls.radius_m});
+    }
+  }
+  result.access = access_with_prefilter(ctx.in.task, T_wo, w.obstacles, ctx.settings.approach_length_m);
   w.times.access += seconds_since(t_acc);
+  c.profile = profile;
   result.verdict = Verdict::kept;
   return result;
 }
@@ -512,18 +794,52 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
                          settings.press_step_factor * steps.site_step_m);
   counts.grasp_sites = out.sites.grasp.size();
   counts.press_sites = out.sites.press.size();
+  // The placements are enumerated on a second thread while this one prepares the robot's
+  // collision model and bounds below (independent work; nothing reads the placements until
+  // the join before step 2).
   std::size_t rejected = 0;
-  const std::vector<Placement> placements =
-      enumerate_placements(in.object, in.environment, settings, steps, &rejected);
-  counts.placements = placements.size();
-  counts.rejected_placements = rejected;
-  counts.regions = count_regions(placements);
+  std::size_t regions = 0;
+  std::vector<Placement> placements;
+  std::exception_ptr placements_error;
+  auto enumerate = [&] {
+    try {
+      placements = enumerate_placements(in.object, in.environment, settings, steps, &rejected);
+      regions = count_regions(placements);
+    } catch (...) {
+      placements_error = std::current_exception();
+    }
+  };
+  std::thread enumerator;
+  if (settings.threads > 1) enumerator = std::thread(enumerate); else enumerate();
+  struct JoinOnExit {
+    std::thread& thread;
+    ~JoinOnExit() { if (thread.joinable()) thread.join(); }
+  } join_enumerator{enumerator};
 
   // Shared context, robot parts.
   Context ctx(in, settings, out.sites, placements);
   std::unique_ptr<CollisionModel> collision;
   ArmMemo memo;
   ctx.memo = &memo;
+  ctx.supports = support_boxes(in.environment);
+  for (const GraspSite& site : out.sites.grasp) {
+    ctx.grasp_shapes.push_back(shape_set(gripper_shapes(settings.gripper, site.opening_m)));
+  }
+  ctx.press_shapes = shape_set(gripper_shapes(settings.gripper, 0.0));
+  for (std::size_t a = 0; a < 2; ++a) {
+    const Arm arm = a == 0 ? Arm::left : Arm::right;
+    for (std::size_t i = 0; i < out.sites.grasp.size(); ++i) {
+      ctx.grasp_contacts[a].push_back(grasp_contact(out.sites.grasp[i], static_cast<int>(i), arm, in.object, settings.gripper));
+    }
+    for (std::size_t i = 0; i < out.sites.press.size(); ++i) {
+      ctx.press_contacts[a].push_back(press_contact(out.sites.press[i], static_cast<int>(i), arm, in.object, settings.gripper));
+    }
+  }
+  for (const Structure& st : in.environment.structures()) {
+    for (const PlacedShape& box : st.boxes) {
+      ctx.structure_obstacles.push_back({box.shape, box.T_parent_shape, enclosing_radius(box.shape)});
+    }
+  }
   if (in.robot && settings.kinematic_filter && in.robot->arms().size() >= 2) {
     const RobotModel& robot = *in.robot;
     ctx.robot = &robot;
@@ -535,18 +851,18 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
     // static robot links (those not moved by any joint: torso, pedestal, head) overlapping an
     // environment structure (neither ever moves).
     {
-      CollisionWorkspace cws(*collision);
-      KinematicsWorkspace kin(robot);
-      Eigen::VectorXd q = robot.zero_configuration();
-      std::vector<Pose> poses;
+      // The seeded configurations are drawn in order, checked by the threads (every
+      // threads-th one each), and their pairs merged in sample order: the same rules as one
+      // thread would find.
       Pose away = Pose::Identity();
       away.translation() = Eigen::Vector3d(100.0, 100.0, 100.0);  // object out of the way
       std::map<std::pair<int, int>, int> hits;
       std::mt19937_64 acm_rng(0xACDCULL);
       std::uniform_real_distribution<double> unit(0.0, 1.0);
       const int samples = 300;
-      std::vector<AllowedPair> extra_ignore;
+      std::vector<Eigen::VectorXd> sample_q(static_cast<std::size_t>(samples), robot.zero_configuration());
       for (int k = 0; k < samples; ++k) {
+        Eigen::VectorXd& q = sample_q[static_cast<std::size_t>(k)];
         for (int a = 0; a < 2; ++a) {
           const ArmChain& arm = robot.arms()[static_cast<std::size_t>(a)];
           ArmVector qa;
@@ -554,9 +870,28 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
           set_arm_joint_values(arm, qa, q);
         }
         apply_mimic_joints(robot, q);
-        forward_kinematics(robot, kin, q);
-        scene_body_poses(*collision, kin, away, poses);
-        for (const CollidingPair& cp : all_collisions(*collision, cws, poses)) {
+      }
+      std::vector<std::vector<CollidingPair>> sample_pairs(static_cast<std::size_t>(samples));
+      {
+        const CollisionModel& model = *collision;
+        auto check = [&](int t) {
+          CollisionWorkspace cws(model);
+          KinematicsWorkspace kin(robot);
+          std::vector<Pose> poses;
+          for (int k = t; k < samples; k += settings.threads) {
+            forward_kinematics(robot, kin, sample_q[static_cast<std::size_t>(k)]);
+            scene_body_poses(model, kin, away, poses);
+            sample_pairs[static_cast<std::size_t>(k)] = all_collisions(model, cws, poses);
+          }
+        };
+        std::vector<std::thread> checkers;
+        for (int t = 1; t < settings.threads; ++t) checkers.emplace_back(check, t);
+        check(0);
+        for (std::thread& th : checkers) th.join();
+      }
+      std::vector<AllowedPair> extra_ignore;
+      for (int k = 0; k < samples; ++k) {
+        for (const CollidingPair& cp : sample_pairs[static_cast<std::size_t>(k)]) {
           const CollisionBody& A = collision->body(cp.body_a);
           const CollisionBody& B = collision->body(cp.body_b);
           if (A.group == CollisionGroup::kRobotLink && B.group == CollisionGroup::kRobotLink) {
@@ -611,6 +946,7 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
       double reach = 0.0;
       for (int j = 0; j + 1 < ArmChain::kDof; ++j) reach += (joint_origin(j + 1) - joint_origin(j)).norm();
       ctx.shoulder_world[static_cast<std::size_t>(a)] = joint_origin(0);
+      ctx.reach_bound[static_cast<std::size_t>(a)] = make_arm_reach_bound(arm);
       ctx.reach_m[static_cast<std::size_t>(a)] = reach + 1e-3;
       ctx.wrist_to_tip_m[static_cast<std::size_t>(a)] =
           (kin.T_world_link[static_cast<std::size_t>(arm.tip_link)].translation() - joint_origin(6)).norm();
@@ -618,25 +954,62 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
         ctx.effort[static_cast<std::size_t>(a)][j] = robot.joint(arm.joints[static_cast<std::size_t>(j)]).limits.effort;
       }
     }
+    for (int l = 0; l < robot.num_links(); ++l) {
+      for (const PlacedShape& shape : robot.link(l).collision_shapes) {
+        ctx.link_shapes.push_back({l, shape.shape, shape.T_parent_shape, enclosing_radius(shape.shape)});
+      }
+    }
     counts.robot_checked = true;
   }
 
+  if (enumerator.joinable()) enumerator.join();
+  if (placements_error) std::rethrow_exception(placements_error);
+  counts.placements = placements.size();
+  counts.rejected_placements = rejected;
+  counts.regions = regions;
+
   // 2. Per placement, the sites whose gripper stays out of the supports (in a seeded order).
   const double tol = settings.penetration_tolerance_m;
-  const std::vector<PlacedShape> press_shapes = gripper_shapes(settings.gripper, 0.0);
+
   // Placements are independent: the threads take every threads-th one, each with its own
   // probe workspace and a per-placement seeded RNG; the lists are joined in placement order.
   std::vector<std::vector<SiteRef>> sites_of(placements.size());
 
   std::vector<std::size_t> pads_per_placement(placements.size(), 0);
   std::vector<char> blocked(placements.size(), 0);
+  std::vector<Eigen::Vector3d> grasp_centres, press_centres;  // enclosing spheres, object frame
+  for (std::size_t i = 0; i < out.sites.grasp.size(); ++i) {
+    grasp_centres.push_back(out.sites.grasp[i].T_object_gripper * ctx.grasp_shapes[i].centre_frame_m);
+  }
+  for (const PressSite& site : out.sites.press) press_centres.push_back(site.T_object_gripper * ctx.press_shapes.centre_frame_m);
+  std::vector<std::vector<Pose>> probe_boxes(static_cast<std::size_t>(settings.threads));
+  std::vector<std::vector<char>> site_state(static_cast<std::size_t>(settings.threads));
+  std::vector<SiteGroup> site_groups;
+  append_site_groups(0, out.sites.grasp,
+                     [](const GraspSite& g) { return std::make_tuple(g.box_index, g.face_a, g.edge); },
+                     [&](std::size_t i) -> const ShapeSet& { return ctx.grasp_shapes[i]; }, site_groups);
+  append_site_groups(1, out.sites.press,
+                     [](const PressSite& ps) { return std::make_tuple(ps.face, std::llround(ps.uv_m.y() * 1e9), 0); },
+                     [&](std::size_t) -> const ShapeSet& { return ctx.press_shapes; }, site_groups);
+  for (SiteGroup& g : site_groups) {
+    if (g.kind == 1) g.face = out.sites.press[g.first].face;
+  }
+  // One seeded site order for every placement (grasp sites 0..G-1, then press sites G..), so
+  // placements of a window (nested regions) and placements with equal regions tend to get the
+  // same robot contacts: nested or equal profiles (Def. 1). (A per-window order gave fewer
+  // relations: measured.) Each placement's valid sites are listed in this order.
+  std::vector<std::size_t> site_order(out.sites.grasp.size() + out.sites.press.size());
+  std::iota(site_order.begin(), site_order.end(), std::size_t{0});
+  {
+    std::mt19937_64 site_rng(mix_seed(settings.seed ^ 0x5A5A5A5AULL, 0));
+    std::shuffle(site_order.begin(), site_order.end(), site_rng);
+  }
   auto build = [&](std::size_t p, Worker* probe) {
     const Pose& T = placements[p].T_world_object;
     if (probe) {
       // The object must not collide with the robot's static links (torso, pedestal) or the
       // parked arms: checked once per placement, before any IK.
-      set_robot_configuration(ctx, settings.park_left, settings.park_right, 0.0, 0.0, probe->q);
-      forward_kinematics(*ctx.robot, *probe->kin, probe->q);
+      // (probe->kin holds the parked robot's FK, computed once per probe.)
       scene_body_poses(*ctx.collision, *probe->kin, T, probe->body_poses);
       if (in_collision(*ctx.collision, *probe->cws, probe->body_poses, ctx.base_touch).colliding) {
         blocked[p] = 1;
@@ -644,31 +1017,64 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
       }
     }
     std::vector<SiteRef>& valid = sites_of[p];
-    for (std::size_t i = 0; i < out.sites.grasp.size(); ++i) {
-      const GraspSite& site = out.sites.grasp[i];
-      if (shapes_penetrate_environment(gripper_shapes(settings.gripper, site.opening_m),
-                                       T * site.T_object_gripper, in.environment, tol)) {
-        ++pads_per_placement[p];
-        continue;
+    const std::size_t slot = p % static_cast<std::size_t>(settings.threads);  // this thread's buffers
+    // The support boxes in the object frame, for the sphere prefilters.
+    std::vector<Pose>& T_box_object = probe_boxes[slot];
+    T_box_object.clear();
+    for (const SupportBox& box : ctx.supports) T_box_object.push_back(box.T_box_world * T);
+    // Per site: 0 clear, 1 gripper in a support, 2 not a press direction (press only).
+    std::vector<char>& state = site_state[slot];
+    const std::size_t n_grasp = out.sites.grasp.size();
+    state.assign(site_order.size(), 0);
+    for (const SiteGroup& group : site_groups) {
+      const std::size_t offset = group.kind == 0 ? 0 : n_grasp;
+      if (group.kind == 1) {
+        const Eigen::Vector3d n_world = T.linear() * in.object.faces()[static_cast<std::size_t>(group.face)].normal;
+        if (n_world.z() < settings.press_min_normal_z) {
+          for (std::size_t i = group.first; i < group.last; ++i) state[offset + i] = 2;
+          continue;
+        }
       }
-      valid.push_back({0, static_cast<int>(i)});
+      bool row_clear = sphere_clear_of_supports(group.T_object_box.translation(), group.radius_m, T_box_object, ctx.supports, tol);
+      if (!row_clear) {
+        const Pose T_world_box = T * group.T_object_box;
+        row_clear = true;
+        for (const SupportBox& box : ctx.supports) {
+          if (boxes_penetrate(T_world_box, group.size_m, box.T_world_box, box.size_m, tol)) {
+            row_clear = false;
+            break;
+          }
+        }
+      }
+      if (row_clear) continue;
+      for (std::size_t i = group.first; i < group.last; ++i) {
+        const bool grasp = group.kind == 0;
+        const Eigen::Vector3d& centre = grasp ? grasp_centres[i] : press_centres[i];
+        const ShapeSet& set = grasp ? ctx.grasp_shapes[i] : ctx.press_shapes;
+        const Pose& T_og = grasp ? out.sites.grasp[i].T_object_gripper : out.sites.press[i].T_object_gripper;
+        if (!sphere_clear_of_supports(centre, set.enclosing_radius_m, T_box_object, ctx.supports, tol) &&
+            penetrates_supports(set, T * T_og, ctx.supports, tol)) {
+          state[offset + i] = 1;
+        }
+      }
     }
-    for (std::size_t i = 0; i < out.sites.press.size(); ++i) {
-      const PressSite& site = out.sites.press[i];
-      const Eigen::Vector3d n_world =
-          T.linear() * in.object.faces()[static_cast<std::size_t>(site.face)].normal;
-      if (n_world.z() < settings.press_min_normal_z) continue;
-      if (shapes_penetrate_environment(press_shapes, T * site.T_object_gripper, in.environment, tol)) {
+    for (const std::size_t g : site_order) {
+      if (state[g] == 2) continue;
+      if (state[g] == 1) {
         ++pads_per_placement[p];
         continue;
       }
-      valid.push_back({1, static_cast<int>(i)});
+      valid.push_back(g < n_grasp ? SiteRef{0, static_cast<int>(g)} : SiteRef{1, static_cast<int>(g - n_grasp)});
     }
   };
   {
     const int nt = settings.threads;
     auto run = [&](int t) {
       std::unique_ptr<Worker> probe = ctx.robot ? std::make_unique<Worker>(ctx) : nullptr;
+      if (probe) {
+        set_robot_configuration(ctx, settings.park_left, settings.park_right, 0.0, 0.0, probe->q);
+        forward_kinematics(*ctx.robot, *probe->kin, probe->q);
+      }
       for (std::size_t p = static_cast<std::size_t>(t); p < placements.size(); p += static_cast<std::size_t>(nt)) {
         build(p, probe.get());
       }
@@ -722,26 +1128,7 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
       }
       windows.back().push_back(p);
     }
-    // One seeded site order for every placement, so placements of a window (nested regions)
-    // and placements with equal regions tend to get the same robot contacts: nested or equal
-    // profiles (Def. 1). (A per-window order gave fewer relations: measured.)
-    auto site_global = [&](const SiteRef& r) {
-      return r.kind == 0 ? static_cast<std::size_t>(r.index)
-                         : out.sites.grasp.size() + static_cast<std::size_t>(r.index);
-    };
-    std::vector<std::size_t> site_rank(out.sites.grasp.size() + out.sites.press.size());
-    {
-      std::vector<std::size_t> site_order(site_rank.size());
-      std::iota(site_order.begin(), site_order.end(), std::size_t{0});
-      std::mt19937_64 site_rng(mix_seed(settings.seed ^ 0x5A5A5A5AULL, 0));
-      std::shuffle(site_order.begin(), site_order.end(), site_rng);
-      for (std::size_t r = 0; r < site_order.size(); ++r) site_rank[site_order[r]] = r;
-    }
-    for (const std::size_t p : placement_order) {
-      std::sort(sites_of[p].begin(), sites_of[p].end(), [&](const SiteRef& x, const SiteRef& y) {
-        return site_rank[site_global(x)] < site_rank[site_global(y)];
-      });
-    }
+    // (Each placement's site list is already in the shared seeded site order: see site_order.)
     std::mt19937_64 rng(settings.seed);
     std::shuffle(windows.begin(), windows.end(), rng);
     placement_order.clear();
@@ -759,6 +1146,7 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
     results.clear();
     const int pi = static_cast<int>(p);
     results.push_back(evaluate(ctx, w, PoolItem{pi, SiteRef{}, SiteRef{}}));
+    const bool none_stable = results.back().gravity_stable;
     const std::vector<SiteRef>& sites = sites_of[p];
     std::vector<SiteRef> ok[2];
     std::size_t tried[2] = {0, 0};
@@ -768,7 +1156,7 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
         const std::size_t aa = static_cast<std::size_t>(a);
         if (ok[aa].size() >= k_sites || tried[aa] >= k_tries) continue;
         ++tried[aa];
-        PoolItem item{pi, SiteRef{}, SiteRef{}};
+        PoolItem item{pi, SiteRef{}, SiteRef{}, none_stable};
         (a == 0 ? item.left : item.right) = site;
         results.push_back(evaluate(ctx, w, item));
         if (results.back().verdict == Verdict::kept) ok[aa].push_back(site);
@@ -779,7 +1167,8 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
     for (const SiteRef& l : ok[0]) {
       for (const SiteRef& r : ok[1]) {
         if (l == r) continue;
-        results.push_back(evaluate(ctx, w, PoolItem{pi, l, r}));
+        // Both singles were kept, so stable under gravity: the pair is too (Def. 1).
+        results.push_back(evaluate(ctx, w, PoolItem{pi, l, r, true}));
       }
     }
   };
@@ -791,54 +1180,91 @@ SampledCandidates sample_candidates(const SamplerInputs& in, const CandidateSamp
   const std::size_t max_robot_free = static_cast<std::size_t>(
       std::ceil(settings.max_robot_free_share * static_cast<double>(target)));
   std::size_t robot_free = 0;
-  const std::size_t batch = 2 * static_cast<std::size_t>(threads);
-  std::size_t next = 0;
-  std::vector<std::vector<ItemResult>> families;
-  while (next < placement_order.size() && kept.size() < target) {
-    const std::size_t end = std::min(placement_order.size(), next + batch);
-    families.assign(end - next, {});
-    auto work = [&](int t) {
-      for (std::size_t i = next + static_cast<std::size_t>(t); i < end; i += static_cast<std::size_t>(threads)) {
-        evaluate_family(*workers[static_cast<std::size_t>(t)], placement_order[i], families[i - next]);
+  // Families are evaluated by `threads` workers taking the next placement as they become free
+  // (at most `lookahead` ahead of the consumer), and consumed here in placement order until the
+  // target: the set depends only on that order, never on which thread evaluated what or when.
+  const std::size_t n_families = placement_order.size();
+  const std::size_t lookahead = 8 * static_cast<std::size_t>(threads);
+  const std::size_t progress_every = 2 * static_cast<std::size_t>(threads);
+  std::vector<std::vector<ItemResult>> families(n_families);
+  std::vector<char> family_done(n_families, 0);
+  std::mutex family_mutex;
+  std::condition_variable family_ready;   // a family was finished
+  std::condition_variable consumer_moved; // the consumer advanced, or stop
+  std::size_t next_family = 0;            // next one to hand out (guarded by family_mutex)
+  std::size_t consumed = 0;               // families consumed so far (guarded)
+  bool stop = false;                      // target reached (guarded)
+  auto work = [&](int t) {
+    Worker& w = *workers[static_cast<std::size_t>(t)];
+    std::vector<ItemResult> local;
+    for (;;) {
+      std::size_t i = 0;
+      {
+        std::unique_lock<std::mutex> lock(family_mutex);
+        consumer_moved.wait(lock, [&] { return stop || next_family >= n_families || next_family < consumed + lookahead; });
+        if (stop || next_family >= n_families) return;
+        i = next_family++;
       }
-    };
-    if (threads == 1) {
-      work(0);
-    } else {
-      std::vector<std::thread> pool_threads;
-      for (int t = 0; t < threads; ++t) pool_threads.emplace_back(work, t);
-      for (std::thread& th : pool_threads) th.join();
-    }
-    for (std::size_t i = next; i < end && kept.size() < target; ++i) {
-      std::size_t kept_here = 0;
-      std::vector<ItemResult>& family = families[i - next];
-      for (std::size_t j = 0; j < family.size() && kept.size() < target; ++j) {
-        ItemResult& r = family[j];
-        ++counts.evaluated;
-        switch (r.verdict) {
-          case Verdict::kept:
-            if (kept_here >= family_cap) break;
-            if (r.candidate.profile.robot.empty()) {
-              if (robot_free >= max_robot_free) {
-                ++counts.skipped_robot_free;
-                break;
-              }
-              ++robot_free;
-            }
-            ++kept_here;
-            kept.emplace_back(std::make_pair(placement_order[i], j), std::move(r));
-            break;
-          case Verdict::unsupported: ++counts.unsupported; break;
-          case Verdict::out_of_reach: ++counts.out_of_reach; break;
-          case Verdict::ik_failure: ++counts.ik_failures; break;
-          case Verdict::collision: ++counts.collisions; break;
-          case Verdict::torque: ++counts.torque_rejections; break;
-        }
+      evaluate_family(w, placement_order[i], local);
+      {
+        std::lock_guard<std::mutex> lock(family_mutex);
+        families[i] = std::move(local);
+        family_done[i] = 1;
       }
+      local = {};
+      family_ready.notify_all();
     }
-    next = end;
-    if (progress) progress({counts.evaluated, counts.robot_contact_choices, kept.size(), target});
+  };
+  counts.setup_s = seconds_since(t_start);
+  std::vector<std::thread> pool_threads;
+  if (threads > 1) {
+    for (int t = 0; t < threads; ++t) pool_threads.emplace_back(work, t);
   }
+  for (std::size_t i = 0; i < n_families && kept.size() < target; ++i) {
+    std::vector<ItemResult> family;
+    if (threads > 1) {
+      std::unique_lock<std::mutex> lock(family_mutex);
+      family_ready.wait(lock, [&] { return family_done[i] != 0; });
+      family = std::move(families[i]);
+      consumed = i + 1;
+    } else {
+      evaluate_family(*workers[0], placement_order[i], family);
+    }
+    consumer_moved.notify_all();
+    std::size_t kept_here = 0;
+    for (std::size_t j = 0; j < family.size() && kept.size() < target; ++j) {
+      ItemResult& r = family[j];
+      ++counts.evaluated;
+      switch (r.verdict) {
+        case Verdict::kept:
+          if (kept_here >= family_cap) break;
+          if (r.candidate.profile.robot.empty()) {
+            if (robot_free >= max_robot_free) {
+              ++counts.skipped_robot_free;
+              break;
+            }
+            ++robot_free;
+          }
+          ++kept_here;
+          kept.emplace_back(std::make_pair(placement_order[i], j), std::move(r));
+          break;
+        case Verdict::unsupported: ++counts.unsupported; break;
+        case Verdict::out_of_reach: ++counts.out_of_reach; break;
+        case Verdict::ik_failure: ++counts.ik_failures; break;
+        case Verdict::collision: ++counts.collisions; break;
+        case Verdict::torque: ++counts.torque_rejections; break;
+      }
+    }
+    if (progress && ((i + 1) % progress_every == 0 || kept.size() >= target || i + 1 == n_families)) {
+      progress({counts.evaluated, counts.robot_contact_choices, kept.size(), target});
+    }
+  }
+  {
+    std::lock_guard<std::mutex> lock(family_mutex);
+    stop = true;
+  }
+  consumer_moved.notify_all();
+  for (std::thread& th : pool_threads) th.join();
   for (const auto& wk : workers) {
     counts.geometry_s += wk->times.geometry;
     counts.ik_s += wk->times.ik;

@@ -134,12 +134,26 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// Friction coefficients the pyramid is built with (docs/degenerate-inputs.md). Above
+// kMaxPyramidMu the edges are almost tangent and a vertical force needs two opposite edges whose
+// huge tangential parts cancel (mu = 1e10 loses ~10 digits: even a box at rest came out
+// unstable), so mu is capped there; below kMinPyramidMu the pyramid faces degenerate (their
+// normals underflow), so the contact is taken as frictionless. Both shrink the pyramid: a
+// "stable" verdict stays valid for the true mu, the margin is a lower bound.
+constexpr double kMaxPyramidMu = 1e4;
+constexpr double kMinPyramidMu = 1e-9;
+
+double pyramid_mu(double mu) {
+  if (mu < kMinPyramidMu) return 0.0;
+  return std::min(mu, kMaxPyramidMu);
+}
+
 // Tangent basis of a unit normal: cross with the coordinate axis least aligned with it.
 void tangent_basis(const Eigen::Vector3d& nrm, Eigen::Vector3d& tu, Eigen::Vector3d& tv) {
   int smallest = 0;
   for (int q = 1; q < 3; ++q)
     if (std::abs(nrm[q]) < std::abs(nrm[smallest])) smallest = q;
-  tu = nrm.cross(Eigen::Vector3d::Unit(smallest)).normalized();
+  tu = nrm.cross(Eigen::Vector3d::Unit(smallest)).stableNormalized();
   tv = nrm.cross(tu);
 }
 
@@ -177,7 +191,7 @@ void validate(const StabilityProblem& p, const StabilitySettings& s) {
     if (c.max_normal_force_N && *c.max_normal_force_N < 0.0)
       throw std::invalid_argument(where() + ".max_normal_force_N: expected >= 0, got " +
                                   std::to_string(*c.max_normal_force_N));
-    if (!(c.normal.norm() > 0.0))
+    if (!(c.normal.stableNorm() > 0.0))
       throw std::invalid_argument(where() + ".normal: expected a non-zero vector");
   }
 }
@@ -191,13 +205,17 @@ struct Built {
   double length_m = 1.0;
   Eigen::Matrix<double, 6, 1> w_op = Eigen::Matrix<double, 6, 1>::Zero();       // scaled
   Eigen::Matrix<double, 6, 1> w_gravity = Eigen::Matrix<double, 6, 1>::Zero();  // scaled
+  bool finite = true;  ///< false when building overflowed (the check is a numerical failure)
 };
 
 Built build_system(const StabilityProblem& p, int k, detail::StabilityBuffers& buf) {
   Built out;
   const int n = static_cast<int>(p.contacts.size());
-  double length = (p.point_m - p.com_m).norm();
-  for (const PointContact& c : p.contacts) length = std::max(length, (c.position_m - p.com_m).norm());
+  // stableNorm: coordinates above ~1e154 would overflow norm()'s sum of squares (the torque rows
+  // were then divided by infinity, i.e. dropped: a 1 N push at x = 1e200 came out "stable").
+  double length = (p.point_m - p.com_m).stableNorm();
+  for (const PointContact& c : p.contacts)
+    length = std::max(length, (c.position_m - p.com_m).stableNorm());
   if (!(length > 1e-12)) length = 1.0;
   out.length_m = length;
   const double inv_l = 1.0 / length;
@@ -213,22 +231,23 @@ Built build_system(const StabilityProblem& p, int k, detail::StabilityBuffers& b
   int brow = 6;
   for (int i = 0; i < n; ++i) {
     const PointContact& c = p.contacts[i];
-    const Eigen::Vector3d nrm = c.normal.normalized();
+    const Eigen::Vector3d nrm = c.normal.stableNormalized();
     Eigen::Vector3d tu, tv;
     tangent_basis(nrm, tu, tv);
     const Eigen::Vector3d r = c.position_m - p.com_m;
+    if (!r.allFinite()) out.finite = false;
+    const double mu = pyramid_mu(c.mu);
     buf.normal[i] = nrm;
     buf.tangent_u[i] = tu;
     buf.tangent_v[i] = tv;
     buf.r_com[i] = r;
     buf.first_col[i] = col;
-    const int gens = c.mu > 0.0 ? k : 1;
+    const int gens = mu > 0.0 ? k : 1;
     buf.n_gen[i] = gens;
     buf.bound_row[i] = c.max_normal_force_N ? brow++ : -1;
     for (int j = 0; j < gens; ++j) {
       const Eigen::Vector3d g =
-          c.mu > 0.0 ? Eigen::Vector3d(nrm + c.mu * (buf.cos_t[j] * tu + buf.sin_t[j] * tv))
-                     : nrm;
+          mu > 0.0 ? Eigen::Vector3d(nrm + mu * (buf.cos_t[j] * tu + buf.sin_t[j] * tv)) : nrm;
       const Eigen::Vector3d m = r.cross(g) * inv_l;
       double* column = a + static_cast<long>(col) * lda;
       for (int q = 0; q < out.rows; ++q) column[q] = 0.0;
@@ -260,6 +279,12 @@ Built build_system(const StabilityProblem& p, int k, detail::StabilityBuffers& b
   out.w_gravity << fg, 0.0, 0.0, 0.0;
   out.w_op << f, tq;
   for (int q = 0; q < 6; ++q) buf.b[q] = -(out.w_gravity[q] + out.w_op[q]);
+  // Finite inputs whose products overflow (mass 1e300 times gravity 1e10, a contact at 1e308
+  // from a COM at -1e308): no verdict can be trusted.
+  if (!std::isfinite(length) || !out.w_gravity.allFinite() || !out.w_op.allFinite())
+    out.finite = false;
+  for (int q = 0; q < 6; ++q)
+    if (!std::isfinite(buf.b[q])) out.finite = false;
   return out;
 }
 
@@ -270,17 +295,25 @@ double inf_norm(const double* v, int n) {
 }
 
 // Largest s >= 0 with A x + s [w_op; 0] = [-w_gravity; F], x >= 0 (LP, own simplex).
-double stability_margin(const Built& sys, const StabilitySettings& settings,
-                        detail::StabilityBuffers& buf, bool& failed) {
+double stability_margin(const StabilityProblem& p, const Built& sys,
+                        const StabilitySettings& settings, detail::StabilityBuffers& buf,
+                        bool& failed) {
   failed = false;
   const int rows = sys.rows;
   const int cols = sys.cols;
   double* a = buf.a.data();
   for (int q = 0; q < 6; ++q) buf.b[q] = -sys.w_gravity[q];
+  for (std::size_t i = 0; i < p.contacts.size(); ++i)
+    if (buf.bound_row[i] >= 0) buf.b[buf.bound_row[i]] = *p.contacts[i].max_normal_force_N;
+  // Right-hand side scaled to unit size (x scales with it; s' below too), so that huge loads
+  // (1e160 N and up) do not overflow the simplex's products.
+  double rhs_scale = inf_norm(buf.b.data(), rows);
+  if (!(rhs_scale > 0.0)) rhs_scale = 1.0;
+  for (int q = 0; q < rows; ++q) buf.b[q] /= rhs_scale;
   LpOptions lp_options;
   lp_options.feasibility_tolerance = settings.feasibility_tolerance;
   lp_options.max_iterations = settings.max_iterations_factor * (rows + cols + 1) + 50;
-  const double wn = sys.w_op.norm();
+  const double wn = sys.w_op.stableNorm();  // norm() overflows from about 1e154 N
   if (wn == 0.0) {
     // Zero operation wrench: any scale works iff gravity alone is held.
     const LpResult r = buf.lp.feasibility(a, buf.lda, rows, cols, buf.b.data(), nullptr, lp_options);
@@ -297,7 +330,10 @@ double stability_margin(const Built& sys, const StabilitySettings& settings,
   const LpResult r = buf.lp.minimize(a, buf.lda, rows, cols + 1, buf.b.data(), buf.cost.data(),
                                      buf.x.data(), lp_options);
   switch (r.status) {
-    case LpStatus::optimal: return buf.x[cols] / wn;
+    case LpStatus::optimal: {
+      const double s_scaled = std::max(0.0, buf.x[cols]);  // the simplex may leave -0
+      return s_scaled == 0.0 ? 0.0 : s_scaled * rhs_scale / wn;
+    }
     case LpStatus::unbounded: return std::numeric_limits<double>::infinity();
     case LpStatus::infeasible: return -std::numeric_limits<double>::infinity();
     case LpStatus::max_iterations: break;
@@ -320,7 +356,7 @@ bool min_norm_forces(const StabilityProblem& p, const Built& sys, int k,
   const double inv_l = 1.0 / sys.length_m;
   // Variable layout.
   int dim = 0;
-  for (int i = 0; i < n; ++i) dim += p.contacts[i].mu > 0.0 ? 3 : 1;
+  for (int i = 0; i < n; ++i) dim += pyramid_mu(p.contacts[i].mu) > 0.0 ? 3 : 1;
   // Right-hand side beta = -(w_gravity + w_op), and a force scale.
   double beta[6];
   for (int q = 0; q < 6; ++q) beta[q] = -(sys.w_gravity[q] + sys.w_op[q]);
@@ -340,7 +376,8 @@ bool min_norm_forces(const StabilityProblem& p, const Built& sys, int k,
     const PointContact& c = p.contacts[i];
     const Eigen::Vector3d& nrm = buf.normal[i];
     const Eigen::Vector3d& r = buf.r_com[i];
-    const int d = c.mu > 0.0 ? 3 : 1;
+    const double mu = pyramid_mu(c.mu);
+    const int d = mu > 0.0 ? 3 : 1;
     for (int e = 0; e < d; ++e) {
       const Eigen::Vector3d dir = d == 3 ? Eigen::Vector3d::Unit(e) : nrm;
       const Eigen::Vector3d m = r.cross(dir) * inv_l;
@@ -356,9 +393,8 @@ bool min_norm_forces(const StabilityProblem& p, const Built& sys, int k,
       const Eigen::Vector3d& tu = buf.tangent_u[i];
       const Eigen::Vector3d& tv = buf.tangent_v[i];
       for (int j = 0; j < k; ++j) {
-        const Eigen::Vector3d g0 = nrm + c.mu * (buf.cos_t[j] * tu + buf.sin_t[j] * tv);
-        const Eigen::Vector3d g1 =
-            nrm + c.mu * (buf.cos_t[j + 1] * tu + buf.sin_t[j + 1] * tv);
+        const Eigen::Vector3d g0 = nrm + mu * (buf.cos_t[j] * tu + buf.sin_t[j] * tv);
+        const Eigen::Vector3d g1 = nrm + mu * (buf.cos_t[j + 1] * tu + buf.sin_t[j + 1] * tv);
         Eigen::Vector3d face = g0.cross(g1);
         if (face.dot(nrm) < 0.0) face = -face;
         face.normalize();
@@ -500,7 +536,7 @@ bool min_norm_forces(const StabilityProblem& p, const Built& sys, int k,
   for (int kk = rank - 1; kk >= 0; --kk) apply_h(kk, qz);
   var = 0;
   for (int i = 0; i < n; ++i) {
-    if (p.contacts[i].mu > 0.0) {
+    if (pyramid_mu(p.contacts[i].mu) > 0.0) {
       forces[i] = fscale * Eigen::Vector3d(y[var] + qz[var], y[var + 1] + qz[var + 1],
                                            y[var + 2] + qz[var + 2]);
       var += 3;
@@ -534,20 +570,26 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
     buf.trig_k = k;
   }
   const Built sys = build_system(problem, k, buf);
+  if (!sys.finite) {
+    result.status = StabilityStatus::numerical_failure;
+    return result;
+  }
 
-  // Verdict (fast path): NNLS on A x = b, x >= 0.
+  // Verdict (fast path): NNLS on A x = b, x >= 0, with b scaled to unit size (feasibility does
+  // not change; loads of 1e160 N and up would otherwise overflow the solver's squares).
   const double scale = inf_norm(buf.b.data(), sys.rows);
   if (scale == 0.0) {
     result.status = StabilityStatus::stable;  // nothing to resist: h = 0
     result.residual_N = 0.0;
   } else {
+    for (int q = 0; q < sys.rows; ++q) buf.b[q] /= scale;
     NnlsOptions options;
-    options.stop_residual = settings.feasibility_tolerance * scale;
+    options.stop_residual = settings.feasibility_tolerance;
     options.tolerance = settings.solver_tolerance;
     options.max_iterations = settings.max_iterations_factor * (sys.cols + 1) + 10;
     const NnlsResult r = buf.nnls.solve(buf.a.data(), buf.lda, sys.rows, sys.cols, buf.b.data(),
                                         buf.x.data(), options);
-    result.residual_N = r.residual_norm;
+    result.residual_N = r.residual_norm * scale;
     switch (r.status) {
       case NnlsStatus::reached_target: result.status = StabilityStatus::stable; break;
       case NnlsStatus::optimal:
@@ -571,7 +613,7 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
 
   if (query.want_margin) {
     bool failed = false;
-    result.margin = stability_margin(sys, settings, buf, failed);
+    result.margin = stability_margin(problem, sys, settings, buf, failed);
     if (failed) {
       result.status = StabilityStatus::numerical_failure;
       return result;
@@ -588,11 +630,12 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
 
 std::vector<Eigen::Vector3d> friction_pyramid_edges(const Eigen::Vector3d& normal, double mu,
                                                     int k) {
-  if (k < 3 || !(mu >= 0.0) || !(normal.norm() > 0.0))
+  if (k < 3 || !(mu >= 0.0) || !(normal.stableNorm() > 0.0))
     throw std::invalid_argument("friction_pyramid_edges: expected k >= 3, mu >= 0 and a non-zero "
                                 "normal, got k = " + std::to_string(k) +
                                 ", mu = " + std::to_string(mu));
-  const Eigen::Vector3d nrm = normal.normalized();
+  const Eigen::Vector3d nrm = normal.stableNormalized();
+  mu = pyramid_mu(mu);
   if (mu == 0.0) return {nrm};
   Eigen::Vector3d tu, tv;
   tangent_basis(nrm, tu, tv);

@@ -62,6 +62,10 @@ class Reader {
     if (!value.is_number()) fail(key, "expected a number, got " + show(value));
     const double v = value.get<double>();
     if (!std::isfinite(v)) fail(key, "expected a finite number, got " + show(value));
+    // Larger magnitudes overflow the check's products (mass times gravity, lever arm times
+    // force); no physical problem in SI units needs them (docs/degenerate-inputs.md).
+    if (std::abs(v) > 1e100)
+      fail(key, "expected a number of magnitude at most 1e100, got " + show(value));
     return v;
   }
 

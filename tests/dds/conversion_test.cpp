@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "holdfast/dds/participant.hpp"
+#include "holdfast/execute/plan_verify.hpp"
 #include "holdfast/dds/topics.hpp"
 #include "holdfast/model/input_error.hpp"
 #include "sample_messages.hpp"
@@ -35,24 +36,53 @@ Message round_trip(hd::Participant& participant, const Message& sent) {
 TEST(DdsConversion, PlanRoundTripsEveryField) {
   hd::Participant participant = loopback_participant();
   const hd::PlanMessage sent = holdfast_test::make_plan(2);
-  ASSERT_EQ(sent.configurations.size(), 4u);
-  ASSERT_EQ(sent.trajectories.size(), 3u);
+  ASSERT_EQ(sent.plan.configurations.size(), 4u);
+  ASSERT_EQ(sent.plan.trajectories.size(), 3u);
   const hd::PlanMessage received = round_trip(participant, sent);
   EXPECT_EQ(holdfast_test::compare(received, sent), "");
   // Spot checks that the comparison is not vacuous.
-  EXPECT_EQ(received.configurations[3].contacts[0].site, "support-3-0");
-  EXPECT_EQ(received.trajectories[2].steps[4].points.size(), 5u + 3u * 2u + 4u);
-  EXPECT_DOUBLE_EQ(received.operations[5].wrench_tool.force_N.z(), -15.0);
-  EXPECT_NEAR(Eigen::AngleAxisd(received.configurations[3].T_world_object.linear()).angle(), 0.3,
+  const holdfast::Plan& plan = received.plan;
+  EXPECT_EQ(received.request_id, "plan-2");
+  EXPECT_EQ(plan.configurations[0].candidate, -1);
+  EXPECT_EQ(plan.configurations[3].q.profile.environment[0].material, "wood/foam_board-0");
+  EXPECT_EQ(plan.configurations[2].q.profile.robot.size(), 2u);
+  EXPECT_EQ(plan.configurations[2].q.profile.robot[1].arm, holdfast::Arm::right);
+  EXPECT_EQ(plan.configurations[2].q.profile.robot[1].kind, holdfast::RobotContactKind::press);
+  EXPECT_FALSE(plan.configurations[2].q.profile.robot[1].points_object[1].max_normal_force_N);
+  EXPECT_EQ(*plan.configurations[2].q.profile.robot[1].points_object[2].max_normal_force_N, 22.0);
+  EXPECT_EQ(plan.trajectories[2].steps[4].points.size(), 5u + 3u * 2u + 4u);
+  EXPECT_EQ(plan.trajectories[2].steps[4].kind, holdfast::StepKind::transfer);
+  EXPECT_EQ(plan.trajectories[2].steps[4].holding.size(), 1u);
+  EXPECT_DOUBLE_EQ(plan.operations[5].wrench_tool.force_N.z(), -15.0);
+  EXPECT_EQ(plan.operations[3].kind, holdfast::OperationKind::custom);
+  EXPECT_EQ(plan.operations[3].label, "op-3 (cut 3)");
+  EXPECT_NEAR(Eigen::AngleAxisd(plan.configurations[3].q.T_world_object.linear()).angle(), 0.3,
               1e-12);
+  EXPECT_EQ(plan.segments[2].margins.size(),
+            static_cast<std::size_t>(plan.segments[2].last_operation - plan.segments[2].first_operation + 1));
+  EXPECT_EQ(plan.statistics.baseline_changes, 6);
+  EXPECT_EQ(plan.statistics.stage_times[3].stage, "motion");
+  EXPECT_TRUE(plan.complete);
+  EXPECT_EQ(plan.settings.target_count, 200u);
+
+  const hd::PlanMessage odd = round_trip(participant, holdfast_test::make_plan(1));
+  EXPECT_FALSE(odd.plan.complete);
+  EXPECT_EQ(odd.plan.incomplete_reason, "motion budget of 1 s ran out");
+  EXPECT_EQ(odd.plan.settings.strategy, "naive");
 }
 
 TEST(DdsConversion, ComparisonNamesTheFirstDifferingField) {
   hd::PlanMessage a = holdfast_test::make_plan(1);
   hd::PlanMessage b = a;
-  b.trajectories[0].steps[2].points[3].left_rad[4] += 1e-9;
+  b.plan.trajectories[0].steps[2].points[3].q_left[4] += 1e-9;
   EXPECT_NE(holdfast_test::compare(a, b).find("trajectories[0].steps[2].points[3].left_rad[4]"),
-            std::string::npos);
+            std::string::npos)
+      << holdfast_test::compare(a, b);
+  b = a;
+  b.plan.configurations[1].q.profile.robot[0].points_object[1].max_normal_force_N = 3.0;
+  EXPECT_NE(holdfast_test::compare(a, b).find("configurations[1].robot[0].points[1].max_normal_force_given"),
+            std::string::npos)
+      << holdfast_test::compare(a, b);
 }
 
 TEST(DdsConversion, ExecutionStateRoundTripsEveryField) {
@@ -64,25 +94,82 @@ TEST(DdsConversion, ExecutionStateRoundTripsEveryField) {
   EXPECT_EQ(received.sample_index, 12347u);
 }
 
+TEST(DdsConversion, ExecutionSampleConvertsBothWays) {
+  holdfast::ExecutionSample sample;
+  sample.sim_time_s = 1.25;
+  for (int j = 0; j < 7; ++j) {
+    sample.q_left[j] = 0.1 * j;
+    sample.qd_left[j] = -0.2 * j;
+    sample.q_right[j] = 0.3 + j;
+    sample.qd_right[j] = 0.05 * j;
+  }
+  sample.gripper_left_m = 0.031;
+  sample.gripper_right_m = 0.0;
+  sample.T_world_object = holdfast_test::pose_about_z({0.7, -0.1, 0.05}, 0.4);
+  sample.linear_velocity_world_mps = {1e-3, 2e-3, -3e-3};
+  sample.angular_velocity_world_radps = {0.01, 0.0, -0.02};
+  sample.configuration = 3;
+  sample.operation = 11;
+  sample.drift_m = 4e-4;
+  sample.drift_rad = 2e-3;
+  sample.verdict = holdfast::ExecutionVerdict::unstable;
+
+  hd::ExecutionStateMessage message;
+  message.request_id = "r";
+  message.sample_index = 99;
+  hd::to_message(sample, message);
+  EXPECT_EQ(message.request_id, "r");  // left to the caller
+  EXPECT_EQ(message.sample_index, 99u);
+  EXPECT_EQ(message.left_velocity_radps[6], -0.2 * 6);
+  EXPECT_EQ(message.right_position_rad[2], 0.3 + 2);
+  EXPECT_EQ(message.twist_world_object.angular_radps.z(), -0.02);
+  EXPECT_EQ(message.verdict, hd::Verdict::kUnstable);
+
+  hd::Participant participant = loopback_participant();
+  const hd::ExecutionStateMessage received = round_trip(participant, message);
+  holdfast::ExecutionSample back;
+  hd::to_sample(received, back);
+  EXPECT_EQ(back.sim_time_s, 1.25);
+  EXPECT_EQ(back.q_left, sample.q_left);
+  EXPECT_EQ(back.qd_left, sample.qd_left);
+  EXPECT_EQ(back.q_right, sample.q_right);
+  EXPECT_EQ(back.qd_right, sample.qd_right);
+  EXPECT_EQ(back.gripper_left_m, 0.031);
+  EXPECT_TRUE(back.T_world_object.isApprox(sample.T_world_object, 1e-14));
+  EXPECT_EQ(back.linear_velocity_world_mps, sample.linear_velocity_world_mps);
+  EXPECT_EQ(back.angular_velocity_world_radps, sample.angular_velocity_world_radps);
+  EXPECT_EQ(back.configuration, 3);
+  EXPECT_EQ(back.operation, 11);
+  EXPECT_EQ(back.drift_m, 4e-4);
+  EXPECT_EQ(back.drift_rad, 2e-3);
+  EXPECT_EQ(back.verdict, holdfast::ExecutionVerdict::unstable);
+}
+
 TEST(DdsConversion, RequestAndStatusRoundTrip) {
   hd::Participant participant = loopback_participant();
   hd::PlanRequestMessage request;
   request.request_id = "client-1/42";
   request.scene_yaml = "object:\n  name: board\n";
   request.settings.strategy = hd::Strategy::kNaive;
-  request.settings.resolution = 0.02;
+  request.settings.resolution = "coarse";
+  request.settings.target_count = 100;
   request.settings.seed = 7;
   request.settings.verify = true;
   request.settings.state_rate_hz = 50.0;
+  request.settings.force_scale = 1.5;
   const hd::PlanRequestMessage got = round_trip(participant, request);
   EXPECT_EQ(got.request_id, request.request_id);
   EXPECT_EQ(got.scene_name, "");
   EXPECT_EQ(got.scene_yaml, request.scene_yaml);
   EXPECT_EQ(got.settings.strategy, hd::Strategy::kNaive);
-  EXPECT_EQ(got.settings.resolution, 0.02);
-  EXPECT_EQ(got.settings.seed, 7u);
+  EXPECT_EQ(got.settings.resolution, "coarse");
+  EXPECT_EQ(got.settings.target_count, 100u);
+  EXPECT_EQ(got.settings.seed, std::optional<std::uint64_t>(7));
   EXPECT_TRUE(got.settings.verify);
   EXPECT_EQ(got.settings.state_rate_hz, 50.0);
+  EXPECT_EQ(got.settings.force_scale, 1.5);
+  request.settings.seed.reset();
+  EXPECT_FALSE(round_trip(participant, request).settings.seed.has_value());
 
   hd::PlanStatusMessage status;
   status.request_id = "client-1/42";

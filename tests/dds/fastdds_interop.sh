@@ -5,7 +5,7 @@
 # Usage: fastdds_interop.sh PEER FASTDDS_SUBSCRIBER PROFILE.xml WORKDIR PLANS STATES
 set -u
 peer=$1; fast=$2; profile=$3; work=$4; plans=$5; states=$6
-mkdir -p "$work"; rm -f "$work"/interop_*.log
+mkdir -p "$work/interop"; rm -f "$work"/interop_*.log "$work"/interop/*
 fail() { echo "fastdds_interop: FAIL: $*" >&2; for f in "$work"/interop_*.log; do echo "== $f"; cat "$f"; done >&2; kill "$pub" 2>/dev/null; exit 1; }
 
 "$peer" publish --plans "$plans" --states "$states" --state-readers 1 --timeout-s 60 --hold-s 30 \
@@ -15,7 +15,11 @@ for _ in $(seq 100); do grep -q "plans published" "$work/interop_pub.log" && bre
 grep -q "plans published" "$work/interop_pub.log" || fail "publisher did not publish"
 sleep 0.5  # the Fast DDS reader joins late: the Plans must come from the durability service
 
-"$fast" "$profile" "$plans" "$states" 60 > "$work/interop_sub.log" 2>&1 || fail "Fast DDS subscriber"
+# The expected plans, as "path value" lines (tests/dds/plan_dump.hpp) from holdfast's own types.
+"$peer" expect-synthetic --plans "$plans" --dir "$work/interop" || fail "writing the expected plans"
+"$fast" "$profile" --plans "$plans" --states "$states" --synthetic --expect-dir "$work/interop" \
+  --timeout 60 > "$work/interop_sub.log" 2>&1 || fail "Fast DDS subscriber"
+[ "$(grep -c "fastdds: plan plan-[0-9]* ok" "$work/interop_sub.log")" = "$plans" ] || fail "plans not compared"
 for _ in $(seq 100); do grep -q "states published and acknowledged" "$work/interop_pub.log" && break; sleep 0.1; done
 grep -q "states published and acknowledged" "$work/interop_pub.log" || fail "publisher did not finish"
 kill "$pub"; wait "$pub" 2>/dev/null

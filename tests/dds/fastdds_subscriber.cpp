@@ -1,13 +1,27 @@
 // holdfast_fastdds_subscriber: an independent DDS peer (eProsima Fast DDS 2.9, types generated
-// from dds/idl/holdfast.idl by `fastddsgen -cs` at build time) for the interop test. It joins
-// late, receives the latched Plans and a reliable ExecutionState stream from holdfast's
-// publisher, and checks the decoded field values against tests/dds/sample_values.hpp. It links
-// no Cyclone and no holdfast code.
+// from dds/idl/holdfast.idl by `fastddsgen -cs` at build time) for the interop test. It links
+// no Cyclone and no holdfast code. It joins (possibly late), receives Plans (reliable,
+// transient-local) and a reliable ExecutionState stream from holdfast's publisher, and checks
+// what it decoded:
+//  - every Plan is printed as "path value" lines (the same lines tests/dds/plan_dump.hpp prints
+//    from a holdfast::Plan) and compared with EXPECT_DIR/<request id>.txt, which the test writes
+//    from the plan holdfast published (a synthetic plan, or the plan.json of the same run);
+//  - states: --synthetic checks every field against tests/dds/sample_values.hpp; otherwise the
+//    stream of --state-id is checked in order (sample_index 0, 1, ...), finite, unit
+//    quaternions, configuration and operation indices within the received plan's sizes.
 //
-//   holdfast_fastdds_subscriber PROFILE.xml PLANS STATES [TIMEOUT_S]
-// Exit 0 when PLANS plans and STATES states arrived with the expected values, 1 otherwise.
+//   holdfast_fastdds_subscriber PROFILE.xml --plans N --expect-dir DIR [--states M]
+//       [--synthetic] [--state-id ID] [--timeout S] [--idle-s S] [--no-wall-clock]
+// Every received plan's dump is also written to DIR/<id>.fastdds.txt. When DIR/<id>.txt does not
+// exist yet, the plan is not compared here (the test compares the written dump later).
+// --idle-s S: once the plans arrived, stop when no state came for S seconds (a real stream's
+// length is known only to the server) and print the count.
+// Exit 0 when N plans and M states arrived as expected, 1 otherwise, 2 on bad arguments.
 
+#include <array>
 #include <chrono>
+#include <fstream>
+#include <map>
 #include <cmath>
 #include <iostream>
 #include <set>
@@ -24,6 +38,7 @@
 
 #include "holdfast.h"
 #include "holdfastPubSubTypes.h"
+#include "dump_compare.hpp"
 #include "sample_values.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
@@ -50,101 +65,187 @@ class Check {
   std::string first_;
 };
 
-std::string check_plan(const holdfast::Plan& plan, int p) {
-  Check c;
-  c.eq("request_id", plan.request_id().to_string(), ht::plan_request_id(p));
-  c.eq("schema_version", plan.schema_version(), 1);
-  c.eq("scene", plan.scene(), ht::plan_scene(p));
-  c.eq("settings.strategy", static_cast<int>(plan.settings().strategy()), p % 2);
-  c.eq("settings.resolution", plan.settings().resolution(), 0.01 * (p + 1));
-  c.eq("settings.seed", static_cast<double>(plan.settings().seed()), 42.0 + p);
-  c.eq("settings.verify", plan.settings().verify() ? 1 : 0, p % 2 == 0 ? 1 : 0);
-  const int n_config = ht::plan_configurations(p);
-  c.eq("configurations.size", plan.configurations().size(), n_config);
-  for (int k = 0; k < n_config && c.first().empty(); ++k) {
-    const holdfast::Configuration& q = plan.configurations()[k];
-    const std::string f = "configurations[" + std::to_string(k) + "].";
-    for (int j = 0; j < 7; ++j) {
-      c.eq(f + "left_rad", q.left_rad()[j], ht::plan_joint(p, k, 0, j));
-      c.eq(f + "right_rad", q.right_rad()[j], ht::plan_joint(p, k, 1, j));
-    }
-    c.eq(f + "left_gripper", static_cast<int>(q.left_gripper()), k % 2 == 1 ? 1 : 0);
-    c.eq(f + "right_gripper", static_cast<int>(q.right_gripper()), k % 3 == 2 ? 2 : 0);
-    c.eq(f + "position_m.x", q.T_world_object().position_m().x(), ht::plan_object_position_m(p, k, 0));
-    c.eq(f + "position_m.z", q.T_world_object().position_m().z(), ht::plan_object_position_m(p, k, 2));
-    c.eq(f + "orientation.z", q.T_world_object().orientation().z(), std::sin(0.05 * k), 1e-12);
-    c.eq(f + "orientation.w", q.T_world_object().orientation().w(), std::cos(0.05 * k), 1e-12);
-    c.eq(f + "contacts.size", q.contacts().size(), ht::plan_contacts(k));
-    for (int n = 0; n < ht::plan_contacts(k) && c.first().empty(); ++n) {
-      const holdfast::Contact& contact = q.contacts()[n];
-      const std::string g = f + "contacts[" + std::to_string(n) + "].";
-      c.eq(g + "kind", static_cast<int>(contact.kind()), n);
-      c.eq(g + "arm", static_cast<int>(contact.arm()), n);
-      c.eq(g + "site", contact.site(), ht::plan_site(k, n));
-      c.eq(g + "region.size", contact.region_object_m().size(), ht::plan_region_vertices(n));
-      for (int v = 0; v < ht::plan_region_vertices(n) && c.first().empty(); ++v) {
-        const holdfast::Vector3& x = contact.region_object_m()[v];
-        c.eq(g + "region.x", x.x(), ht::plan_vertex_m(k, n, v, 0));
-        c.eq(g + "region.y", x.y(), ht::plan_vertex_m(k, n, v, 1));
-        c.eq(g + "region.z", x.z(), ht::plan_vertex_m(k, n, v, 2));
-      }
-    }
+// ---- the plan dump (the same lines as tests/dds/plan_dump.hpp) ----
+
+class Dumper {
+ public:
+  void value(const std::string& path, double x) { out_ << path << ' ' << ht::dump_number(x) << '\n'; }
+  void text(const std::string& path, const std::string& s) { out_ << path << ' ' << s << '\n'; }
+  void vec(const std::string& path, const holdfast::Vector3& v) {
+    value(path + "[0]", v.x());
+    value(path + "[1]", v.y());
+    value(path + "[2]", v.z());
   }
-  const int n_ops = ht::plan_operations(p);
-  c.eq("segments.size", plan.segments().size(), n_config);
-  for (int g = 0; g < n_config && c.first().empty(); ++g) {
-    const holdfast::Segment& s = plan.segments()[g];
-    const int first = g * n_ops / n_config, last = (g + 1) * n_ops / n_config - 1;
-    c.eq("segment.configuration", s.configuration(), g);
-    c.eq("segment.first_operation", s.first_operation(), first);
-    c.eq("segment.last_operation", s.last_operation(), last);
-    c.eq("segment.margins.size", s.margins().size(), last - first + 1);
-    for (int k = 0; k <= last - first && c.first().empty(); ++k)
-      c.eq("segment.margins", s.margins()[k], ht::plan_margin(g, k));
+  void pose(const std::string& path, const holdfast::Transform& T) {
+    vec(path + ".p", T.position_m());
+    const holdfast::Quaternion& q = T.orientation();
+    const double sign = q.w() < 0.0 ? -1.0 : 1.0;
+    value(path + ".q[0]", sign * q.x());
+    value(path + ".q[1]", sign * q.y());
+    value(path + ".q[2]", sign * q.z());
+    value(path + ".q[3]", sign * q.w());
   }
-  c.eq("trajectories.size", plan.trajectories().size(), n_config - 1);
-  for (int t = 0; t + 1 < n_config && c.first().empty(); ++t) {
-    const holdfast::Trajectory& tr = plan.trajectories()[t];
-    c.eq("trajectory.from", tr.from_configuration(), t);
-    c.eq("trajectory.to", tr.to_configuration(), t + 1);
-    c.eq("trajectory.steps.size", tr.steps().size(), 5);
-    for (int s = 0; s < 5 && c.first().empty(); ++s) {
-      const holdfast::Step& st = tr.steps()[s];
-      c.eq("step.kind", static_cast<int>(st.kind()), s);
-      c.eq("step.points.size", st.points().size(), ht::plan_points(t, s));
-      for (int k = 0; k < ht::plan_points(t, s) && c.first().empty(); ++k) {
-        const holdfast::TrajectoryPoint& pt = st.points()[k];
-        c.eq("point.t_s", pt.t_s(), ht::plan_point_time_s(t, s, k));
-        for (int j = 0; j < 7; ++j) {
-          c.eq("point.left_rad", pt.left_rad()[j], ht::plan_joint(p, t, 0, j) + 0.001 * k);
-          c.eq("point.right_rad", pt.right_rad()[j], ht::plan_joint(p, t, 1, j) - 0.001 * k);
+  void joints(const std::string& path, const std::array<double, 7>& q) {
+    for (int j = 0; j < 7; ++j) value(path + "[" + std::to_string(j) + "]", q[static_cast<std::size_t>(j)]);
+  }
+  void robot(const std::string& path, const std::vector<holdfast::RobotContact>& contacts) {
+    value(path + ".size", static_cast<double>(contacts.size()));
+    for (std::size_t i = 0; i < contacts.size(); ++i) {
+      const holdfast::RobotContact& c = contacts[i];
+      const std::string f = path + "[" + std::to_string(i) + "].";
+      value(f + "arm", static_cast<int>(c.arm()));
+      value(f + "kind", static_cast<int>(c.kind()));
+      value(f + "site", c.site());
+      value(f + "points.size", static_cast<double>(c.points_object().size()));
+      for (std::size_t k = 0; k < c.points_object().size(); ++k) {
+        const holdfast::PointContact& p = c.points_object()[k];
+        const std::string g = f + "points[" + std::to_string(k) + "].";
+        vec(g + "position_m", p.position_m());
+        vec(g + "normal", p.normal());
+        if (point_limits_) {  // plan.json takes them from the contact (its mu and force limit)
+          value(g + "mu", p.mu());
+          value(g + "max_normal_force_given", p.max_normal_force_given() ? 1 : 0);
+          value(g + "max_normal_force_N", p.max_normal_force_N());
         }
-        c.eq("point.left_gripper_opening_m", pt.left_gripper_opening_m(), 0.04 - 0.001 * s);
-        c.eq("point.position_m.x", pt.T_world_object().position_m().x(), 0.5 + 0.001 * k);
-        c.eq("point.orientation.w", pt.T_world_object().orientation().w(), 1.0, 1e-12);
+      }
+      value(f + "max_normal_force_N", c.max_normal_force_N());
+      value(f + "mu", c.mu());
+    }
+  }
+  std::string str() const { return out_.str(); }
+  bool point_limits_ = true;
+
+ private:
+  std::ostringstream out_;
+};
+
+// with_wall_clock false: only what plan.json holds (as tests/dds/plan_dump.hpp).
+std::string dump_plan(const holdfast::Plan& plan, bool with_wall_clock) {
+  Dumper d;
+  d.point_limits_ = with_wall_clock;
+  d.text("request_id", plan.request_id().to_string());
+  d.value("schema_version", plan.schema_version());
+  d.text("scene_file", plan.scene_file());
+  d.text("scene_name", plan.scene_name());
+  d.text("settings.strategy", plan.settings().strategy());
+  d.text("settings.resolution", plan.settings().resolution());
+  d.value("settings.target_count", static_cast<double>(plan.settings().target_count()));
+  d.text("settings.seed", std::to_string(plan.settings().seed()));
+  d.value("operations.size", static_cast<double>(plan.operations().size()));
+  for (std::size_t i = 0; i < plan.operations().size(); ++i) {
+    const holdfast::Operation& op = plan.operations()[i];
+    const std::string f = "operations[" + std::to_string(i) + "].";
+    d.value(f + "kind", static_cast<int>(op.kind()));
+    d.text(f + "label", op.label());
+    d.vec(f + "force_N", op.wrench_tool().force_N());
+    d.vec(f + "torque_Nm", op.wrench_tool().torque_Nm());
+    d.pose(f + "T_object_tool", op.T_object_tool());
+    d.value(f + "tool_length_m", op.tool_length_m());
+    d.value(f + "tool_radius_m", op.tool_radius_m());
+  }
+  d.value("configurations.size", static_cast<double>(plan.configurations().size()));
+  for (std::size_t i = 0; i < plan.configurations().size(); ++i) {
+    const holdfast::Configuration& c = plan.configurations()[i];
+    const std::string f = "configurations[" + std::to_string(i) + "].";
+    d.value(f + "candidate", c.candidate());
+    d.value(f + "environment.size", static_cast<double>(c.environment_contacts().size()));
+    for (std::size_t j = 0; j < c.environment_contacts().size(); ++j) {
+      const holdfast::EnvironmentContact& e = c.environment_contacts()[j];
+      const std::string g = f + "environment[" + std::to_string(j) + "].";
+      d.value(g + "support_face", e.support_face());
+      d.value(g + "object_face", e.object_face());
+      d.value(g + "region.size", static_cast<double>(e.region_face_m().size()));
+      for (std::size_t v = 0; v < e.region_face_m().size(); ++v) {
+        d.value(g + "region[" + std::to_string(v) + "].u", e.region_face_m()[v].u());
+        d.value(g + "region[" + std::to_string(v) + "].v", e.region_face_m()[v].v());
+      }
+      d.value(g + "mu", e.mu());
+      d.text(g + "material", e.material());
+    }
+    d.robot(f + "robot", c.robot_contacts());
+    d.vec(f + "gravity_dir_object", c.gravity_dir_object());
+    d.pose(f + "T_world_object", c.T_world_object());
+    d.joints(f + "left_rad", c.left_rad());
+    d.joints(f + "right_rad", c.right_rad());
+    d.value(f + "left_gripper_opening_m", c.left_gripper_opening_m());
+    d.value(f + "right_gripper_opening_m", c.right_gripper_opening_m());
+  }
+  d.value("segments.size", static_cast<double>(plan.segments().size()));
+  for (std::size_t i = 0; i < plan.segments().size(); ++i) {
+    const holdfast::Segment& g = plan.segments()[i];
+    const std::string f = "segments[" + std::to_string(i) + "].";
+    d.value(f + "configuration", g.configuration());
+    d.value(f + "first_operation", g.first_operation());
+    d.value(f + "last_operation", g.last_operation());
+    d.value(f + "margins.size", static_cast<double>(g.margins().size()));
+    for (std::size_t k = 0; k < g.margins().size(); ++k)
+      d.value(f + "margins[" + std::to_string(k) + "]", g.margins()[k]);
+  }
+  d.value("trajectories.size", static_cast<double>(plan.trajectories().size()));
+  for (std::size_t i = 0; i < plan.trajectories().size(); ++i) {
+    const holdfast::Trajectory& t = plan.trajectories()[i];
+    const std::string f = "trajectories[" + std::to_string(i) + "].";
+    d.value(f + "from", t.from_configuration());
+    d.value(f + "to", t.to_configuration());
+    d.value(f + "steps.size", static_cast<double>(t.steps().size()));
+    for (std::size_t j = 0; j < t.steps().size(); ++j) {
+      const holdfast::Step& st = t.steps()[j];
+      const std::string g = f + "steps[" + std::to_string(j) + "].";
+      d.value(g + "kind", static_cast<int>(st.kind()));
+      d.value(g + "arm", static_cast<int>(st.arm()));
+      d.robot(g + "holding", st.holding());
+      d.value(g + "points.size", static_cast<double>(st.points().size()));
+      for (std::size_t k = 0; k < st.points().size(); ++k) {
+        const holdfast::TrajectoryPoint& p = st.points()[k];
+        const std::string h = g + "points[" + std::to_string(k) + "].";
+        d.value(h + "t_s", p.t_s());
+        d.joints(h + "left_rad", p.left_rad());
+        d.joints(h + "right_rad", p.right_rad());
+        d.value(h + "left_gripper_opening_m", p.left_gripper_opening_m());
+        d.value(h + "right_gripper_opening_m", p.right_gripper_opening_m());
+        d.pose(h + "T_world_object", p.T_world_object());
       }
     }
   }
-  c.eq("operations.size", plan.operations().size(), n_ops);
-  for (int o = 0; o < n_ops && c.first().empty(); ++o) {
-    const holdfast::Operation& op = plan.operations()[o];
-    c.eq("operation.kind", static_cast<int>(op.kind()), o % 3);
-    c.eq("operation.label", op.label(), ht::plan_operation_label(o));
-    c.eq("operation.force_N.x", op.wrench_tool().force_N().x(), ht::plan_force_N(o, 0));
-    c.eq("operation.force_N.z", op.wrench_tool().force_N().z(), ht::plan_force_N(o, 2));
-    c.eq("operation.torque_Nm.z", op.wrench_tool().torque_Nm().z(), 0.1 * o);
-    c.eq("operation.T_object_tool.x", op.T_object_tool().position_m().x(), 0.01 * o);
+  const holdfast::PlanStatistics& s = plan.statistics();
+  d.value("statistics.candidates", s.candidates());
+  d.value("statistics.operations", s.operations());
+  d.value("statistics.configuration_changes", s.configuration_changes());
+  d.value("statistics.baseline_changes", s.baseline_changes());
+  d.value("statistics.stability_solves", static_cast<double>(s.stability_solves()));
+  d.value("statistics.removed_links", s.removed_links());
+  d.value("statistics.searches", s.searches());
+  d.value("statistics.motions", s.motions());
+  d.value("statistics.trajectory_duration_s", s.trajectory_duration_s());
+  if (with_wall_clock) {
+    d.value("statistics.total_s", s.total_s());
+    d.value("statistics.stage_times.size", static_cast<double>(s.stage_times().size()));
+    for (std::size_t i = 0; i < s.stage_times().size(); ++i) {
+      d.text("statistics.stage_times[" + std::to_string(i) + "].stage", s.stage_times()[i].stage());
+      d.value("statistics.stage_times[" + std::to_string(i) + "].seconds", s.stage_times()[i].seconds());
+    }
   }
-  const holdfast::PlanStatistics& st = plan.statistics();
-  c.eq("statistics.candidates", static_cast<double>(st.candidates()), 1172.0 + p);
-  c.eq("statistics.configuration_changes", static_cast<double>(st.configuration_changes()), n_config - 1);
-  c.eq("statistics.stability_solves", static_cast<double>(st.stability_solves()), 100000.0 + p);
-  c.eq("statistics.removed_edges", static_cast<double>(st.removed_edges()), p % 2);
-  c.eq("statistics.stage_times.size", st.stage_times().size(), 4);
-  if (st.stage_times().size() == 4) {
-    c.eq("statistics.stage_times[1].stage", st.stage_times()[1].stage(), "graph");
-    c.eq("statistics.stage_times[3].seconds", st.stage_times()[3].seconds(), 1.5);
+  d.value("complete", plan.complete() ? 1 : 0);
+  d.text("incomplete_reason", plan.incomplete_reason());
+  return d.str();
+}
+
+// Structural checks of a real state stream (values come from the simulation).
+std::string check_real_state(const holdfast::ExecutionState& s, std::uint64_t i, int n_configs,
+                             int n_ops) {
+  Check c;
+  c.eq("sample_index", static_cast<double>(s.sample_index()), static_cast<double>(i));
+  const holdfast::Quaternion& q = s.T_world_object().orientation();
+  c.eq("|orientation|", std::sqrt(q.x() * q.x() + q.y() * q.y() + q.z() * q.z() + q.w() * q.w()), 1.0, 1e-9);
+  double sum = s.sim_time_s() + s.drift_translation_m() + s.drift_rotation_rad() +
+               s.left_gripper_opening_m() + s.right_gripper_opening_m();
+  for (int j = 0; j < 7; ++j) {
+    sum += s.left_position_rad()[static_cast<std::size_t>(j)] + s.right_position_rad()[static_cast<std::size_t>(j)] +
+           s.left_velocity_radps()[static_cast<std::size_t>(j)] + s.right_velocity_radps()[static_cast<std::size_t>(j)];
   }
+  if (!std::isfinite(sum)) c.eq("finite values", 0.0, 1.0);
+  if (s.configuration() < -1 || s.configuration() >= n_configs) c.eq("configuration", s.configuration(), -1);
+  if (s.operation() < -1 || s.operation() >= n_ops) c.eq("operation", s.operation(), -1);
   return c.first();
 }
 
@@ -204,15 +305,40 @@ fdds::DataReader* make_reader(fdds::DomainParticipant* participant, fdds::Subscr
 
 }  // namespace
 
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return in ? text.str() : std::string();
+}
+
 int main(int argc, char** argv) {
-  if (argc < 4) {
-    std::cerr << "usage: holdfast_fastdds_subscriber PROFILE.xml PLANS STATES [TIMEOUT_S]\n";
+  if (argc < 2) {
+    std::cerr << "usage: holdfast_fastdds_subscriber PROFILE.xml --plans N --expect-dir DIR "
+                 "[--states M] [--synthetic] [--state-id ID] [--timeout S]\n";
     return 2;
   }
   const std::string profile = argv[1];
-  const int plans = std::stoi(argv[2]);
-  const long states = std::stol(argv[3]);
-  const double timeout_s = argc > 4 ? std::stod(argv[4]) : 30.0;
+  int plans = 0;
+  long states = 0;
+  bool synthetic = false;
+  std::string expect_dir, state_id = "stream";
+  double timeout_s = 30.0, idle_s = 0.0;
+  bool no_wall_clock = false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string key = argv[i];
+    if (key == "--synthetic") { synthetic = true; continue; }
+    if (key == "--no-wall-clock") { no_wall_clock = true; continue; }
+    if (i + 1 >= argc) { std::cerr << "fastdds: missing value after " << key << "\n"; return 2; }
+    const std::string value = argv[++i];
+    if (key == "--plans") plans = std::stoi(value);
+    else if (key == "--states") states = std::stol(value);
+    else if (key == "--expect-dir") expect_dir = value;
+    else if (key == "--state-id") state_id = value;
+    else if (key == "--timeout") timeout_s = std::stod(value);
+    else if (key == "--idle-s") idle_s = std::stod(value);
+    else { std::cerr << "fastdds: unknown option " << key << "\n"; return 2; }
+  }
 
   fdds::DomainParticipantFactory* factory = fdds::DomainParticipantFactory::get_instance();
   if (factory->load_XML_profiles_file(profile) != ReturnCode_t::RETCODE_OK) {
@@ -238,19 +364,19 @@ int main(int argc, char** argv) {
   std::cout << "fastdds: ready" << std::endl;
 
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  const auto wait_budget = [&] {
-    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-    return eprosima::fastrtps::Duration_t(left > 0.0 ? left : 0.0);
-  };
   int status = 0;
-  std::set<int> got_plans;
+  std::map<std::string, std::pair<int, int>> plan_sizes;  // id -> (configurations, operations)
   long got_states = 0;
   holdfast::Plan plan;
   holdfast::ExecutionState state;
   fdds::SampleInfo info;
-  while ((static_cast<int>(got_plans.size()) < plans || got_states < states) && status == 0) {
+  auto last_state = std::chrono::steady_clock::now();
+  while ((static_cast<int>(plan_sizes.size()) < plans || got_states < states ||
+          (idle_s > 0.0 && std::chrono::steady_clock::now() - last_state <
+                               std::chrono::duration<double>(idle_s))) &&
+         status == 0) {
     if (std::chrono::steady_clock::now() >= deadline) {
-      std::cerr << "fastdds: timeout with " << got_plans.size() << "/" << plans << " plans and "
+      std::cerr << "fastdds: timeout with " << plan_sizes.size() << "/" << plans << " plans and "
                 << got_states << "/" << states << " states\n";
       status = 1;
       break;
@@ -260,34 +386,55 @@ int main(int argc, char** argv) {
       progressed = true;
       if (!info.valid_data) continue;
       const std::string id = plan.request_id().to_string();
-      const int p = id.rfind("plan-", 0) == 0 ? std::stoi(id.substr(5)) : -1;
-      const std::string bad = p < 0 ? "unexpected request id " + id : check_plan(plan, p);
+      const std::string expected_path = expect_dir + "/" + id + ".txt";
+      const std::string expected = read_file(expected_path);
+      // plan.json has no wall-clock figures: compare without them when the expectation lacks them.
+      const bool wall_clock = expected.empty() ? !no_wall_clock
+                                               : expected.find("statistics.total_s ") != std::string::npos;
+      const std::string got = dump_plan(plan, wall_clock);
+      std::ofstream(expect_dir + "/" + id + ".fastdds.txt") << got;
+      const std::string bad = expected.empty() ? "" : ht::compare_dumps(got, expected, 1e-9);
       if (!bad.empty()) {
         std::cerr << "fastdds: plan " << id << ": " << bad << "\n";
         status = 1;
         break;
       }
-      if (got_plans.insert(p).second) std::cout << "fastdds: plan " << id << " ok" << std::endl;
+      last_state = std::chrono::steady_clock::now();  // the stream follows its plan
+      if (plan_sizes.emplace(id, std::make_pair(static_cast<int>(plan.configurations().size()),
+                                                static_cast<int>(plan.operations().size())))
+              .second) {
+        std::cout << "fastdds: plan " << id << (expected.empty() ? " received (" : " ok (")
+                  << ht::dump_lines(got).size()
+                  << (expected.empty() ? " fields dumped)" : " fields as expected)") << std::endl;
+      }
     }
     while (status == 0 && state_reader->take_next_sample(&state, &info) == ReturnCode_t::RETCODE_OK) {
       progressed = true;
-      if (!info.valid_data) continue;
-      const std::string bad = check_state(state, static_cast<std::uint64_t>(got_states));
+      if (!info.valid_data || state.request_id().to_string() != state_id) continue;
+      std::string bad;
+      if (synthetic) {
+        bad = check_state(state, static_cast<std::uint64_t>(got_states));
+      } else {
+        // The plan's sizes bound the indices (unbounded while the plan is still on its way).
+        const auto it = plan_sizes.find(state_id);
+        const int n_configs = it == plan_sizes.end() ? 1 << 30 : it->second.first;
+        const int n_ops = it == plan_sizes.end() ? 1 << 30 : it->second.second;
+        bad = check_real_state(state, static_cast<std::uint64_t>(got_states), n_configs, n_ops);
+      }
       if (!bad.empty()) {
         std::cerr << "fastdds: state " << got_states << " (in order): " << bad << "\n";
         status = 1;
         break;
       }
       ++got_states;
+      last_state = std::chrono::steady_clock::now();
     }
     if (!progressed) {
-      eprosima::fastrtps::Duration_t budget = wait_budget();
-      if (budget > eprosima::fastrtps::Duration_t(0, 50000000)) budget = eprosima::fastrtps::Duration_t(0, 50000000);
-      (void)state_reader->wait_for_unread_message(budget);
+      (void)state_reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 20000000));
     }
   }
   if (status == 0) {
-    std::cout << "fastdds: " << got_plans.size() << " plans and " << got_states
+    std::cout << "fastdds: " << plan_sizes.size() << " plans and " << got_states
               << " states received, every field as expected" << std::endl;
   }
   participant->delete_contained_entities();

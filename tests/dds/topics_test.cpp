@@ -43,7 +43,7 @@ TEST(DdsTopics, LateJoinerGetsTheCurrentPlanOfEveryRequest) {
   hd::Participant participant = loopback_participant(21);
   hd::Writer<hd::PlanMessage> writer(participant);
   hd::PlanMessage stale = holdfast_test::make_plan(0);
-  stale.scene = "superseded";
+  stale.plan.scene_name = "superseded";
   ASSERT_EQ(writer.write(stale), hd::WriteStatus::kOk);
   for (int p = 0; p < 3; ++p) ASSERT_EQ(writer.write(holdfast_test::make_plan(p)), hd::WriteStatus::kOk);
 

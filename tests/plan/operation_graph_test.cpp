@@ -2,11 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <set>
 #include <stdexcept>
+#include <string>
 
 namespace holdfast {
 namespace {
@@ -106,6 +110,7 @@ struct Instance {
   int q0_index = -1;
   std::vector<std::vector<int>> columns;
   std::vector<std::pair<int, int>> forbidden;
+  std::vector<std::pair<int, int>> forbidden_placements;  ///< placement ids of the graph
 };
 
 Instance random_instance(std::mt19937_64& rng, bool with_forbidden) {
@@ -154,6 +159,12 @@ std::pair<int, int> brute_force(const Instance& in, const OperationGraph& g) {
       int prev = in.q0_index >= 0 ? in.q0_index : kStartNode;
       for (int q : seq) {
         if (q != prev && forbidden.count({prev, q}) != 0) return;
+        const std::pair<int, int> places{g.placement(prev), g.placement(q)};
+        if (places.first != places.second &&
+            std::find(in.forbidden_placements.begin(), in.forbidden_placements.end(), places) !=
+                in.forbidden_placements.end()) {
+          return;
+        }
         prev = q;
       }
       const auto cost = g.sequence_cost(seq);
@@ -173,10 +184,20 @@ TEST(OperationGraphTest, EqualsBruteForceOnRandomInstances) {
   std::mt19937_64 rng(12345);
   for (int trial = 0; trial < 2000; ++trial) {
     const bool with_forbidden = trial % 2 == 1;
-    const Instance in = random_instance(rng, with_forbidden);
+    Instance in = random_instance(rng, with_forbidden);
     const OperationGraph g(in.candidates, in.q0, in.columns, in.q0_index);
+    if (trial % 4 == 3) {
+      // Forbidden placement pairs too (from placements of random nodes, q0's included).
+      const int n = static_cast<int>(in.candidates.size());
+      for (int k = 0; k < 3; ++k) {
+        const int from = std::uniform_int_distribution<int>(-1, n - 1)(rng);
+        const int to = std::uniform_int_distribution<int>(0, n - 1)(rng);
+        in.forbidden_placements.emplace_back(g.placement(from), g.placement(to));
+      }
+    }
     SearchOptions options;
     options.forbidden = in.forbidden;
+    options.forbidden_placements = in.forbidden_placements;
     const SearchResult r = g.search(options);
     const auto expected = brute_force(in, g);
     if (expected.first < 0) {
@@ -216,6 +237,117 @@ TEST(OperationGraphTest, ForbiddenTransitionsAreAvoided) {
   r = g.search(options);
   EXPECT_EQ(r.status, SearchStatus::no_path);
   EXPECT_STREQ(to_string(r.status), "no_path");
+}
+
+TEST(OperationGraphTest, ForbiddenPlacementPairsRemoveAllTheirLinks) {
+  // Placements A (env 0) and B (env 7); candidates 0, 1 at A, 2, 3 at B, 4 at C (env 9). Two
+  // operations: column 0 holds only A's candidates, column 1 only B's and C's.
+  const std::vector<Candidate> cs = {make_candidate(0, 1, -1), make_candidate(0, 2, -1),
+                                     make_candidate(7, 1, -1), make_candidate(7, 2, -1),
+                                     make_candidate(9, 3, 4)};
+  const Candidate q0 = make_candidate(0, -1, -1);
+  const OperationGraph g(cs, q0, {{0, 1}, {2, 3, 4}});
+  // q0 is its own placement even though its pose and contacts equal placement A's.
+  EXPECT_EQ(g.placements(), 4);
+  EXPECT_EQ(g.placement(0), g.placement(1));
+  EXPECT_EQ(g.placement(2), g.placement(3));
+  EXPECT_NE(g.placement(0), g.placement(2));
+  EXPECT_NE(g.placement(kStartNode), g.placement(0));
+  EXPECT_NE(g.placement(4), g.placement(2));
+
+  const SearchResult free_search = g.search();
+  ASSERT_TRUE(free_search.found());
+  // q0 -> 0 (weight 1: left grasp added) -> 2 (weight 1: the object moves, same grasp site).
+  EXPECT_EQ(per_operation_candidates(free_search.segments), (std::vector<int>{0, 2}));
+  EXPECT_EQ(free_search.total_weight, 2);
+
+  // Alg. 1 lines 7-9 for a placement-level failure of 0 -> 2: every A -> B link goes (0->2,
+  // 0->3, 1->2, 1->3); forbidding only the link 0 -> 2 would give 0 -> 3 or 1 -> 3 instead.
+  SearchOptions options;
+  options.forbidden_placements = {{g.placement(0), g.placement(2)}};
+  SearchResult r = g.search(options);
+  ASSERT_TRUE(r.found());
+  const std::vector<int> seq = per_operation_candidates(r.segments);
+  EXPECT_EQ(seq[1], 4);  // the only link left: to C (weight 3), from 0 (lowest index)
+  EXPECT_EQ(seq, (std::vector<int>{0, 4}));
+  EXPECT_EQ(r.total_weight, 1 + 3);
+  // The reverse direction B -> A is not forbidden by (A, B): a pair is directed.
+  options.forbidden_placements.emplace_back(g.placement(2), g.placement(0));
+  EXPECT_EQ(per_operation_candidates(g.search(options).segments), (std::vector<int>{0, 4}));
+  // With A -> C forbidden too, nothing is left.
+  options.forbidden_placements.emplace_back(g.placement(1), g.placement(4));
+  EXPECT_EQ(g.search(options).status, SearchStatus::no_path);
+  // q0's own placement: forbidding (q0, A) disconnects the start.
+  SearchOptions start_only;
+  start_only.forbidden_placements = {{g.placement(kStartNode), g.placement(0)}};
+  EXPECT_EQ(g.search(start_only).status, SearchStatus::no_path);
+  // A pair (p, p) is ignored; ids outside [0, placements()) are programming errors.
+  SearchOptions same;
+  same.forbidden_placements = {{g.placement(0), g.placement(0)}};
+  EXPECT_EQ(per_operation_candidates(g.search(same).segments), (std::vector<int>{0, 2}));
+  SearchOptions bad;
+  bad.forbidden_placements = {{0, 4}};
+  try {
+    (void)g.search(bad);
+    FAIL() << "expected std::out_of_range";
+  } catch (const std::out_of_range& e) {
+    EXPECT_NE(std::string(e.what()).find("(0, 4) outside [0, 4)"), std::string::npos) << e.what();
+  }
+}
+
+TEST(OperationGraphTest, ManyForbiddenPlacementPairsAtTheFineSize) {
+  // 1172 candidates at 400 placements x 28 operations; the replanning loop's pattern: forbid
+  // the placement pairs of every change of the found sequence, search again, until 1000+ pairs.
+  // Timing is printed, not asserted; the result must avoid every pair and match its cost.
+  std::mt19937_64 rng(7);
+  std::vector<Candidate> cs;
+  for (int i = 0; i < 1172; ++i) {
+    cs.push_back(make_candidate(static_cast<int>(rng() % 400), static_cast<int>(rng() % 9) - 1,
+                                static_cast<int>(rng() % 5) - 1));
+  }
+  std::vector<std::vector<int>> columns(28);
+  for (int op = 0; op < 28; ++op) {
+    for (int i = 0; i < 1172; ++i) {
+      if ((rng() % 3) == 0) columns[static_cast<std::size_t>(op)].push_back(i);
+    }
+  }
+  const OperationGraph g(cs, make_candidate(0, -1, -1), columns);
+  SearchOptions options;
+  std::set<std::pair<int, int>> pairs;
+  int searches = 0;
+  double total_s = 0.0;
+  double last_s = 0.0;
+  const auto t_free = std::chrono::steady_clock::now();
+  SearchResult r = g.search(options);
+  const double free_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_free).count();
+  while (r.found() && pairs.size() < 1200) {
+    int prev = kStartNode;
+    for (const Segment& seg : r.segments) {
+      const std::pair<int, int> p{g.placement(prev), g.placement(seg.candidate)};
+      if (p.first != p.second && pairs.insert(p).second) options.forbidden_placements.push_back(p);
+      prev = seg.candidate;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    r = g.search(options);
+    last_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    total_s += last_s;
+    ++searches;
+    if (r.found()) {
+      int from = kStartNode;
+      for (const Segment& seg : r.segments) {
+        const std::pair<int, int> p{g.placement(from), g.placement(seg.candidate)};
+        ASSERT_TRUE(p.first == p.second || pairs.count(p) == 0) << "search " << searches;
+        from = seg.candidate;
+      }
+      ASSERT_EQ(g.sequence_cost(per_operation_candidates(r.segments)),
+                std::make_pair(r.total_weight, r.switches));
+    }
+  }
+  EXPECT_GE(pairs.size(), 1000u);
+  std::printf("[ timing   ] no pair: %.2f ms; %d searches up to %zu forbidden placement pairs: "
+              "%.2f ms mean, last %.2f ms\n",
+              1e3 * free_s, searches, pairs.size(), 1e3 * total_s / searches, 1e3 * last_s);
 }
 
 TEST(OperationGraphTest, ImpossibleOperationIsReported) {

@@ -1,4 +1,5 @@
-// Tests of plan/src/sampler.cpp and plan/src/contact_regions.cpp: regions re-derived by point
+// Tests of plan/src/sampler.cpp, plan/src/sampler_reach.cpp (the reach bound: never rejects a
+// reached pose, tight, agrees with the IK) and plan/src/contact_regions.cpp: regions re-derived by point
 // sampling, placements on flat, L- and U-shaped supports, site rules, rejected violations, and
 // determinism (same seed, different thread counts). With the project's Baxter: every kept
 // candidate's IK residual, joint limits, collisions and torques re-checked independently.
@@ -11,6 +12,7 @@
 
 #include "holdfast/model/collision.hpp"
 #include "holdfast/model/environment.hpp"
+#include "holdfast/model/inverse_kinematics.hpp"
 #include "holdfast/model/kinematics.hpp"
 #include "holdfast/model/object.hpp"
 #include "holdfast/model/robot_model.hpp"
@@ -351,6 +353,33 @@ TEST(Sampler, GeometryOnlyIsDeterministicAndThreadIndependent) {
   }
   EXPECT_GT(accessible, 0);
   EXPECT_LT(accessible, static_cast<int>(3 * a.candidates.size()));
+
+  // The per-placement site lists (sphere and row prefilters before the separating-axis test)
+  // against shapes_penetrate_environment on every placement and site: the same pad rejections
+  // and the same choice space.
+  const std::vector<Placement> placements = enumerate_placements(board, env, s, a.steps);
+  std::size_t pads = 0, choices = 0;
+  for (const Placement& p : placements) {
+    std::size_t valid = 0;
+    for (const GraspSite& site : a.sites.grasp) {
+      const bool in_support = shapes_penetrate_environment(gripper_shapes(s.gripper, site.opening_m),
+                                                           p.T_world_object * site.T_object_gripper, env, 1e-6);
+      pads += in_support ? 1 : 0;
+      valid += in_support ? 0 : 1;
+    }
+    for (const PressSite& site : a.sites.press) {
+      const Eigen::Vector3d n = p.T_world_object.linear() * board.faces()[static_cast<std::size_t>(site.face)].normal;
+      if (n.z() < s.press_min_normal_z) continue;
+      const bool in_support = shapes_penetrate_environment(gripper_shapes(s.gripper, 0.0),
+                                                           p.T_world_object * site.T_object_gripper, env, 1e-6);
+      pads += in_support ? 1 : 0;
+      valid += in_support ? 0 : 1;
+    }
+    choices += 1 + 2 * valid + valid * (valid > 0 ? valid - 1 : 0);
+  }
+  EXPECT_GT(pads, 0u);
+  EXPECT_EQ(a.counts.pad_in_support, pads);
+  EXPECT_EQ(a.counts.robot_contact_choices, choices);
 }
 
 TEST(Sampler, SettingsAreValidated) {
@@ -486,6 +515,18 @@ TEST_F(SamplerWithRobot, KeptCandidatesPassIndependentChecks) {
     }
   }
   EXPECT_GE(with_robot, 18);  // at most 25 % without robot contact
+
+  // Access as operation_access gives it over candidate_obstacles (robot links included), and
+  // stable under gravity with exactly its own contacts (the sampler skips that check for
+  // family members whose sub-profile passed it).
+  for (std::size_t i = 0; i < out.candidates.size(); ++i) {
+    const Candidate& c = out.candidates[i];
+    const AccessMask again =
+        operation_access(task, c.T_world_object, candidate_obstacles(c, out.sites, env, s.gripper, robot_), 0.3);
+    EXPECT_TRUE(again == out.access[i]) << i;
+    const StabilityProblem problem = build_stability_problem(c.profile, board, 9.81, Operation{});
+    EXPECT_TRUE(check_stability(problem).stable()) << i;
+  }
 }
 
 TEST_F(SamplerWithRobot, SameSeedSameSetAcrossThreadCounts) {
@@ -500,10 +541,16 @@ TEST_F(SamplerWithRobot, SameSeedSameSetAcrossThreadCounts) {
   const SampledCandidates a = sample_candidates(in, s);
   s.threads = 2;
   const SampledCandidates b = sample_candidates(in, s);
+  s.threads = 3;
+  const SampledCandidates c = sample_candidates(in, s);
   EXPECT_TRUE(same_candidates(a, b));
+  EXPECT_TRUE(same_candidates(a, c));
   EXPECT_EQ(a.counts.ik_failures, b.counts.ik_failures);
   EXPECT_EQ(a.counts.collisions, b.counts.collisions);
   EXPECT_EQ(a.counts.evaluated, b.counts.evaluated);
+  EXPECT_EQ(a.counts.out_of_reach, c.counts.out_of_reach);
+  EXPECT_EQ(a.counts.evaluated, c.counts.evaluated);
+  EXPECT_EQ(a.counts.pad_in_support, c.counts.pad_in_support);
 }
 
 TEST_F(SamplerWithRobot, KeptSetIsStructuredInContainmentFamilies) {
@@ -548,6 +595,57 @@ TEST_F(SamplerWithRobot, KeptSetIsStructuredInContainmentFamilies) {
     for (const Candidate& d : out.candidates) same += same_pose(out.candidates[i], d) ? 1 : 0;
     EXPECT_LE(same, 1 + 2 * k + k * k);
   }
+}
+
+TEST_F(SamplerWithRobot, ReachBoundNeverRejectsAReachedPoseAndIsTight) {
+  // Tip poses of random joint vectors within the limits are reached by construction: the bound
+  // must never call them out of reach. Its largest excess over them shows it is close to tight.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int a = 0; a < 2; ++a) {
+    const ArmChain& arm = robot_->arms()[static_cast<std::size_t>(a)];
+    const ArmReachBound bound = make_arm_reach_bound(arm);
+    EXPECT_GT(bound.shoulder_radius_m, 0.0);
+    EXPECT_GT(bound.upper_chain_m, 0.5);
+    double max_excess = -1e9;
+    for (int k = 0; k < 20000; ++k) {
+      ArmVector q;
+      for (int j = 0; j < ArmChain::kDof; ++j) q[j] = arm.lower[j] + unit(rng) * (arm.upper[j] - arm.lower[j]);
+      const double excess = arm_reach_excess_m(bound, arm_tip_pose(arm, q));
+      ASSERT_LE(excess, 0.0) << "arm " << a << " sample " << k;
+      max_excess = std::max(max_excess, excess);
+    }
+    EXPECT_GT(max_excess, -0.05) << "arm " << a;  // a loose bound would stay far below 0
+    // A pose 2 m in front of the shoulder is out of reach by more than 0.8 m.
+    Pose far = Pose::Identity();
+    far.translation() = bound.shoulder_centre_m + Eigen::Vector3d(2.0, 0.0, 0.0);
+    EXPECT_GT(arm_reach_excess_m(bound, far), 0.8);
+  }
+}
+
+TEST_F(SamplerWithRobot, PosesTheReachBoundRejectsDefeatIk) {
+  // Independent of the bound's derivation: random tip poses near the limit of the workspace
+  // that the bound rejects are not solved by the IK either, with many restarts.
+  const ArmChain& arm = robot_->arms()[0];
+  const ArmReachBound bound = make_arm_reach_bound(arm);
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  IkSettings ik;
+  ik.max_restarts = 20;
+  ik.position_tolerance_m = 1e-4;
+  ik.orientation_tolerance_rad = 1e-3;
+  int rejected = 0, tried = 0;
+  while (rejected < 25 && tried < 5000) {
+    ++tried;
+    Pose T = Pose::Identity();
+    T.linear() = Eigen::Quaterniond(Eigen::Vector4d(unit(rng), unit(rng), unit(rng), unit(rng)).normalized()).toRotationMatrix();
+    T.translation() = bound.shoulder_centre_m + 1.1 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    if (arm_reach_excess_m(bound, T) <= 2e-3) continue;
+    ++rejected;
+    ik.seed = static_cast<std::uint64_t>(tried);
+    EXPECT_FALSE(solve_ik(arm, T, ik, arm.neutral).solved()) << "pose " << tried;
+  }
+  EXPECT_EQ(rejected, 25);
 }
 
 TEST_F(SamplerWithRobot, UnreachableTableKeepsNothingWithTheRobot) {

@@ -1,8 +1,13 @@
 #pragma once
-// Library-side mirrors of holdfast's four DDS topics (dds/idl/holdfast.idl). These are plain
-// C++ values that callers fill and read; the IDL structs that Cyclone serializes never leave
-// dds/src (conversion in ONE file: dds/src/conversion.cpp). When plan/ and execute/ have their
-// own Plan and execution-state types, the conversion from them lands in that same file.
+// Library-side values of holdfast's four DDS topics (dds/idl/holdfast.idl). The IDL structs that
+// Cyclone serializes never leave dds/src; the conversion is ONE file, dds/src/conversion.cpp.
+//
+//  - PlanMessage carries the library's own holdfast::Plan (plan/plan.hpp) under a request id:
+//    the IDL Plan mirrors it field for field, so a plan survives the wire (poses to ~1e-15).
+//  - ExecutionStateMessage is one holdfast::ExecutionSample (execute/plan_verify.hpp) with the
+//    request id and a sample index; to_message()/to_sample() below convert. It stays a separate
+//    fixed-size value so the state stream's hot path does not allocate.
+//  - PlanRequestMessage / PlanStatusMessage have no library counterpart.
 //
 // Units and frames are in the names (see the IDL header comment). Joint vectors are Baxter's 7
 // arm joints in URDF order. Poses are holdfast::Pose (T_a_b: frame b in frame a); on the wire a
@@ -10,12 +15,17 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
-#include <vector>
 
 #include <Eigen/Geometry>
 
 #include "holdfast/model/geometry.hpp"
+#include "holdfast/plan/plan.hpp"
+
+namespace holdfast {
+struct ExecutionSample;  // execute/plan_verify.hpp; include it to call to_message / to_sample
+}
 
 namespace holdfast::dds {
 
@@ -31,13 +41,15 @@ struct Twist {
 
 enum class Strategy : std::uint8_t { kContainment, kNaive };
 
-/// What `holdfast plan` takes on its command line, as carried by PlanRequest and Plan.
+/// What `holdfast plan` takes on its command line, as a PlanRequest carries it.
 struct PlanSettingsMessage {
   Strategy strategy = Strategy::kContainment;
-  double resolution = 0.0;       // sampling resolution; 0 = the scene's default
-  std::uint64_t seed = 1;
-  bool verify = false;           // run the dynamic check and stream ExecutionState
-  double state_rate_hz = 100.0;  // ExecutionState samples per simulated second (0: every step)
+  std::string resolution;              // "coarse", "medium", "fine"; empty = the scene's own
+  std::uint32_t target_count = 0;      // |Q_s| (--candidates); 0 = the resolution's own
+  std::optional<std::uint64_t> seed;   // nullopt = the scene's settings.sampler.seed
+  bool verify = false;                 // run the dynamic check and stream ExecutionState
+  double state_rate_hz = 100.0;        // ExecutionState samples per simulated second
+  double force_scale = 1.0;            // multiplies every operation wrench in the check
 };
 
 /// A client's request: exactly one of scene_name (a shipped example) or scene_yaml (inline).
@@ -82,90 +94,16 @@ struct ExecutionStateMessage {
   Verdict verdict = Verdict::kPending;
 };
 
-enum class ContactKind : std::uint8_t { kEnvironment, kGrasp, kPress };
-enum class Arm : std::uint8_t { kNone, kLeft, kRight };
-enum class GripperMode : std::uint8_t { kOpen, kGrasp, kPress };
-
-struct ContactMessage {
-  ContactKind kind = ContactKind::kEnvironment;
-  Arm arm = Arm::kNone;  // kNone for an environmental contact
-  std::string site;      // support face or gripper site name
-  std::vector<Eigen::Vector3d> region_object_m;  // convex contact polygon, object frame
-};
-
-struct ConfigurationMessage {
-  JointVector left_rad{};
-  JointVector right_rad{};
-  GripperMode left_gripper = GripperMode::kOpen;
-  GripperMode right_gripper = GripperMode::kOpen;
-  Pose T_world_object = Pose::Identity();
-  std::vector<ContactMessage> contacts;
-};
-
-/// Configuration `configuration` covers operations first_operation..last_operation (inclusive);
-/// margins[k] is its stability margin for operation first_operation + k.
-struct SegmentMessage {
-  std::uint32_t configuration = 0;
-  std::uint32_t first_operation = 0;
-  std::uint32_t last_operation = 0;
-  std::vector<double> margins;
-};
-
-enum class StepKind : std::uint8_t { kRelease, kTransit, kGrasp, kPress, kTransfer };
-
-struct TrajectoryPointMessage {
-  double t_s = 0.0;
-  JointVector left_rad{};
-  JointVector right_rad{};
-  double left_gripper_opening_m = 0.0;
-  double right_gripper_opening_m = 0.0;
-  Pose T_world_object = Pose::Identity();
-};
-
-struct StepMessage {
-  StepKind kind = StepKind::kTransit;
-  std::vector<TrajectoryPointMessage> points;
-};
-
-struct TrajectoryMessage {
-  std::uint32_t from_configuration = 0;
-  std::uint32_t to_configuration = 0;
-  std::vector<StepMessage> steps;
-};
-
-enum class OperationKind : std::uint8_t { kDrill, kCut, kInsert, kOther };
-
-struct OperationMessage {
-  OperationKind kind = OperationKind::kOther;
-  std::string label;
-  Wrench wrench_tool;                    // tool frame (Eq. 1)
-  Pose T_object_tool = Pose::Identity();
-};
-
-struct StageTimeMessage {
-  std::string stage;
-  double seconds = 0.0;
-};
-
-struct PlanStatisticsMessage {
-  std::uint64_t candidates = 0;
-  std::uint64_t configuration_changes = 0;
-  std::uint64_t stability_solves = 0;
-  std::uint64_t removed_edges = 0;  // changes that could not be planned (Alg. 1)
-  std::vector<StageTimeMessage> stage_times;
-};
-
-/// What plan.json holds (issue 6), keyed by request_id.
+/// A plan (holdfast::Plan, what plan.json holds) keyed by the request it answers.
 struct PlanMessage {
   std::string request_id;
-  std::uint32_t schema_version = 1;
-  std::string scene;
-  PlanSettingsMessage settings;
-  std::vector<ConfigurationMessage> configurations;
-  std::vector<SegmentMessage> segments;
-  std::vector<TrajectoryMessage> trajectories;
-  std::vector<OperationMessage> operations;
-  PlanStatisticsMessage statistics;
+  Plan plan;
 };
+
+/// Fills `out` from a sample of the dynamic check, leaving out.request_id and out.sample_index
+/// as they are (the caller numbers the stream). Does not allocate.
+void to_message(const ExecutionSample& sample, ExecutionStateMessage& out);
+/// The sample an ExecutionState carries (request_id and sample_index dropped).
+void to_sample(const ExecutionStateMessage& message, ExecutionSample& out);
 
 }  // namespace holdfast::dds

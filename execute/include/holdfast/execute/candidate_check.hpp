@@ -24,11 +24,16 @@
 //  - grasp (two pads pinching): each pad also has a stiff PD (grasp_kp) holding it where it
 //    started, i.e. a parallel gripper whose coupled fingers squeeze with F and whose body is held
 //    by the arm: the sum of the two normal forces stays 2 F, an axial load shifts F + f/2 and
-//    F - f/2 between them.
+//    F - f/2 between them. Each pad's drive is capped at the contact's max_normal_force_N
+//    (cap_grasp_at_limit): a finger cannot push harder than the gripper's force limit. Without
+//    the cap the PD spring pushed F + kp x without bound once the far pad had unloaded, a rigid
+//    clamp: measured, grasp-only candidates then held 2x their QP margin (e.g. rectangle_cut
+//    candidate 114, a grasp resisting tipping about a table edge; the QP bounds each grasp point
+//    by max_normal_force_N). With the cap the axial capacity is the QP's: F.
 // Relation to the QP: the QP lets each robot point's normal force be ANY value in
 // [0, max_normal_force_N]; a grasp in simulation squeezes with F (= the limit by default). The
 // squeeze is internal, so the friction capacity 2 mu F equals the QP's largest; axially the
-// simulated gripper holds up to 2 F where the QP allows F (simulation more capable). A press at
+// capped pads hold up to F, as the QP. A press at
 // the limit always pushes with F where the QP may choose less: a press whose full force would
 // tip the object (e.g. on an overhang beyond the edge) is stable in the QP and fails in
 // simulation. Friction: the QP uses an inscribed pyramid of
@@ -68,6 +73,9 @@ struct CandidatePadSettings {
   /// false: the candidate's robot contacts are left out (the object on the environment only).
   bool include_robot_contacts = true;
   PressForce press_force = PressForce::limit;  ///< used by check_candidate_operation
+  /// true: each grasp pad pushes at most max_normal_force_N however far the object drives it
+  /// back (see "grasp" above); false: the earlier model, a PD spring without a cap.
+  bool cap_grasp_at_limit = true;
 };
 
 /// Throws std::invalid_argument naming the field and value (sizes, mass <= 0, force_fraction

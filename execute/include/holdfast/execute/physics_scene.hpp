@@ -73,6 +73,10 @@ struct PhysicsFingerPad {
   std::function<double(double)> position_m;   ///< slider set point for the PD term; empty: 0
   double kp_N_per_m = 0.0;
   double kd_N_s_per_m = 20.0;
+  /// > 0: the drive (force + PD terms, before gravity compensation) is capped at this push,
+  /// e.g. a gripper finger that cannot push harder than its force limit however far it is
+  /// driven back; <= 0: no cap.
+  double max_drive_force_N = 0.0;
 };
 
 /// An external wrench on the object: wrench_tool(t) in the tool frame, applied at the tool
@@ -81,6 +85,9 @@ struct ExternalLoad {
   std::string name = "load";
   Pose T_object_tool = Pose::Identity();
   std::function<Wrench(double)> wrench_tool;
+  /// true: wrench_tool(t) is given in WORLD axes (still about the tool origin), e.g. the
+  /// effective gravity of an object carried in a moving gripper frame (plan_verify.hpp).
+  bool world_axes = false;
 };
 
 /// Joint PD + gravity compensation of a simulated robot, torques saturated at the effort limits.

@@ -3,14 +3,50 @@
 // settle, then for each of its operations ramp the wrench up at its application pose, hold,
 // ramp down, and judge the object's drift and final speed; then replay every trajectory of the
 // plan (transit, grasp, press, release, transfer) and judge that the object is neither dropped
-// nor slipped beyond tolerance. Baxter's arms in Simbody (joint PD + gravity compensation,
-// saturated at the URDF efforts) track the plan; contact is computed from the geometry as the
-// simulation runs; SUNDIALS CVODE integrates.
+// nor slipped beyond tolerance. Contact is computed from the geometry as the simulation runs
+// (box_contact.hpp); SUNDIALS CVODE integrates.
+//
+// Robot model chosen: the PAD model of candidate_check.hpp, the arms taken as rigid (not the
+// Baxter arms in Simbody). Why: the fingers of the Simbody Baxter (robot_dynamics.hpp) have no
+// contact with the object yet, the planned joint configurations are IK solutions whose finger
+// pose matches the contact only to the IK tolerance (a stiff penalty contact turns millimetres
+// of mismatch into large forces), and the 14 extra joints under stiff PD make every right-hand
+// side several times costlier for the 30 s target. Each planned robot contact becomes finger
+// pads (grasp: coupled pinch held by the arm; press: force-controlled fingertip) that push with
+// the contact's force limit; the arms' joints reported in ExecutionSample are the PLANNED ones
+// (configuration joints during operations, the trajectory interpolated during motions).
+//
+// Operations: one simulation per plan segment: settle (operation.settle_s), then for each
+// operation ramp up / hold / ramp down / after (operation_check.hpp's profile), the wrench
+// scaled by force_scale; drift and rotation are taken over the operation's window from the pose
+// at the start of its ramp (the settled pose for the first), the speed at the window's end; the
+// drift accumulated over the segment (from the settled pose) is what ExecutionSample reports.
+// (Measured on the stool's stable sequence: judged from the settled pose, one operation that
+// twists the object 8 degrees made every later operation of its configuration "unstable".)
+//
+// Motions (every step of every trajectory, in order; the set of robot contacts is followed
+// through the steps: grasp/press add the arm's contact of the target configuration, release
+// removes it):
+//  - transit / grasp / press / release: the object at the step's first planned pose on the
+//    environment supports with the contacts it has; a closing contact (grasp, press) ramps its
+//    force from 0 over the last contact_change_s of the step, an opening one (release) ramps to
+//    0 and its pads back off over the first contact_change_s. The moving arm does not touch the
+//    object otherwise (collision-free by the motion planner). Drift from the pose after a settle
+//    of motion_settle_s (held before the step starts).
+//  - transfer: simulated in the CARRYING GRIPPER's frame C (T_world_C(t) = T_world_object(t)
+//    T_world_object(0)^-1, the planned object path): the grasp pads are fixed in C, and the
+//    object feels the effective gravity m R_world_C^T (g - a_com(t)) at its COM (a_com from
+//    the planned path by central differences; the rotational terms, centrifugal, Coriolis and
+//    Euler, are left out: Baxter's carry motions turn at < 1 rad/s, omega^2 r < 0.3 m/s^2 at
+//    r = 0.3 m). The environment is left out: the grasp alone must hold the object (true
+//    between lift and place; conservative at both ends). Drift is relative to the gripper.
+// Each simulated phase is a separate simulate() call starting at rest (no state carried over).
 
 #include <functional>
 #include <string>
 #include <vector>
 
+#include <holdfast/execute/candidate_check.hpp>
 #include <holdfast/execute/operation_check.hpp>
 #include <holdfast/execute/simulation.hpp>
 #include <holdfast/model/robot_model.hpp>
@@ -29,9 +65,16 @@ struct PlanVerifySettings {
   double motion_drift_tolerance_m = 5e-3;
   double motion_rotation_tolerance_rad = 0.03490658503988659;  // 2 degrees
   double state_rate_hz = 100.0;      ///< ExecutionState samples per simulated second (callback)
+  CandidatePadSettings pads;         ///< how robot contacts become pads (candidate_check.hpp)
+  double motion_settle_s = 0.05;     ///< settle before each motion step
+  double contact_change_s = 0.1;     ///< closing / opening ramp of a grasp, press or release
+  double release_backoff_m = 5e-3;   ///< how far a releasing pad backs off
+  /// Longest simulated time of one motion step (longer steps are simulated up to this; 0: all).
+  double max_motion_s = 0.0;
 };
 
-/// Throws std::invalid_argument naming the field and value.
+/// Throws std::invalid_argument naming the field and value (also checks the nested operation,
+/// integrator and pad settings).
 void validate(const PlanVerifySettings& settings);
 
 enum class ExecutionVerdict { pending, stable, unstable };
@@ -80,6 +123,9 @@ struct PlanVerifyReport {
   double wall_s = 0.0;
   [[nodiscard]] bool all_stable() const;
 };
+
+/// The contact of `arm` among `contacts`, or nullptr.
+[[nodiscard]] const RobotContact* robot_contact_of(const std::vector<RobotContact>& contacts, Arm arm);
 
 /// Verifies `plan` on `scene` with `robot`. `on_sample` (if set) is called from the calling
 /// thread at settings.state_rate_hz of simulated time. Throws std::invalid_argument for invalid

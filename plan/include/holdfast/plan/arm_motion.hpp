@@ -151,4 +151,35 @@ struct ArmMotionResult {
                                         const ArmVector& velocity_limit_rad_s,
                                         double acceleration_limit_rad_s2);
 
+/// The answer of check_arm_path.
+struct ArmPathCheck {
+  bool free = true;
+  /// When not free: which waypoint / edge and the colliding pair or violated limit.
+  std::string message;
+  std::int64_t checks = 0;  ///< collision queries made
+};
+
+/// Checks a joint-space polyline of `arm` (straight segments between the waypoints, e.g. the
+/// approach, retreat, lift and lower segments of a manipulation) exactly as plan_arm_motion
+/// checks its edges: joint limits at the waypoints, collisions (with `extra_allowed` and, when
+/// scene.T_gripper_object is set, the carrying hand's touches) at the first waypoint and at
+/// every sub-step of max_link_step_m / max_joint_step_rad along each segment. Throws as
+/// plan_arm_motion for a q_robot of the wrong size or a robot without the arm.
+[[nodiscard]] ArmPathCheck check_arm_path(const RobotModel& robot,
+                                          const CollisionModel& collision_model,
+                                          const ArmMotionScene& scene, Arm arm,
+                                          const std::vector<ArmVector>& path,
+                                          const std::vector<AllowedPair>& extra_allowed,
+                                          const ArmMotionSettings& settings = {});
+
+/// The timed samples of a joint-space polyline of `arm` with plan_arm_motion's timing law
+/// (synchronized trapezoid per segment within velocity_scale * the URDF velocity limits and
+/// acceleration_limit_rad_s2, every waypoint at rest, samples every sample_period_s). The
+/// first sample is path.front() at t = 0, the last path.back() at `duration_s`. InputError as
+/// plan_arm_motion for a joint without a velocity limit.
+[[nodiscard]] std::vector<ArmTrajectoryPoint> time_arm_path(const RobotModel& robot, Arm arm,
+                                                            const std::vector<ArmVector>& path,
+                                                            const ArmMotionSettings& settings,
+                                                            double& duration_s);
+
 }  // namespace holdfast

@@ -14,6 +14,62 @@
 // in TrajectoryStep::holding) is checked with the stability solver (Eq. 2, zero operation
 // wrench); orders of releases and new contacts are chosen so that every intermediate set holds.
 //
+// What is implemented (manipulation.cpp):
+//  - Same placement: per arm whose contact (or free joints) differ, R = release (gripper opens /
+//    fingertip lifts, straight retreat by approach_distance_m along -z of the tip) and M =
+//    transit (plan_arm_motion) to the pre-contact pose + straight approach + close (grasp) or
+//    push (press), or a transit to `to`'s joints for an arm that ends free. Every interleaving of
+//    the two arms' R/M lists is ranked (more contacts held in between first, i.e. "add new
+//    contacts first" before "release first"); the stable ones (every intermediate set holds)
+//    are executed in that order until one succeeds; none stable -> no_stable_order. When the
+//    pre-contact pose or the straight approach / retreat collides, half approach_distance_m
+//    is tried.
+//  - Different placement: a carrying (arm, contact) is chosen (a contact held in both, in
+//    `from`, in `to`, then the site table in a seeded order, with IK at both placements and at
+//    the backed-off poses); the contacts are changed at the start placement to that contact
+//    alone (the other arm releases and parks), then
+//      * lift / carry / lower (one transfer step) when the grasp ALONE holds the object under
+//        gravity (checked at every point: the carry turns the object); lifted along the sum of
+//        the support normals (off a table; off a table and away from a wall it leans on), or
+//      * a slide along the support (one transfer step: the object keeps its support plane and
+//        orientation w.r.t. gravity, translates and turns about the vertical; stable with the
+//        supports it has at each 1 cm / 1 degree sample plus the contact; fingers out of the
+//        supports) by a grasp, or by a press whose fingertip friction at the largest pressing
+//        force beats the supports' friction (quasi-static drag; yaw not analysed);
+//      (three object paths are tried: turning while translating, translate then turn, turn
+//      then translate; during a slide the object pose is kept on the support plane);
+//    then the contacts are changed to `to`'s at the new placement. Up to transfer_options
+//    carrying choices are tried until one succeeds.
+//    With the project's two-point grasp model (two pads, 1 cm apart on a board) no grasp alone
+//    holds a board lying flat (the pads resist almost no torque), so lifts happen only for
+//    grasps above the COM; placements with another resting face need a lift: no_transfer_grasp.
+//    When no single-arm choice works, the two-arm carry below is tried; its failure is added
+//    to the message ("...; two-arm carry: ..."). Measured (duallift): on the four example
+//    scenes no sampled placement pair admits one (the board rests with its COM over the
+//    support, and the grasp sites off the support lie on one side of it), so it changes none
+//    of their results; it works where the object overhangs on two opposite sides (test scene
+//    tests/data/duallift/stand.yaml).
+//  - Two-arm carry (when no single-arm transfer works, e.g. a board no one point-contact grasp
+//    can lift): a left and a right grasp site that TOGETHER hold the object alone (Eq. 2, both
+//    grasps, zero wrench; checked at every sample of the path) are chosen (sites of `from` and
+//    `to` first, then the site table in a seeded order, dual_site_tries IK tries), both grasps
+//    are made at the start placement (case 1), then the object follows a Cartesian path: lift
+//    straight off the supports by lift_height_m, a straight line (lerp + slerp) to above the
+//    target, straight down; both arms' IK at every 1 cm / 1 degree of the object (seeded by the
+//    previous sample, tight tolerance so the object stays fixed in both tips), joint jumps
+//    > dual_max_joint_step_rad rejected, collisions checked at every 1 degree of joint motion
+//    between samples with both arms moving (object-hand touches allowed for both hands,
+//    object-support touches only in the lift and lower segments); if it collides the lift is
+//    retried at 2x and 4x lift_height_m. Timing: each segment lasts the max over both arms of
+//    segment_duration_s (velocity_scale for the carry, straight_velocity_scale for lift and
+//    lower). It is ONE TrajectoryStep of kind transfer whose `arm` is the left arm: in a
+//    two-arm transfer BOTH arms move and `holding` has both grasps (left first).
+//  - Straight segments: IK polylines along the Cartesian path (seeded from the neighbour,
+//    midpoints where the joint interpolation strays by > straight_tolerance_m or 1 degree),
+//    checked by check_arm_path (1 cm / 1 degree, intended touches as kTouch), timed by
+//    time_arm_path at straight_velocity_scale. Gripper changes take |delta| / gripper_speed_mps.
+//  - Seeds: each motion and IK call derives its seed from motion.seed and a call counter.
+//
 // Thread-safety: the context is only read; calls may run in parallel threads.
 
 #include <cstdint>
@@ -37,15 +93,43 @@ struct ManipulationSettings {
   /// Pre-contact pose: the gripper backed off this far (m) against its approach direction
   /// before a grasp / press, and after a release.
   double approach_distance_m = 0.06;
-  /// Transfer: the object is lifted this far (m) along the support normal before it is carried,
-  /// and lowered from as high above the new placement.
+  /// Transfer: the object is lifted this far (m) along the support normals before it is
+  /// carried, and lowered from as far off the new placement.
   double lift_height_m = 0.04;
+  /// Before a grasp and for a release the jaws open this much (m) wider than the grasped
+  /// thickness on each side (within GripperGeometry::max_opening_m), not fully: a fully opened
+  /// finger can enter a neighbouring box of the object.
+  double grasp_clearance_m = 0.005;
   /// Gripper opening / closing speed (m/s), for the timing of grasp and release steps.
   double gripper_speed_mps = 0.05;
   /// IK attempts for pre-contact, lift and transfer poses (seeded from motion.seed).
   int ik_attempts = 8;
   /// Friction pyramid edges etc. of the gravity checks.
   StabilitySettings stability;
+  /// Straight segments (approach, retreat, lift, lower) move at this fraction (0, 1] of the URDF
+  /// joint velocity limits (motion.velocity_scale is for transits and carries).
+  double straight_velocity_scale = 0.1;
+  /// A straight segment is a joint-space polyline between IK solutions along the Cartesian
+  /// line; a midpoint is added wherever the joint interpolation strays from the line by more
+  /// than this (m) or by more than 1 degree.
+  double straight_tolerance_m = 0.002;
+  /// Transfer: at most this many (arm, contact) choices are planned before giving up.
+  int transfer_options = 6;
+  /// Transfer: at most this many site-table (arm, site) pairs are tried with IK (after the
+  /// cheap geometric and gravity filters).
+  int transfer_site_tries = 120;
+  /// Two-arm carry (used when no single-arm transfer works): at most this many (left site,
+  /// right site) grasp pairs (0: no two-arm carry) that pass the cheap filters (Eq. 2 with both grasps alone at both
+  /// placements, fingers out of the supports) get IK at the start placement...
+  int dual_site_tries = 24;
+  /// ...and at most this many of them are planned (contacts, carry) before giving up.
+  int dual_options = 4;
+  /// Two-arm carry: the largest joint change (rad) of either arm between two consecutive
+  /// IK samples of the object path (1 cm / 1 degree of the object apart); larger = IK jump.
+  double dual_max_joint_step_rad = 0.15;
+  /// Where an arm goes when it lets go of the object before a transfer (s0..w2).
+  ArmVector park_left = CandidateSamplerSettings{}.park_left;
+  ArmVector park_right = CandidateSamplerSettings{}.park_right;
 };
 
 /// Throws std::invalid_argument naming the field and value for settings out of range.
@@ -54,7 +138,9 @@ void validate(const ManipulationSettings& settings);
 /// What a configuration change reads; everything outlives the calls.
 struct ManipulationContext {
   const RobotModel& robot;
-  const CollisionModel& collision;  ///< make_scene_collision_model(robot, object, environment)
+  /// make_manipulation_collision_model(robot, object, environment) for sampled candidates
+  /// (the plain make_scene_collision_model flags most of them, see that function).
+  const CollisionModel& collision;
   const ObjectModel& object;
   const EnvironmentModel& environment;
   const SiteTable& sites;  ///< the sampler's site table (RobotContact::site indexes it)
@@ -66,8 +152,9 @@ enum class ConfigChangeStatus {
   unchanged,          ///< q_a and q_b are the same configuration: no steps
   no_stable_order,    ///< no order of releases / contacts keeps the object stable under gravity
   no_transfer_grasp,  ///< the object must move but no grasp can carry it between the placements
-  ik_failed,          ///< a pre-contact / lift pose has no IK solution
-  motion_failed,      ///< an arm motion found no path within its budget (see message)
+  ik_failed,          ///< a pre-contact / lift pose (or a slide) has no IK solution
+  motion_failed,      ///< an arm motion found no path within its budget, or a straight
+                      ///< segment collides (see message)
 };
 /// "planned", "unchanged", "no_stable_order", "no_transfer_grasp", "ik_failed", "motion_failed".
 [[nodiscard]] const char* to_string(ConfigChangeStatus status);
@@ -76,7 +163,7 @@ struct ConfigChangeResult {
   ConfigChangeStatus status = ConfigChangeStatus::motion_failed;
   std::string message;  ///< which step failed and why (empty when planned)
   std::vector<TrajectoryStep> steps;
-  int motions = 0;                ///< arm motions planned
+  int motions = 0;                ///< arm motions (plan_arm_motion calls) in the steps
   long long stability_solves = 0; ///< gravity checks made
   double planning_s = 0.0;        ///< wall time of the call
 
@@ -84,6 +171,17 @@ struct ConfigChangeResult {
     return status == ConfigChangeStatus::planned || status == ConfigChangeStatus::unchanged;
   }
 };
+
+/// The collision model the manipulation planner needs for candidates of sample_candidates: the
+/// scene model (make_scene_collision_model) plus the structural pairs the sampler also ignores
+/// when it checks candidates (same rule as sampler.cpp): robot link pairs colliding in more than
+/// 30 % of 300 seeded random arm configurations (e.g. <side>_upper_shoulder / <side>_upper_elbow
+/// whenever s1 bends) and static robot links (torso, pedestal, head) overlapping an environment
+/// structure. With the plain scene model, most sampled candidates are "in collision" (their
+/// shoulder and elbow cylinders touch) and every change from them fails as start_invalid.
+[[nodiscard]] CollisionModel make_manipulation_collision_model(const RobotModel& robot,
+                                                               const ObjectModel& object,
+                                                               const EnvironmentModel& environment);
 
 /// Plans the change from `from` to `to` (Alg. 1 line 5). Expected failures are statuses;
 /// throws std::invalid_argument for invalid settings. Deterministic for settings.motion.seed

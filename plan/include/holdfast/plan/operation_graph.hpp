@@ -11,6 +11,10 @@
 // added, removed or moved to another site/kind costs 1. The same candidate costs 0. The initial
 // configuration q0 is the start node, linked to the first column with the same weights.
 //
+// Forbidden links and forbidden placement pairs (SearchOptions) are handled in the same DP: the
+// best predecessor is taken from the group minima, and only when that one is forbidden is the
+// previous column scanned for the best allowed one (the result is the same exact minimum).
+//
 // The links are never built: w takes the form 3 - (number of matching keys among env, left,
 // right), so the best predecessor of a node is the minimum over 8 groups of the previous column
 // (one per subset of keys on which they match) plus the weight of the keys that differ. A layered
@@ -53,6 +57,11 @@ struct SearchOptions {
   /// could not be planned). `from` may be kStartNode for the link from q0. A pair (a, a) is
   /// ignored (staying needs no motion).
   std::vector<std::pair<int, int>> forbidden;
+  /// Placement pairs (placement(from), placement(to)) whose links must not be used: every link
+  /// from a node at the first placement to a node at the second (Alg. 1 lines 7-9 for a change
+  /// that failed for a reason of the two placements alone, e.g. no grasp can carry the object
+  /// between them). Ids from OperationGraph::placement(); a pair (p, p) is ignored.
+  std::vector<std::pair<int, int>> forbidden_placements;
   /// Optional, per operation: the best stability margin found over Q_s (reported for an
   /// impossible operation). Empty = not provided.
   std::vector<double> best_margin_per_operation;
@@ -84,6 +93,12 @@ class OperationGraph {
   int operations() const { return static_cast<int>(columns_.size()); }
   const std::vector<int>& column(int operation) const;
 
+  /// The placement of a node (candidate index or kStartNode): a dense id of the object pose
+  /// together with the environment contacts (the "environment" key of the weights), in
+  /// [0, placements()). q0 is its own placement unless it is one of the candidates (q0_index).
+  [[nodiscard]] int placement(int candidate_or_start) const;
+  [[nodiscard]] int placements() const { return placement_count_; }
+
   /// Link weight from `from` (a candidate index or kStartNode) to candidate `to`.
   [[nodiscard]] int weight(int from, int to) const;
 
@@ -100,6 +115,8 @@ class OperationGraph {
   int start_node_ = 0;  ///< q0's node id: q0_index, or n_ when q0 is not in Q_s
   std::vector<std::vector<int>> columns_;
   std::vector<int> env_key_, left_key_, right_key_;  ///< per node (n_ + 1 entries)
+  std::vector<int> placement_;                        ///< per node (n_ + 1 entries)
+  int placement_count_ = 0;
   /// group_[s][node]: dense id of the node's keys restricted to subset s (bit 0 env, 1 left,
   /// 2 right); group_count_[s] ids.
   std::vector<int> group_[8];

@@ -7,6 +7,7 @@
 // with the contacts it has there; starts and ends matching the configurations; segments covering
 // every operation once, in order; margins re-solved.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,27 @@ struct PlanCheckSettings {
   double match_tolerance = 1e-6;            ///< start/end vs configuration (rad, m)
   double margin_tolerance = 1e-6;           ///< re-solved margin vs the plan's
   int friction_edges = 8;
+  /// Finger joints from a jaw opening: finger = (opening - gripper_closed_gap_m) / 2, clamped to
+  /// the finger joint's limits (GripperGeometry::closed_gap_m of the project's Baxter).
+  double gripper_closed_gap_m = -0.003;
+  /// A waypoint counts as stable when Eq. 2's equilibrium is met up to this share of the
+  /// object's weight (residual of the verdict solve): the 1e-4 rad tilt IK leaves on a carried
+  /// object makes a torque about a two-pad grasp's axis that point contacts cannot resist at
+  /// all (about 1e-4 of the weight measured); a missing support leaves the whole weight.
+  double gravity_residual_share = 0.01;
+  /// Structural link pairs (ignored, listed in the report): robot link pairs colliding in more
+  /// than this share of `structural_samples` random in-limit arm configurations (the URDF's
+  /// shoulder and elbow cylinders overlap whenever s1 bends), and static robot links
+  /// overlapping an environment structure. Re-implemented here with the planner's parameters
+  /// (sampler.cpp, make_manipulation_collision_model: 300 draws, seed 0xACDC, > 30 %) so both
+  /// agree on what counts as a collision: another draw flips pairs near the threshold (measured:
+  /// torso / forearm pairs on the Baxter with seed 12345).
+  double structural_pair_share = 0.3;
+  int structural_samples = 300;
+  std::uint64_t structural_seed = 0xACDCULL;
+  /// At most this many issues are reported (a waypoint sunk into the table would otherwise give
+  /// one per dense state); the first collision of each segment between two waypoints only.
+  int max_issues = 200;
 };
 
 struct PlanIssue {
@@ -35,10 +57,23 @@ struct PlanCheckReport {
   std::vector<PlanIssue> issues;
   long long states_checked = 0;     ///< collision-checked states (dense)
   long long waypoints_checked = 0;  ///< stability-checked waypoints
+  long long margins_checked = 0;    ///< margins re-solved
+  bool truncated = false;           ///< more than max_issues issues were found
+  std::vector<std::string> structural_pairs;  ///< "body_a / body_b" ignored as structural
   [[nodiscard]] bool ok() const { return issues.empty(); }
 };
 
-/// Re-checks `plan` against the scene and robot it was made for.
+/// Re-checks `plan` against the scene and robot it was made for. Builds its own collision model
+/// (make_scene_collision_model) and interpolates every step linearly in joint space between
+/// consecutive waypoints (a carried object follows the carrying arm's tip rigidly); subdivides
+/// adaptively so that no joint moves more than max_joint_step_rad and, by a lever-arm bound
+/// recomputed with forward kinematics at every checked state (sum over joints of |dq_i| times
+/// the farthest shape point moved by joint i, plus half the gripper opening change), no robot
+/// or carried-object point more than max_link_step_m. Touching pairs allowed (kTouch, up to the
+/// collision model's contact tolerance): object-environment always, hand-object for the arms
+/// in the step's `holding` and the step's own arm when it grasps, presses, releases or carries;
+/// everything else must be clear. Problems are issues in the report (never exceptions); throws
+/// std::invalid_argument only for settings out of range (steps <= 0, tolerances < 0).
 [[nodiscard]] PlanCheckReport check_plan(const Plan& plan, const Scene& scene,
                                          const RobotModel& robot,
                                          const PlanCheckSettings& settings = {});

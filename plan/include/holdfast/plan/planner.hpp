@@ -25,12 +25,17 @@
 namespace holdfast {
 
 /// Wall-clock budgets (s); infinity = none. When one runs out the planner stops cleanly with the
-/// best result so far, Plan::complete = false and PlanStatus::budget_exhausted.
+/// best result so far, Plan::complete = false and PlanStatus::budget_exhausted. The clocks are
+/// checked between stages and between configuration changes; each motion's planning time is
+/// capped by what is left of the motion (and total) budget. The sampler cannot be interrupted:
+/// its budget is checked before and after it, so a run may overshoot the sample budget by one
+/// sampling (seconds at the fine size) before it stops.
 struct PlanBudgets {
   double total_s = std::numeric_limits<double>::infinity();
   double sample_s = std::numeric_limits<double>::infinity();
-  double graph_s = std::numeric_limits<double>::infinity();   ///< graph building + searches
-  double motion_s = std::numeric_limits<double>::infinity();  ///< all configuration changes
+  double graph_s = std::numeric_limits<double>::infinity();   ///< graph building + first search
+  double motion_s = std::numeric_limits<double>::infinity();  ///< all configuration changes and
+                                                               ///< the re-searches between them
 };
 
 struct PlannerOptions {
@@ -38,9 +43,18 @@ struct PlannerOptions {
   std::optional<SamplerResolution> resolution;  ///< nullopt: the scene's settings.sampler
   std::optional<std::uint64_t> seed;            ///< nullopt: the scene's settings.sampler.seed
   std::size_t target_count = 0;                 ///< 0: the resolution's own |Q_s|
-  int threads = 2;                              ///< sampler workers; the plan does not depend on it
+  /// Sampler workers, and configuration changes planned in parallel (each change has its own
+  /// seed, derived from manipulation.motion.seed and the pair): the plan does not depend on it.
+  int threads = 2;
   ManipulationSettings manipulation;            ///< motion budgets and limits
-  /// Alg. 1 lines 7-9: at most this many links removed before giving up.
+  /// Alg. 1 lines 7-9: at most this many links removed before giving up (no_feasible_sequence).
+  /// Every change of a sequence is planned before the search runs again, and every one that
+  /// failed is removed at once (the same rule whatever the thread count). A failure that depends
+  /// only on the two placements (ConfigChangeStatus::no_transfer_grasp) also forbids every link
+  /// between those placements (SearchOptions::forbidden_placements; q0 is its own placement);
+  /// it counts as one removed link here, and the messages give the placement pairs. Motion and
+  /// IK failures (also of a slide or carry) remove their link only: the change's message names
+  /// only the last carrying contact tried, so it cannot show that every contact failed.
   int max_removed_links = 200;
   PlanBudgets budgets;
   /// Also run the paper's baseline on the same Q_s (fills PlanStatistics::baseline_changes).
@@ -71,10 +85,14 @@ struct PlanResult {
   PlanStatus status = PlanStatus::no_feasible_sequence;
   /// Human-readable: for an impossible operation its index, label and best margin; for no
   /// feasible sequence the changes that failed; for a budget the stage that ran out.
+  /// The message gives the operation 1-based ("operation 21 of 28") and this field 0-based.
   std::string message;
-  int impossible_operation = -1;
-  double best_margin = std::numeric_limits<double>::quiet_NaN();
-  /// The plan (complete when status == planned; otherwise the best so far, complete = false).
+  int impossible_operation = -1;  ///< 0-based index into the task (operation_impossible)
+  double best_margin = std::numeric_limits<double>::quiet_NaN();  ///< of that operation
+  /// The plan (complete when status == planned; otherwise complete = false and
+  /// incomplete_reason says what is missing). Budget exhausted: q0 alone (sampling), or q0 and
+  /// the current sequence's configurations and segments with the trajectories of its leading
+  /// changes planned so far. Impossible operation / no feasible sequence: q0 alone.
   Plan plan;
 
   [[nodiscard]] bool ok() const { return status == PlanStatus::planned; }

@@ -14,6 +14,11 @@
 //     (no penetration of supports, stable under gravity with its contacts), pads and fingertips
 //     not inside a support; then the kinematic filter (IK within joint limits, collision-free
 //     except the intended contacts, force polytope within the joint torque limits after gravity).
+//     Cheap necessary tests run first and never change the answer: a reach bound through the
+//     shoulder and wrist joints (ArmReachBound) drops tip poses no joint vector reaches before
+//     any IK; a family member whose robot-free (or single-arm) sub-profile already passed the
+//     gravity check skips it (Def. 1: more contacts, a superset of force distributions); the
+//     support-penetration and access tests skip shape pairs whose enclosing spheres are apart.
 //  3. Operation access of each kept candidate (access.hpp).
 // Selection is structured like the paper's Q_s (contact profiles (C_e, C_r) mapped to
 // placements), so that containment (Def. 1) relates many candidates: the placements are taken
@@ -274,7 +279,9 @@ struct SamplerCounts {
   std::size_t evaluated = 0;    ///< choices evaluated before the target was reached
   std::size_t unsupported = 0;  ///< the object would not stay (unstable under gravity)
   std::size_t pad_in_support = 0;  ///< a pad/fingertip/gripper penetrates a support
-  std::size_t out_of_reach = 0; ///< wrist beyond the arm's reach bound (no IK attempted)
+  /// Tip pose beyond the arm's reach bounds (|w2 - s0| polyline, then ArmReachBound): no IK
+  /// attempted. Most unreachable sites end here; ik_failures are the rest.
+  std::size_t out_of_reach = 0;
   std::size_t ik_failures = 0;
   std::size_t collisions = 0;   ///< robot/object/environment collisions (not intended contacts)
   std::size_t torque_rejections = 0;
@@ -286,6 +293,9 @@ struct SamplerCounts {
   double collision_s = 0.0;
   double torque_s = 0.0;
   double access_s = 0.0;
+  /// Wall seconds before the first family is evaluated (sites, placements, collision model,
+  /// per-placement site lists); included in geometry_s.
+  double setup_s = 0.0;
   double wall_s = 0.0;
   bool robot_checked = false;   ///< the kinematic filter ran (a robot model was given)
 };
@@ -330,6 +340,30 @@ struct SampledCandidates {
                                                           const CandidateSamplerSettings& settings,
                                                           const SamplerSteps& steps,
                                                           std::size_t* rejected = nullptr);
+
+/// A necessary condition for an arm to reach a tip pose, from the rigid offsets of its chain
+/// (the sampler's reach pre-filter before IK). The s1 joint origin p1 lies on a circle around
+/// the s0 axis; the w1 joint origin p5 lies on a circle around the w2 axis that the tip pose
+/// fixes (q6 free); |p5 - p1| is at most the sum of the offsets between them. Joint limits are
+/// ignored, so it never rejects a pose that some joint vector reaches.
+struct ArmReachBound {
+  Eigen::Vector3d shoulder_centre_m = Eigen::Vector3d::Zero();  ///< circle of p1, world
+  Eigen::Vector3d shoulder_normal = Eigen::Vector3d::UnitZ();   ///< the s0 axis, world
+  double shoulder_radius_m = 0.0;
+  double upper_chain_m = 0.0;  ///< bound on |p5 - p1|
+  Pose T_tip_j6 = Pose::Identity();  ///< w2's frame (after its rotation) in the tip frame
+  Eigen::Vector3d wrist_axis_j6 = Eigen::Vector3d::UnitZ();     ///< w2 axis, in w2's frame
+  Eigen::Vector3d wrist_centre_j6_m = Eigen::Vector3d::Zero();  ///< circle of p5, w2's frame
+  Eigen::Vector3d wrist_e1_j6 = Eigen::Vector3d::UnitX();       ///< p5 - centre at q6 = 0, unit
+  double wrist_radius_m = 0.0;
+};
+
+/// The bound of `arm` (its precomputed chain, root frame = world).
+[[nodiscard]] ArmReachBound make_arm_reach_bound(const ArmChain& arm);
+
+/// A lower bound (m) of how far the tip pose T_world_tip (the arm's tip link) is beyond reach:
+/// > 0 means no joint vector reaches it; <= 0 decides nothing.
+[[nodiscard]] double arm_reach_excess_m(const ArmReachBound& bound, const Pose& T_world_tip);
 
 /// The obstacles for the access check of a candidate: structure boxes, the gripper shapes of
 /// each arm in contact and, when `robot` is given, the robot links' collision shapes at the

@@ -1,0 +1,542 @@
+#include "holdfast/execute/plan_verify.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "holdfast/execute/scene_builders.hpp"
+
+namespace holdfast {
+namespace {
+
+std::string str(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+[[noreturn]] void fail_setting(const std::string& field, double value, const std::string& need) {
+  throw std::invalid_argument("PlanVerifySettings." + field + " = " + str(value) + ": " + need);
+}
+
+[[noreturn]] void fail_plan(const std::string& what) {
+  throw std::invalid_argument("verify_plan: plan does not fit the scene: " + what);
+}
+
+void add_counts(SimulationCounts& sum, const SimulationCounts& c) {
+  sum.rhs_evaluations += c.rhs_evaluations;
+  sum.steps += c.steps;
+  sum.jacobian_evaluations += c.jacobian_evaluations;
+  sum.projections += c.projections;
+  sum.wall_time_s += c.wall_time_s;
+}
+
+// The plan's points interpolated at time t of a step: joints, grippers and translation
+// linearly, the object's orientation by slerp. Clamped to the step's ends.
+TrajectoryPoint interpolate(const TrajectoryStep& step, double t) {
+  const std::vector<TrajectoryPoint>& p = step.points;
+  if (t <= p.front().t_s) return p.front();
+  if (t >= p.back().t_s) return p.back();
+  std::size_t i = 1;
+  while (i + 1 < p.size() && p[i].t_s < t) ++i;
+  const TrajectoryPoint& a = p[i - 1];
+  const TrajectoryPoint& b = p[i];
+  const double span = b.t_s - a.t_s;
+  const double s = span > 0.0 ? (t - a.t_s) / span : 1.0;
+  TrajectoryPoint out;
+  out.t_s = t;
+  out.q_left = a.q_left + s * (b.q_left - a.q_left);
+  out.q_right = a.q_right + s * (b.q_right - a.q_right);
+  out.gripper_left_m = a.gripper_left_m + s * (b.gripper_left_m - a.gripper_left_m);
+  out.gripper_right_m = a.gripper_right_m + s * (b.gripper_right_m - a.gripper_right_m);
+  const Eigen::Quaterniond qa(a.T_world_object.linear());
+  const Eigen::Quaterniond qb(b.T_world_object.linear());
+  out.T_world_object = Pose::Identity();
+  out.T_world_object.linear() = qa.slerp(s, qb).toRotationMatrix();
+  out.T_world_object.translation() =
+      a.T_world_object.translation() + s * (b.T_world_object.translation() - a.T_world_object.translation());
+  return out;
+}
+
+// Calls on_sample for the samples of `sim` at the callback rate; `fill` completes each.
+template <class Fill>
+void emit_samples(const SimulationResult& sim, double time_offset_s, double rate_hz,
+                  double& next_emit_s, const ExecutionCallback& on_sample, Fill&& fill) {
+  if (!on_sample) return;
+  for (const ObjectSample& s : sim.trajectory) {
+    const double t = time_offset_s + s.time_s;
+    if (t + 1e-9 < next_emit_s) continue;
+    ExecutionSample e;
+    e.sim_time_s = t;
+    e.T_world_object = s.T_world_object;
+    e.linear_velocity_world_mps = s.linear_velocity_world_mps;
+    e.angular_velocity_world_radps = s.angular_velocity_world_rad_s;
+    fill(s, e);
+    on_sample(e);
+    next_emit_s = t + 1.0 / rate_hz;
+  }
+}
+
+// Largest drift / rotation from T_ref over the samples with time in [t0, t1].
+void drift_over(const SimulationResult& sim, const Pose& T_ref, double t0, double t1,
+                double& drift_m, double& rotation_rad) {
+  drift_m = 0.0;
+  rotation_rad = 0.0;
+  for (const ObjectSample& s : sim.trajectory) {
+    if (s.time_s < t0 - 1e-9 || s.time_s > t1 + 1e-9) continue;
+    drift_m = std::max(drift_m, (s.T_world_object.translation() - T_ref.translation()).norm());
+    rotation_rad = std::max(rotation_rad, rotation_angle_between(T_ref, s.T_world_object));
+  }
+}
+
+const ObjectSample& sample_at(const SimulationResult& sim, double t) {
+  std::size_t i = 0;
+  while (i + 1 < sim.trajectory.size() && sim.trajectory[i].time_s < t - 1e-9) ++i;
+  return sim.trajectory[i];
+}
+
+// Validates the plan against the scene (sizes and indices), throwing std::invalid_argument.
+void check_plan_fits(const Plan& plan, const Scene& scene) {
+  const std::size_t n_faces = scene.object.faces().size();
+  const std::size_t n_ops = plan.operations.size();
+  if (plan.configurations.empty()) fail_plan("expected >= 1 configuration, got 0");
+  for (std::size_t c = 0; c < plan.configurations.size(); ++c) {
+    const ContactProfile& profile = plan.configurations[c].q.profile;
+    for (std::size_t e = 0; e < profile.environment.size(); ++e) {
+      const int f = profile.environment[e].object_face;
+      if (f < 0 || static_cast<std::size_t>(f) >= n_faces) {
+        fail_plan("configurations[" + std::to_string(c) + "].environment[" + std::to_string(e) +
+                  "].object_face = " + std::to_string(f) + ", the object has " +
+                  std::to_string(n_faces) + " faces");
+      }
+    }
+    for (std::size_t r = 0; r < profile.robot.size(); ++r) {
+      if (profile.robot[r].points_object.empty()) {
+        fail_plan("configurations[" + std::to_string(c) + "].robot[" + std::to_string(r) +
+                  "]: expected >= 1 point contact, got 0");
+      }
+    }
+  }
+  for (std::size_t j = 0; j < plan.segments.size(); ++j) {
+    const PlanSegment& s = plan.segments[j];
+    const std::string at = "segments[" + std::to_string(j) + "]";
+    if (s.configuration < 0 || static_cast<std::size_t>(s.configuration) >= plan.configurations.size()) {
+      fail_plan(at + ".configuration = " + std::to_string(s.configuration) + ", expected < " +
+                std::to_string(plan.configurations.size()));
+    }
+    if (s.first_operation < 0 || s.last_operation < s.first_operation ||
+        static_cast<std::size_t>(s.last_operation) >= n_ops) {
+      fail_plan(at + ": operations " + std::to_string(s.first_operation) + ".." +
+                std::to_string(s.last_operation) + " outside the plan's " + std::to_string(n_ops));
+    }
+    const std::size_t n = static_cast<std::size_t>(s.last_operation - s.first_operation + 1);
+    if (!s.margins.empty() && s.margins.size() != n) {
+      fail_plan(at + ".margins: expected " + std::to_string(n) + " entries, got " +
+                std::to_string(s.margins.size()));
+    }
+  }
+  for (std::size_t j = 0; j < plan.trajectories.size(); ++j) {
+    const Trajectory& tr = plan.trajectories[j];
+    const std::string at = "trajectories[" + std::to_string(j) + "]";
+    const auto n_conf = static_cast<int>(plan.configurations.size());
+    if (tr.from < 0 || tr.from >= n_conf || tr.to < 0 || tr.to >= n_conf) {
+      fail_plan(at + ": from " + std::to_string(tr.from) + " to " + std::to_string(tr.to) +
+                " outside the " + std::to_string(n_conf) + " configurations");
+    }
+    for (std::size_t k = 0; k < tr.steps.size(); ++k) {
+      const TrajectoryStep& st = tr.steps[k];
+      if (st.points.size() < 2) {
+        fail_plan(at + ".steps[" + std::to_string(k) + "].points: expected >= 2, got " +
+                  std::to_string(st.points.size()));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+const RobotContact* robot_contact_of(const std::vector<RobotContact>& contacts, Arm arm) {
+  for (const RobotContact& c : contacts) {
+    if (c.arm == arm) return &c;
+  }
+  return nullptr;
+}
+
+void validate(const PlanVerifySettings& s) {
+  validate_operation_check_settings(s.operation);
+  validate_integrator_settings(s.integrator, ContactSettings{});
+  validate_candidate_pad_settings(s.pads);
+  if (!(s.force_scale >= 0.0) || !std::isfinite(s.force_scale)) {
+    fail_setting("force_scale", s.force_scale, "must be finite and >= 0");
+  }
+  if (!(s.motion_drift_tolerance_m > 0.0)) {
+    fail_setting("motion_drift_tolerance_m", s.motion_drift_tolerance_m, "must be > 0");
+  }
+  if (!(s.motion_rotation_tolerance_rad > 0.0)) {
+    fail_setting("motion_rotation_tolerance_rad", s.motion_rotation_tolerance_rad, "must be > 0");
+  }
+  if (!(s.state_rate_hz > 0.0) || !std::isfinite(s.state_rate_hz)) {
+    fail_setting("state_rate_hz", s.state_rate_hz, "must be finite and > 0");
+  }
+  if (!(s.motion_settle_s > 0.0)) fail_setting("motion_settle_s", s.motion_settle_s, "must be > 0");
+  if (!(s.contact_change_s > 0.0)) fail_setting("contact_change_s", s.contact_change_s, "must be > 0");
+  if (!(s.release_backoff_m >= 0.0)) fail_setting("release_backoff_m", s.release_backoff_m, "must be >= 0");
+  if (!(s.max_motion_s >= 0.0)) fail_setting("max_motion_s", s.max_motion_s, "must be >= 0");
+}
+
+const char* to_string(ExecutionVerdict verdict) {
+  switch (verdict) {
+    case ExecutionVerdict::pending: return "pending";
+    case ExecutionVerdict::stable: return "stable";
+    case ExecutionVerdict::unstable: return "unstable";
+  }
+  return "unknown";
+}
+
+bool PlanVerifyReport::all_stable() const {
+  for (const OperationVerdict& o : operations) {
+    if (!o.stable) return false;
+  }
+  for (const MotionVerdict& m : motions) {
+    if (!m.stable) return false;
+  }
+  return true;
+}
+
+namespace {
+
+// Everything verify_plan shares between its phases.
+struct Run {
+  const Plan& plan;
+  const Scene& scene;
+  const PlanVerifySettings& settings;
+  const ExecutionCallback& on_sample;
+  PlanVerifyReport report;
+  double time_offset_s = 0.0;  // simulated time of the whole check so far
+  double next_emit_s = 0.0;
+
+  IntegratorSettings integrator() const {
+    IntegratorSettings i = settings.integrator;
+    i.output_interval_s = std::min(i.output_interval_s, 1.0 / settings.state_rate_hz);
+    return i;
+  }
+
+  void finish(const SimulationResult& sim, double duration_s) {
+    add_counts(report.counts, sim.counts);
+    report.simulated_s += duration_s;
+    time_offset_s += duration_s;
+  }
+
+  // Settle + every operation of one segment in one simulation.
+  void verify_segment(const PlanSegment& segment) {
+    const PlannedConfiguration& config = plan.configurations[static_cast<std::size_t>(segment.configuration)];
+    const Candidate& cand = config.q;
+    PhysicsScene physics = physics_scene_from_candidate(scene.object, scene.environment, cand, settings.pads);
+    const OperationCheckSettings& op = settings.operation;
+    const double window = op.ramp_up_s + op.hold_s + op.ramp_down_s + op.after_s;
+    struct Window {
+      double t_up, t_hold, t_down, t_off, t_end;
+    };
+    std::vector<Window> windows;
+    double t = op.settle_s;
+    for (int k = segment.first_operation; k <= segment.last_operation; ++k) {
+      const Operation& operation = plan.operations[static_cast<std::size_t>(k)];
+      Window w{t, t + op.ramp_up_s, t + op.ramp_up_s + op.hold_s,
+               t + op.ramp_up_s + op.hold_s + op.ramp_down_s, t + window};
+      windows.push_back(w);
+      Wrench scaled;
+      scaled.force_N = settings.force_scale * operation.wrench_tool.force_N;
+      scaled.torque_Nm = settings.force_scale * operation.wrench_tool.torque_Nm;
+      ExternalLoad load;
+      load.name = operation.label;
+      load.T_object_tool = operation.T_object_tool;
+      const double ramp_up = op.ramp_up_s, ramp_down = op.ramp_down_s;
+      load.wrench_tool = [w, scaled, ramp_up, ramp_down](double time) {
+        double s = 0.0;  // the ramp / hold / ramp-down profile of operation_check.cpp
+        if (time >= w.t_up && time < w.t_hold) s = (time - w.t_up) / ramp_up;
+        else if (time >= w.t_hold && time < w.t_down) s = 1.0;
+        else if (time >= w.t_down && time < w.t_off) s = 1.0 - (time - w.t_down) / ramp_down;
+        Wrench out;
+        out.force_N = s * scaled.force_N;
+        out.torque_Nm = s * scaled.torque_Nm;
+        return out;
+      };
+      physics.loads.push_back(std::move(load));
+      t += window;
+    }
+    const double duration = t;
+    IntegratorSettings integ = integrator();
+    if (op.settle_s > 0.0) {  // a sample exactly at the end of settling (a window's start pose
+      // is the first sample at or after it: within one output interval, the ramp barely begun)
+      const double n = std::max(1.0, std::round(op.settle_s / integ.output_interval_s));
+      integ.output_interval_s = op.settle_s / n;
+    }
+    const SimulationResult sim = simulate(physics, integ, duration);
+    const Pose T_settled = sample_at(sim, op.settle_s).T_world_object;
+    const bool completed = sim.status == SimulationStatus::Completed;
+    std::vector<OperationVerdict> verdicts;
+    for (std::size_t j = 0; j < windows.size(); ++j) {
+      OperationVerdict v;
+      v.configuration = segment.configuration;
+      v.operation = segment.first_operation + static_cast<int>(j);
+      v.planned_margin = j < segment.margins.size() ? segment.margins[j] : std::nan("");
+      // Each operation's own drift: from the pose at the start of its ramp (the first one's is
+      // the settled pose); the segment's accumulated drift is in the samples.
+      const Pose T_start = j == 0 ? T_settled : sample_at(sim, windows[j].t_up).T_world_object;
+      drift_over(sim, T_start, windows[j].t_up, windows[j].t_end, v.drift_m, v.rotation_rad);
+      const ObjectSample& last = sample_at(sim, windows[j].t_end);
+      const bool reached = last.time_s >= windows[j].t_end - 1e-9;
+      v.final_speed_mps = last.linear_velocity_world_mps.norm();
+      v.stable = completed && reached && v.drift_m <= op.drift_tolerance_m &&
+                 v.rotation_rad <= op.rotation_tolerance_rad &&
+                 v.final_speed_mps <= op.speed_tolerance_mps;
+      if (!completed) v.message = "integrator failed: " + sim.message;
+      else if (!v.stable) {
+        std::ostringstream m;
+        m << "drift " << 1e3 * v.drift_m << " mm, rotation " << v.rotation_rad * 180.0 / M_PI
+          << " deg, final speed " << v.final_speed_mps << " m/s";
+        v.message = m.str();
+      }
+      verdicts.push_back(v);
+    }
+    emit_samples(sim, time_offset_s, settings.state_rate_hz, next_emit_s, on_sample,
+                 [&](const ObjectSample& s, ExecutionSample& e) {
+                   e.q_left = cand.q_left;
+                   e.q_right = cand.q_right;
+                   e.gripper_left_m = cand.gripper_left_m;
+                   e.gripper_right_m = cand.gripper_right_m;
+                   e.configuration = segment.configuration;
+                   e.drift_m = (s.T_world_object.translation() - T_settled.translation()).norm();
+                   e.drift_rad = rotation_angle_between(T_settled, s.T_world_object);
+                   for (std::size_t j = 0; j < windows.size(); ++j) {
+                     if (s.time_s >= windows[j].t_up - 1e-9 && s.time_s <= windows[j].t_end + 1e-9) {
+                       e.operation = verdicts[j].operation;
+                       e.verdict = s.time_s >= windows[j].t_end - 1e-9
+                                       ? (verdicts[j].stable ? ExecutionVerdict::stable
+                                                             : ExecutionVerdict::unstable)
+                                       : ExecutionVerdict::pending;
+                     }
+                   }
+                 });
+    finish(sim, duration);
+    for (OperationVerdict& v : verdicts) report.operations.push_back(std::move(v));
+  }
+
+  // One motion step with the robot contacts `before` (and `after` at its end).
+  void verify_step(int trajectory, int step_index, const TrajectoryStep& step,
+                   const std::vector<RobotContact>& before, const std::vector<RobotContact>& after) {
+    MotionVerdict v;
+    v.trajectory = trajectory;
+    v.step = step_index;
+    v.kind = step.kind;
+    v.arm = step.arm;
+    double step_s = step_duration_s(step);
+    if (settings.max_motion_s > 0.0) step_s = std::min(step_s, settings.max_motion_s);
+    step_s = std::max(step_s, settings.contact_change_s);
+    const double settle = settings.motion_settle_s;
+    const double duration = settle + step_s;
+    const Pose T_world_object0 = step.points.front().T_world_object;
+    const double change = settings.contact_change_s;
+
+    Candidate cand;
+    cand.T_world_object = T_world_object0;
+    PhysicsScene physics;
+    std::function<Pose(double)> T_world_frame;  // the simulation frame in the world, of sim time
+    if (step.kind == StepKind::transfer) {
+      // In the carrying gripper's frame: the grasp (its pads fixed), no environment, the
+      // effective gravity m R_world_C^T (g - a_com) (see the header).
+      cand.profile.robot = step.holding;
+      EnvironmentModel nothing{std::vector<Structure>{}};
+      physics = physics_scene_from_candidate(scene.object, nothing, cand, settings.pads);
+      const ResolvedContact rc = resolve_contact(physics);  // sized for the true weight
+      physics.contact.stiffness_N_per_m3 = rc.stiffness_N_per_m3;
+      physics.contact.dissipation_s_per_m = rc.dissipation_s_per_m;
+      const Eigen::Vector3d g_world = scene.environment.gravity_world_m_s2();
+      physics.gravity_world_mps2 = Eigen::Vector3d::Zero();
+      const double mass = scene.object.mass_kg();
+      const Eigen::Vector3d com = scene.object.com_object_m();
+      const Pose T0_inv = T_world_object0.inverse();
+      auto path_time = [settle, step_s](double time) { return std::clamp(time - settle, 0.0, step_s); };
+      T_world_frame = [&step, T0_inv, path_time](double time) {
+        return Pose(interpolate(step, path_time(time)).T_world_object * T0_inv);
+      };
+      ExternalLoad weight;
+      weight.name = "effective gravity";
+      weight.T_object_tool = Pose::Identity();
+      weight.T_object_tool.translation() = com;
+      weight.world_axes = true;
+      weight.wrench_tool = [&step, T0_inv, path_time, g_world, mass, com, step_s](double time) {
+        const double tp = path_time(time);
+        const double h = 0.02;
+        auto com_at = [&](double x) {
+          return Eigen::Vector3d(interpolate(step, std::clamp(x, 0.0, step_s)).T_world_object * com);
+        };
+        Eigen::Vector3d a = Eigen::Vector3d::Zero();
+        if (tp > 0.0 && tp < step_s) a = (com_at(tp + h) - 2.0 * com_at(tp) + com_at(tp - h)) / (h * h);
+        const Pose T_wc = interpolate(step, tp).T_world_object * T0_inv;
+        Wrench w;
+        w.force_N = mass * (T_wc.linear().transpose() * (g_world - a));
+        return w;
+      };
+      physics.loads.push_back(std::move(weight));
+    } else {
+      // On the environment with the contacts it has; a closing contact ramps in at the end, an
+      // opening one ramps out at the start.
+      std::vector<RobotContact> all = before;
+      const RobotContact* closing = nullptr;
+      const RobotContact* opening = nullptr;
+      if (step.kind == StepKind::grasp || step.kind == StepKind::press) {
+        closing = robot_contact_of(after, step.arm);
+        if (robot_contact_of(before, step.arm) != nullptr) closing = nullptr;
+      } else if (step.kind == StepKind::release) {
+        opening = robot_contact_of(before, step.arm);
+      }
+      if (closing != nullptr) all.push_back(*closing);
+      cand.profile.robot = all;
+      std::vector<std::function<double(double)>> forces(all.size());
+      const double t_close = duration - change;
+      for (std::size_t c = 0; c < all.size(); ++c) {
+        const double F = settings.pads.force_fraction * all[c].max_normal_force_N;
+        const bool is_closing = closing != nullptr && c + 1 == all.size();
+        const bool is_opening = opening != nullptr && all[c].arm == step.arm;
+        if (is_closing) {
+          forces[c] = [F, t_close, change](double time) {
+            return F * std::clamp((time - t_close) / change, 0.0, 1.0);
+          };
+        } else if (is_opening) {
+          forces[c] = [F, settle, change](double time) {
+            return F * (1.0 - std::clamp((time - settle) / change, 0.0, 1.0));
+          };
+        }
+      }
+      physics = physics_scene_from_candidate(scene.object, scene.environment, cand, settings.pads, forces);
+      // Pads of a closing grasp follow the squeeze in to its equilibrium penetration; pads of an
+      // opening contact back off.
+      const ResolvedContact rc = resolve_contact(physics);
+      const double area = settings.pads.pad_face_m * settings.pads.pad_face_m;
+      std::size_t pad = 0;
+      for (std::size_t c = 0; c < all.size(); ++c) {
+        const double F = settings.pads.force_fraction * all[c].max_normal_force_N;
+        const double depth = F / (rc.stiffness_N_per_m3 * area);
+        const bool is_closing = closing != nullptr && c + 1 == all.size();
+        const bool is_opening = opening != nullptr && all[c].arm == step.arm;
+        for (std::size_t i = 0; i < all[c].points_object.size(); ++i, ++pad) {
+          PhysicsFingerPad& p = physics.pads.at(pad);
+          if (is_closing) {
+            p.position_m = [depth, t_close, change](double time) {
+              return depth * std::clamp((time - t_close) / change, 0.0, 1.0);
+            };
+          } else if (is_opening) {
+            const double back = settings.release_backoff_m;
+            p.kp_N_per_m = settings.pads.grasp_kp_N_per_m;
+            p.kd_N_s_per_m = settings.pads.grasp_kd_N_s_per_m;
+            p.position_m = [back, depth, settle, change](double time) {
+              const double s = std::clamp((time - settle) / change, 0.0, 1.0);
+              return -s * (back + depth);
+            };
+          }
+        }
+      }
+      T_world_frame = [](double) { return Pose(Pose::Identity()); };
+    }
+    IntegratorSettings integ = integrator();
+    const double n = std::max(1.0, std::round(settle / integ.output_interval_s));
+    integ.output_interval_s = settle / n;
+    const SimulationResult sim = simulate(physics, integ, duration);
+    const Pose T_settled = sample_at(sim, settle).T_world_object;
+    drift_over(sim, T_settled, settle, duration, v.drift_m, v.rotation_rad);
+    const bool completed = sim.status == SimulationStatus::Completed;
+    v.stable = completed && sim.final_sample().time_s >= duration - 1e-9 &&
+               v.drift_m <= settings.motion_drift_tolerance_m &&
+               v.rotation_rad <= settings.motion_rotation_tolerance_rad;
+    if (!completed) v.message = "integrator failed: " + sim.message;
+    else if (!v.stable) {
+      std::ostringstream m;
+      m << "drift " << 1e3 * v.drift_m << " mm, rotation " << v.rotation_rad * 180.0 / M_PI
+        << " deg" << (step.kind == StepKind::transfer ? " relative to the gripper" : "");
+      v.message = m.str();
+    }
+    emit_samples(sim, time_offset_s, settings.state_rate_hz, next_emit_s, on_sample,
+                 [&](const ObjectSample& s, ExecutionSample& e) {
+                   const TrajectoryPoint p = interpolate(step, std::max(0.0, s.time_s - settle));
+                   e.q_left = p.q_left;
+                   e.q_right = p.q_right;
+                   e.gripper_left_m = p.gripper_left_m;
+                   e.gripper_right_m = p.gripper_right_m;
+                   const Pose T_wf = T_world_frame(s.time_s);
+                   e.T_world_object = T_wf * s.T_world_object;
+                   e.linear_velocity_world_mps = T_wf.linear() * s.linear_velocity_world_mps;
+                   e.angular_velocity_world_radps = T_wf.linear() * s.angular_velocity_world_rad_s;
+                   e.drift_m = (s.T_world_object.translation() - T_settled.translation()).norm();
+                   e.drift_rad = rotation_angle_between(T_settled, s.T_world_object);
+                   e.verdict = s.time_s >= duration - 1e-9
+                                   ? (v.stable ? ExecutionVerdict::stable : ExecutionVerdict::unstable)
+                                   : ExecutionVerdict::pending;
+                 });
+    finish(sim, duration);
+    report.motions.push_back(std::move(v));
+  }
+
+  void verify_trajectory(int index, const Trajectory& trajectory) {
+    std::vector<RobotContact> current =
+        plan.configurations[static_cast<std::size_t>(trajectory.from)].q.profile.robot;
+    const ContactProfile& target = plan.configurations[static_cast<std::size_t>(trajectory.to)].q.profile;
+    for (std::size_t k = 0; k < trajectory.steps.size(); ++k) {
+      const TrajectoryStep& step = trajectory.steps[k];
+      // The contacts the object has during the step: the plan's `holding` (what keeps touching).
+      std::vector<RobotContact> before = step.holding;
+      if (step.kind == StepKind::release) {
+        const RobotContact* released = robot_contact_of(current, step.arm);
+        if (released != nullptr && robot_contact_of(before, step.arm) == nullptr) before.push_back(*released);
+      }
+      std::vector<RobotContact> after = step.holding;
+      if (step.kind == StepKind::grasp || step.kind == StepKind::press) {
+        const RobotContact* made = robot_contact_of(target.robot, step.arm);
+        if (made != nullptr) after.push_back(*made);
+      }
+      verify_step(index, static_cast<int>(k), step, before, after);
+      // Follow the contacts through the steps.
+      if (step.kind == StepKind::release) {
+        current.erase(std::remove_if(current.begin(), current.end(),
+                                     [&](const RobotContact& c) { return c.arm == step.arm; }),
+                      current.end());
+      } else if (step.kind == StepKind::grasp || step.kind == StepKind::press) {
+        const RobotContact* made = robot_contact_of(target.robot, step.arm);
+        if (made != nullptr) current.push_back(*made);
+      }
+    }
+  }
+};
+
+}  // namespace
+
+PlanVerifyReport verify_plan(const Plan& plan, const Scene& scene, const RobotModel& /*robot*/,
+                             const PlanVerifySettings& settings, const ExecutionCallback& on_sample) {
+  validate(settings);
+  check_plan_fits(plan, scene);
+  const auto wall_start = std::chrono::steady_clock::now();
+  Run run{plan, scene, settings, on_sample, {}};
+  // The plan in the order the robot executes it: configuration j's operations, then the move to
+  // j + 1 (trajectories[j] goes from j to j + 1).
+  std::vector<std::vector<const PlanSegment*>> by_configuration(plan.configurations.size());
+  for (const PlanSegment& s : plan.segments) by_configuration[static_cast<std::size_t>(s.configuration)].push_back(&s);
+  std::vector<std::vector<int>> trajectories_from(plan.configurations.size());
+  for (std::size_t j = 0; j < plan.trajectories.size(); ++j) {
+    trajectories_from[static_cast<std::size_t>(plan.trajectories[j].from)].push_back(static_cast<int>(j));
+  }
+  for (std::size_t c = 0; c < plan.configurations.size(); ++c) {
+    for (const PlanSegment* s : by_configuration[c]) run.verify_segment(*s);
+    if (!settings.replay_trajectories) continue;
+    for (int j : trajectories_from[c]) run.verify_trajectory(j, plan.trajectories[static_cast<std::size_t>(j)]);
+  }
+  run.report.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return std::move(run.report);
+}
+
+}  // namespace holdfast

@@ -1,0 +1,46 @@
+#pragma once
+// The bytes of a fuzz input as a DDS PlanRequest (issue 7/9), shared by fuzz_dds_request.cpp and
+// its regression test (tests/dds/request_regression_test.cpp). Layout: byte 0 = strategy (any
+// value, also invalid ones), byte 1 = flags (bit 0 verify, bit 1 seed given), then text fields
+// separated by '\x1e': request_id, scene_name, scene_yaml, resolution, target_count,
+// state_rate_hz, force_scale, seed. Missing fields keep their defaults; numbers are parsed
+// leniently (strtod/strtoull) so that NaN, inf, negative and huge values reach the validation.
+
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "holdfast/dds/messages.hpp"
+
+namespace holdfast::fuzz {
+
+inline dds::PlanRequestMessage request_from_bytes(const std::uint8_t* data, std::size_t size) {
+  dds::PlanRequestMessage r;
+  if (size > 0) r.settings.strategy = static_cast<dds::Strategy>(data[0]);
+  const std::uint8_t flags = size > 1 ? data[1] : 0;
+  r.settings.verify = (flags & 1) != 0;
+  std::vector<std::string> fields(1);
+  for (std::size_t i = 2; i < size; ++i) {
+    if (data[i] == 0x1e) {
+      fields.emplace_back();
+    } else {
+      fields.back().push_back(static_cast<char>(data[i]));
+    }
+  }
+  fields.resize(8);
+  r.request_id = fields[0];
+  r.scene_name = fields[1];
+  r.scene_yaml = fields[2];
+  r.settings.resolution = fields[3];
+  if (!fields[4].empty()) {
+    const unsigned long long n = std::strtoull(fields[4].c_str(), nullptr, 10);
+    r.settings.target_count = n > 0xffffffffULL ? 0xffffffffU : static_cast<std::uint32_t>(n);
+  }
+  if (!fields[5].empty()) r.settings.state_rate_hz = std::strtod(fields[5].c_str(), nullptr);
+  if (!fields[6].empty()) r.settings.force_scale = std::strtod(fields[6].c_str(), nullptr);
+  if ((flags & 2) != 0) r.settings.seed = std::strtoull(fields[7].c_str(), nullptr, 10);
+  return r;
+}
+
+}  // namespace holdfast::fuzz

@@ -1,0 +1,1606 @@
+// PlanConfigChange (Alg. 1 line 5): the manipulation steps between two configurations
+// (issue 6). See manipulation.hpp for the contract.
+//
+// Structure: a Planner keeps the current state of robot and object (joints, grippers, object
+// pose, the robot contacts held, the environment contacts of the current placement) and appends
+// steps to the result; every step starts at the current state, so the points are continuous.
+//  - change_contacts(): same placement (case 1). Per arm the events "release the current
+//    contact" (R) and "make the target contact / reach the target joints" (M, a transit plus a
+//    straight approach); every interleaving of the two arms' event lists is ranked (more
+//    contacts held in between first: "add new contacts first" before "release first") and the
+//    first whose every intermediate contact set is stable under gravity (Eq. 2, zero operation
+//    wrench) is executed.
+//  - transfer(): object pose differs (case 2): a carrying (arm, grasp site) is chosen, the
+//    contacts are changed at the start placement to "that grasp only" (case 1), the object is
+//    lifted, carried and lowered (stable in the grasp alone at every point), then the contacts
+//    are changed to the target's at the new placement (case 1).
+#include "holdfast/plan/manipulation.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <functional>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "holdfast/model/inverse_kinematics.hpp"
+#include "holdfast/model/kinematics.hpp"
+#include "holdfast/model/scene_collision.hpp"
+#include "holdfast/plan/stability.hpp"
+
+namespace holdfast {
+
+const char* to_string(ConfigChangeStatus status) {
+  switch (status) {
+    case ConfigChangeStatus::planned: return "planned";
+    case ConfigChangeStatus::unchanged: return "unchanged";
+    case ConfigChangeStatus::no_stable_order: return "no_stable_order";
+    case ConfigChangeStatus::no_transfer_grasp: return "no_transfer_grasp";
+    case ConfigChangeStatus::ik_failed: return "ik_failed";
+    case ConfigChangeStatus::motion_failed: return "motion_failed";
+  }
+  return "unknown";
+}
+
+void validate(const ManipulationSettings& s) {
+  validate(s.motion);
+  const auto require = [](bool ok, const char* field, double value, const char* expected) {
+    if (!ok) {
+      std::ostringstream os;
+      os << "ManipulationSettings." << field << " = " << value << ": expected " << expected;
+      throw std::invalid_argument(os.str());
+    }
+  };
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  require(positive(s.approach_distance_m), "approach_distance_m", s.approach_distance_m, "> 0");
+  require(positive(s.lift_height_m), "lift_height_m", s.lift_height_m, "> 0");
+  require(positive(s.gripper_speed_mps), "gripper_speed_mps", s.gripper_speed_mps, "> 0");
+  require(s.ik_attempts >= 1, "ik_attempts", s.ik_attempts, ">= 1");
+  require(s.stability.friction_edges >= 3, "stability.friction_edges",
+          s.stability.friction_edges, ">= 3");
+  require(positive(s.straight_velocity_scale) && s.straight_velocity_scale <= 1.0,
+          "straight_velocity_scale", s.straight_velocity_scale, "in (0, 1]");
+  require(positive(s.straight_tolerance_m), "straight_tolerance_m", s.straight_tolerance_m, "> 0");
+  require(std::isfinite(s.grasp_clearance_m) && s.grasp_clearance_m >= 0.0, "grasp_clearance_m",
+          s.grasp_clearance_m, ">= 0");
+  require(s.transfer_options >= 1, "transfer_options", s.transfer_options, ">= 1");
+  require(s.transfer_site_tries >= 0, "transfer_site_tries", s.transfer_site_tries, ">= 0");
+  require(s.dual_site_tries >= 0, "dual_site_tries", s.dual_site_tries, ">= 0 (0: no two-arm carry)");
+  require(s.dual_options >= 1, "dual_options", s.dual_options, ">= 1");
+  require(positive(s.dual_max_joint_step_rad), "dual_max_joint_step_rad", s.dual_max_joint_step_rad,
+          "> 0");
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+constexpr double kSameJointsRad = 1e-9;
+constexpr double kSamePoseM = 1e-9;
+
+// splitmix64: per-motion / per-IK seeds from (seed, index).
+std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t index) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (index + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+bool same_pose(const Pose& a, const Pose& b, double tol_m = kSamePoseM) {
+  return (a.translation() - b.translation()).norm() <= tol_m &&
+         (a.linear() - b.linear()).cwiseAbs().maxCoeff() <= tol_m;
+}
+
+bool same_contact(const std::optional<RobotContact>& a, const std::optional<RobotContact>& b) {
+  if (!a || !b) return !a && !b;
+  return a->kind == b->kind && a->site == b->site;
+}
+
+std::string describe_contact(const RobotContact& c) {
+  return std::string(c.kind == RobotContactKind::grasp ? "grasp site " : "press site ") +
+         std::to_string(c.site);
+}
+
+Pose shifted(const Pose& T, const Eigen::Vector3d& delta_world) {
+  Pose out = T;
+  out.translation() += delta_world;
+  return out;
+}
+
+// T(s) on the Cartesian line between two poses (position lerp, rotation slerp).
+Pose interpolate(const Pose& a, const Pose& b, double s) {
+  Pose out = Pose::Identity();
+  const Eigen::Quaterniond qa(a.linear());
+  const Eigen::Quaterniond qb(b.linear());
+  out.linear() = qa.slerp(s, qb).toRotationMatrix();
+  out.translation() = (1.0 - s) * a.translation() + s * b.translation();
+  return out;
+}
+
+double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a.transpose() * b).angle();
+}
+
+struct Failure {
+  ConfigChangeStatus status = ConfigChangeStatus::motion_failed;
+  std::string message;
+};
+
+// The robot and the object at one instant.
+struct State {
+  std::array<ArmVector, 2> q{ArmVector::Zero(), ArmVector::Zero()};
+  std::array<double, 2> gripper{0.0, 0.0};
+  Pose T_world_object = Pose::Identity();
+  std::array<std::optional<RobotContact>, 2> contact;
+  std::vector<EnvironmentContact> environment;  ///< of the current placement
+};
+
+// What an arm should end a contact change with.
+struct ArmTarget {
+  std::optional<RobotContact> contact;
+  ArmVector q = ArmVector::Zero();
+  double gripper = 0.0;
+};
+
+// A carrying choice for a transfer (case 2).
+struct TransferOption {
+  Arm arm = Arm::left;
+  RobotContact contact;
+  ArmVector q_start = ArmVector::Zero();  ///< grasping at the start placement
+  ArmVector q_goal = ArmVector::Zero();   ///< grasping at the target placement
+  Pose T_tip_object = Pose::Identity();
+  double opening_m = 0.0;
+  std::string origin;  ///< "held in both", "held in from", ... (messages)
+  /// The grasp alone does not hold the object: it slides the object along its support (same
+  /// support plane and orientation w.r.t. gravity at both placements) instead of lifting it.
+  bool slide = false;
+};
+
+class Planner {
+ public:
+  Planner(const ManipulationContext& context, const ManipulationSettings& settings,
+          ConfigChangeResult& result)
+      : ctx_(context), s_(settings), result_(result),
+        stability_ws_(16, settings.stability.friction_edges) {
+    if (ctx_.robot.arms().size() < 2) {
+      throw std::invalid_argument("plan_configuration_change: the robot has " +
+                                  std::to_string(ctx_.robot.arms().size()) +
+                                  " arms, expected 2 (left, right)");
+    }
+    object_body_ = object_body(ctx_.collision);
+    resting_ = touch_pairs(object_body_, environment_bodies(ctx_.collision));
+    for (int a = 0; a < 2; ++a) {
+      hands_[static_cast<std::size_t>(a)] =
+          hand_bodies(ctx_.collision, ctx_.robot, chain(static_cast<Arm>(a)));
+    }
+    gravity_world_ = ctx_.environment.gravity_world_m_s2();
+    straight_ = s_.motion;
+    straight_.velocity_scale = s_.straight_velocity_scale;
+  }
+
+  const std::optional<Failure>& failure() const { return failure_; }
+  State& state() { return state_; }
+
+  // ---- helpers ------------------------------------------------------------------------------
+
+  const ArmChain& chain(Arm arm) const {
+    return ctx_.robot.arms()[static_cast<std::size_t>(arm)];
+  }
+
+  std::vector<EnvironmentContact> environment_of(const Candidate& c) const {
+    if (!c.profile.environment.empty()) return c.profile.environment;
+    return environment_contacts_at(ctx_.object, ctx_.environment, c.T_world_object);
+  }
+
+  // Eq. 2 with zero operation wrench: does the object stay under gravity with these contacts?
+  bool stable(const std::vector<EnvironmentContact>& environment,
+              const std::vector<const RobotContact*>& robot, const Pose& T_world_object) {
+    ContactProfile profile;
+    profile.environment = environment;
+    for (const RobotContact* c : robot) profile.robot.push_back(*c);
+    profile.gravity_dir_object = T_world_object.linear().transpose() * gravity_world_.normalized();
+    const ObjectMass mass{ctx_.object.mass_kg(), ctx_.object.com_object_m(), gravity_world_.norm()};
+    build_stability_problem(profile, ctx_.object.faces(), mass, Wrench{}, Pose::Identity(),
+                            problem_);
+    ++result_.stability_solves;
+    return check_stability(problem_, s_.stability, stability_ws_).stable();
+  }
+
+  std::vector<const RobotContact*> held(const State& st, std::optional<Arm> except = {}) const {
+    std::vector<const RobotContact*> out;
+    for (int a = 0; a < 2; ++a) {
+      if (except && static_cast<int>(*except) == a) continue;
+      if (st.contact[static_cast<std::size_t>(a)]) out.push_back(&*st.contact[static_cast<std::size_t>(a)]);
+    }
+    return out;
+  }
+
+  std::vector<RobotContact> held_values(std::optional<Arm> except = {}) const {
+    std::vector<RobotContact> out;
+    for (const RobotContact* c : held(state_, except)) out.push_back(*c);
+    return out;
+  }
+
+  // The full robot q of the current state (both arms, fingers from the gripper openings).
+  Eigen::VectorXd robot_q() const {
+    Eigen::VectorXd q = ctx_.robot.zero_configuration();
+    for (int a = 0; a < 2; ++a) {
+      const ArmChain& ch = chain(static_cast<Arm>(a));
+      set_arm_joint_values(ch, state_.q[static_cast<std::size_t>(a)], q);
+      for (int j : ch.finger_joints) {
+        const Joint& joint = ctx_.robot.joint(j);
+        if (joint.mimic || joint.q_index < 0) continue;
+        const double v = 0.5 * (state_.gripper[static_cast<std::size_t>(a)] - ctx_.gripper.closed_gap_m);
+        q[joint.q_index] = std::clamp(v, joint.limits.lower, joint.limits.upper);
+      }
+    }
+    apply_mimic_joints(ctx_.robot, q);
+    return q;
+  }
+
+  // Intended touches: the object on its supports (when `resting`), the hands of the arms in
+  // contact (except `except`) and the hand of `touching` (approach / retreat).
+  std::vector<AllowedPair> allowed(bool resting, std::optional<Arm> except,
+                                   std::optional<Arm> touching) const {
+    std::vector<AllowedPair> out;
+    if (resting) out = resting_;
+    for (int a = 0; a < 2; ++a) {
+      const bool in_contact = state_.contact[static_cast<std::size_t>(a)].has_value() &&
+                              !(except && static_cast<int>(*except) == a);
+      const bool touch = touching && static_cast<int>(*touching) == a;
+      if (!in_contact && !touch) continue;
+      for (int b : hands_[static_cast<std::size_t>(a)]) {
+        out.push_back({b, object_body_, PairRule::kTouch});
+      }
+    }
+    return out;
+  }
+
+  void fail(ConfigChangeStatus status, std::string message) {
+    if (!failure_) failure_ = Failure{status, std::move(message)};
+  }
+
+  std::optional<ArmVector> ik(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
+                              bool allow_restarts) {
+    IkSettings ik;
+    ik.seed = mix_seed(s_.motion.seed ^ 0x1CEULL, ik_calls_++);
+    ik.max_restarts = allow_restarts ? s_.ik_attempts - 1 : 0;
+    const IkResult r = solve_ik(chain(arm), T_world_tip, ik, seed_q);
+    if (!r.solved()) return std::nullopt;
+    return r.q;
+  }
+
+  // A straight Cartesian segment of the arm's tip from its pose at q_start to T_goal, as a
+  // joint-space polyline of IK solutions seeded from their neighbours (midpoints wherever the
+  // joint interpolation strays from the line). nullopt when IK fails or jumps.
+  std::optional<std::vector<ArmVector>> straight_path(Arm arm, const ArmVector& q_start,
+                                                      const Pose& T_goal) {
+    const Pose T_start = arm_tip_pose(chain(arm), q_start);
+    return tip_path(arm, q_start, [&](double s) { return interpolate(T_start, T_goal, s); }, 1,
+                    s_.straight_tolerance_m);
+  }
+
+  // The same for any tip path T_tip(s), s in [0, 1], T_tip(0) = the tip at q_start: IK at
+  // `pieces` even steps of s, then bisection where the joint interpolation strays by more than
+  // tolerance_m (or 1 degree) from the path.
+  std::optional<std::vector<ArmVector>> tip_path(Arm arm, const ArmVector& q_start,
+                                                 const std::function<Pose(double)>& T_tip,
+                                                 int pieces, double tolerance_m) {
+    std::vector<ArmVector> path{q_start};
+    ArmVector q_prev = q_start;
+    for (int k = 1; k <= pieces; ++k) {
+      const double s_a = static_cast<double>(k - 1) / pieces;
+      const double s_b = static_cast<double>(k) / pieces;
+      std::optional<ArmVector> q_b = ik(arm, T_tip(s_b), q_prev, false);
+      if (!q_b) q_b = ik(arm, T_tip(s_b), q_prev, true);
+      if (!q_b) return std::nullopt;
+      if (!refine(arm, T_tip, s_a, s_b, q_prev, *q_b, 0, tolerance_m, path)) return std::nullopt;
+      q_prev = *q_b;
+    }
+    return path;
+  }
+
+  // Appends the polyline from q_a (excluded) to q_b (included) for the path piece [s_a, s_b].
+  bool refine(Arm arm, const std::function<Pose(double)>& T_tip, double s_a, double s_b,
+              const ArmVector& q_a, const ArmVector& q_b, int depth, double tolerance_m,
+              std::vector<ArmVector>& out) {
+    // A jump (another IK branch) cannot be a short path piece.
+    const double piece_m = (T_tip(s_b).translation() - T_tip(s_a).translation()).norm();
+    if ((q_b - q_a).cwiseAbs().maxCoeff() > 0.3 + 20.0 * piece_m) return false;
+    const double s_mid = 0.5 * (s_a + s_b);
+    const ArmVector q_mid = 0.5 * (q_a + q_b);
+    const Pose T_line = T_tip(s_mid);
+    const Pose T_mid = arm_tip_pose(chain(arm), q_mid);
+    const bool close = (T_mid.translation() - T_line.translation()).norm() <= tolerance_m &&
+                       rotation_angle(T_mid.linear(), T_line.linear()) <= kDeg;
+    if (close || depth >= 6) {
+      out.push_back(q_b);
+      return true;
+    }
+    const std::optional<ArmVector> q_on = ik(arm, T_line, q_mid, false);
+    if (!q_on) return false;
+    return refine(arm, T_tip, s_a, s_mid, q_a, *q_on, depth + 1, tolerance_m, out) &&
+           refine(arm, T_tip, s_mid, s_b, *q_on, q_b, depth + 1, tolerance_m, out);
+  }
+
+  // ---- steps --------------------------------------------------------------------------------
+
+  TrajectoryPoint point_now(double t_s) const {
+    TrajectoryPoint p;
+    p.t_s = t_s;
+    p.q_left = state_.q[0];
+    p.q_right = state_.q[1];
+    p.gripper_left_m = state_.gripper[0];
+    p.gripper_right_m = state_.gripper[1];
+    p.T_world_object = state_.T_world_object;
+    return p;
+  }
+
+  TrajectoryStep& begin_step(StepKind kind, Arm arm, std::vector<RobotContact> holding) {
+    TrajectoryStep step;
+    step.kind = kind;
+    step.arm = arm;
+    step.holding = std::move(holding);
+    step.points.push_back(point_now(0.0));
+    result_.steps.push_back(std::move(step));
+    return result_.steps.back();
+  }
+
+  void end_step() {
+    TrajectoryStep& step = result_.steps.back();
+    if (step.points.size() < 2) step.points.push_back(step.points.back());
+  }
+
+  double step_time() const { return result_.steps.back().points.back().t_s; }
+
+  void gripper_to(Arm arm, double opening_m) {
+    double& g = state_.gripper[static_cast<std::size_t>(arm)];
+    if (g == opening_m) return;
+    const double dt = std::abs(opening_m - g) / s_.gripper_speed_mps;
+    const double t0 = step_time();
+    g = opening_m;
+    result_.steps.back().points.push_back(point_now(t0 + dt));
+  }
+
+  // Appends timed arm samples (the first, at t = 0, is the current state); with a carried
+  // object its pose follows the tip (T_world_tip * T_tip_object).
+  // With `on_support` (a slide) the object stays on its support plane: the pose the gripper
+  // gives (within the slide's path tolerance of the plane) is projected onto it, keeping its
+  // horizontal position and yaw, so that the supports it rests on are exactly in contact.
+  void follow(Arm arm, const std::vector<ArmTrajectoryPoint>& samples,
+              const std::optional<Pose>& T_tip_object, const std::optional<Pose>& on_support = {}) {
+    const double t0 = step_time();
+    const Eigen::Vector3d up = -gravity_world_.normalized();
+    for (std::size_t k = 1; k < samples.size(); ++k) {
+      state_.q[static_cast<std::size_t>(arm)] = samples[k].q;
+      if (T_tip_object) {
+        Pose T = arm_tip_pose(chain(arm), samples[k].q) * *T_tip_object;
+        if (on_support) {
+          // Yaw about `up` relative to the support pose, then the support pose turned by it.
+          const Eigen::Matrix3d R_rel = T.linear() * on_support->linear().transpose();
+          const Eigen::Vector3d x = on_support->linear().col(0).cross(up).norm() > 1e-6
+                                        ? (Eigen::Vector3d::UnitX() - up.x() * up).normalized()
+                                        : (Eigen::Vector3d::UnitY() - up.y() * up).normalized();
+          const Eigen::Vector3d xr = R_rel * x;
+          const double yaw = std::atan2(up.dot(x.cross(xr)), x.dot(xr - up.dot(xr) * up));
+          Pose P = Pose::Identity();
+          P.linear() = Eigen::AngleAxisd(yaw, up).toRotationMatrix() * on_support->linear();
+          P.translation() = T.translation() - up.dot(T.translation() - on_support->translation()) * up;
+          T = P;
+        }
+        state_.T_world_object = T;
+      }
+      result_.steps.back().points.push_back(point_now(t0 + samples[k].t_s));
+    }
+  }
+
+  bool straight_move(Arm arm, const std::vector<ArmVector>& path, bool resting,
+                     std::optional<Arm> touching, const std::optional<Pose>& T_tip_object,
+                     const std::string& what, const std::optional<Pose>& on_support = {}) {
+    ArmMotionScene scene;
+    scene.q_robot = robot_q();
+    scene.T_world_object = state_.T_world_object;
+    scene.T_gripper_object = T_tip_object;
+    const ArmPathCheck check = check_arm_path(ctx_.robot, ctx_.collision, scene, arm, path,
+                                              allowed(resting, arm, touching), s_.motion);
+    if (!check.free) {
+      fail(ConfigChangeStatus::motion_failed, what + ": straight segment in collision: " + check.message);
+      return false;
+    }
+    double duration_s = 0.0;
+    follow(arm, time_arm_path(ctx_.robot, arm, path, straight_, duration_s), T_tip_object,
+           on_support);
+    return true;
+  }
+
+  bool transit(Arm arm, const ArmVector& q_goal, const std::string& what) {
+    ArmMotionScene scene;
+    scene.q_robot = robot_q();
+    scene.T_world_object = state_.T_world_object;
+    ArmMotionSettings motion = s_.motion;
+    motion.seed = mix_seed(s_.motion.seed, motion_calls_++);
+    const ArmMotionResult r =
+        plan_arm_motion(ctx_.robot, ctx_.collision, scene, arm,
+                        state_.q[static_cast<std::size_t>(arm)], q_goal,
+                        allowed(!state_.environment.empty(), arm, std::nullopt), motion);
+    if (!r.solved()) {
+      fail(ConfigChangeStatus::motion_failed,
+           "transit of " + std::string(to_string(arm)) + " arm to " + what + ": " +
+               to_string(r.status) + (r.message.empty() ? "" : ": " + r.message));
+      return false;
+    }
+    ++result_.motions;
+    follow(arm, r.trajectory, std::nullopt);
+    return true;
+  }
+
+  // The jaw opening for approaching / leaving a grasp of `opening_m`: grasp_clearance_m per
+  // side, within the gripper's range (a wider opening can push a finger into another box of
+  // the object, e.g. the board next to a stool leg).
+  double open_for(double opening_m) const {
+    return std::min(ctx_.gripper.max_opening_m, opening_m + 2.0 * s_.grasp_clearance_m);
+  }
+
+  // The straight path from q (a contact) to the tip backed off by distance_m along -z.
+  std::optional<std::vector<ArmVector>> backed_off_path(Arm arm, const ArmVector& q, double distance_m) {
+    const Pose T_tip = arm_tip_pose(chain(arm), q);
+    return straight_path(arm, q, shifted(T_tip, -distance_m * T_tip.linear().col(2)));
+  }
+
+  // Is the straight path free with the arm's jaws at opening_m (the object resting, the hands in
+  // contact and `touching` allowed to touch it)? A probe: straight_move makes the real check.
+  bool path_free(Arm arm, const std::vector<ArmVector>& path, double opening_m, Arm touching) {
+    const double saved = state_.gripper[static_cast<std::size_t>(arm)];
+    state_.gripper[static_cast<std::size_t>(arm)] = opening_m;
+    ArmMotionScene scene;
+    scene.q_robot = robot_q();
+    scene.T_world_object = state_.T_world_object;
+    state_.gripper[static_cast<std::size_t>(arm)] = saved;
+    return check_arm_path(ctx_.robot, ctx_.collision, scene, arm, path,
+                          allowed(!state_.environment.empty(), arm, touching), s_.motion)
+        .free;
+  }
+
+  // R: open / lift off, straight retreat against the approach (the tip's z axis).
+  bool release(Arm arm) {
+    const auto ai = static_cast<std::size_t>(arm);
+    const RobotContact contact = *state_.contact[ai];
+    const std::string what = std::string("release of ") + to_string(arm) + " arm from " +
+                             describe_contact(contact);
+    const double opening_m =
+        contact.kind == RobotContactKind::grasp ? open_for(state_.gripper[ai]) : state_.gripper[ai];
+    // The full retreat, or half of it when the full one collides.
+    std::optional<std::vector<ArmVector>> path;
+    for (const double d : {s_.approach_distance_m, 0.5 * s_.approach_distance_m}) {
+      path = backed_off_path(arm, state_.q[ai], d);
+      if (path && path_free(arm, *path, opening_m, arm)) break;
+    }
+    if (!path) {
+      fail(ConfigChangeStatus::ik_failed, what + ": no IK for the retreat pose");
+      return false;
+    }
+    begin_step(StepKind::release, arm, held_values(arm));
+    gripper_to(arm, opening_m);
+    if (!straight_move(arm, *path, !state_.environment.empty(), arm, std::nullopt, what)) return false;
+    state_.contact[ai].reset();
+    end_step();
+    return true;
+  }
+
+  // M: transit to the pre-contact pose and approach (or transit to the target's free joints).
+  bool make(Arm arm, const ArmTarget& target) {
+    const auto ai = static_cast<std::size_t>(arm);
+    if (!target.contact) {
+      begin_step(StepKind::transit, arm, held_values(arm));
+      if ((state_.q[ai] - target.q).cwiseAbs().maxCoeff() > kSameJointsRad &&
+          !transit(arm, target.q, "its free pose")) {
+        return false;
+      }
+      state_.q[ai] = target.q;
+      gripper_to(arm, target.gripper);
+      end_step();
+      return true;
+    }
+    const RobotContact& contact = *target.contact;
+    const std::string site = describe_contact(contact);
+    const bool grasp = contact.kind == RobotContactKind::grasp;
+    // The full approach, or half of it when the pre-contact pose or the approach collides.
+    const double opening_m = grasp ? open_for(target.gripper) : 0.0;
+    std::optional<std::vector<ArmVector>> path;
+    for (const double d : {s_.approach_distance_m, 0.5 * s_.approach_distance_m}) {
+      path = backed_off_path(arm, target.q, d);
+      if (path && path_free(arm, *path, opening_m, arm)) break;
+    }
+    if (!path) {
+      fail(ConfigChangeStatus::ik_failed, std::string(to_string(arm)) + " arm: no IK for the pre-" +
+                                              (grasp ? "grasp" : "press") + " pose of " + site);
+      return false;
+    }
+    std::reverse(path->begin(), path->end());  // pre-contact -> contact
+    const std::string pre = std::string("pre-") + (grasp ? "grasp" : "press") + " of " + site;
+    begin_step(StepKind::transit, arm, held_values(arm));
+    if (!transit(arm, path->front(), pre)) return false;
+    end_step();
+    begin_step(grasp ? StepKind::grasp : StepKind::press, arm, held_values(arm));
+    gripper_to(arm, opening_m);
+    if (!straight_move(arm, *path, !state_.environment.empty(), arm, std::nullopt,
+                       std::string(grasp ? "grasp" : "press") + " of " + site + " by " +
+                           to_string(arm) + " arm")) {
+      return false;
+    }
+    state_.q[ai] = target.q;
+    gripper_to(arm, target.gripper);
+    state_.contact[ai] = contact;
+    end_step();
+    return true;
+  }
+
+  // Case 1: same placement, contacts (and free arms' joints) change to `target`.
+  bool change_contacts(const std::array<ArmTarget, 2>& target, const std::string& phase) {
+    // Per arm: its events, R (release) and/or M (make / reach the target).
+    std::array<std::vector<char>, 2> events;
+    for (int a = 0; a < 2; ++a) {
+      const auto ai = static_cast<std::size_t>(a);
+      const ArmTarget& t = target[ai];
+      const bool joints_differ = (state_.q[ai] - t.q).cwiseAbs().maxCoeff() > kSameJointsRad;
+      const bool contact_differs = !same_contact(state_.contact[ai], t.contact);
+      if (!joints_differ && !contact_differs) {
+        if (state_.gripper[ai] != t.gripper && !t.contact) {
+          begin_step(StepKind::transit, static_cast<Arm>(a), held_values(static_cast<Arm>(a)));
+          gripper_to(static_cast<Arm>(a), t.gripper);
+          end_step();
+        }
+        continue;
+      }
+      if (state_.contact[ai]) events[ai].push_back('R');
+      events[ai].push_back('M');
+    }
+    if (events[0].empty() && events[1].empty()) return true;
+
+    // Candidate orders: every interleaving of the two lists (arm 0's events first when tied).
+    struct Order {
+      std::vector<std::pair<int, char>> events;
+      int held_sum = 0;  // contacts held over the intermediate sets (more: add-first)
+      std::size_t index = 0;
+    };
+    std::vector<Order> orders;
+    std::vector<std::pair<int, char>> current;
+    const auto enumerate = [&](auto&& self, std::size_t i0, std::size_t i1) -> void {
+      if (i0 == events[0].size() && i1 == events[1].size()) {
+        orders.push_back({current, 0, orders.size()});
+        return;
+      }
+      if (i0 < events[0].size()) {
+        current.emplace_back(0, events[0][i0]);
+        self(self, i0 + 1, i1);
+        current.pop_back();
+      }
+      if (i1 < events[1].size()) {
+        current.emplace_back(1, events[1][i1]);
+        self(self, i0, i1 + 1);
+        current.pop_back();
+      }
+    };
+    enumerate(enumerate, 0, 0);
+
+    // The contact sets after each event, as (contact of arm 0, contact of arm 1): 0 none,
+    // 1 the current one, 2 the target one. Stability memoized per set.
+    std::map<std::pair<int, int>, bool> memo;
+    const auto set_stable = [&](int c0, int c1) {
+      const auto key = std::make_pair(c0, c1);
+      if (const auto it = memo.find(key); it != memo.end()) return it->second;
+      std::vector<const RobotContact*> contacts;
+      const int cs[2] = {c0, c1};
+      for (int a = 0; a < 2; ++a) {
+        const auto ai = static_cast<std::size_t>(a);
+        if (cs[a] == 1) contacts.push_back(&*state_.contact[ai]);
+        if (cs[a] == 2) contacts.push_back(&*target[ai].contact);
+      }
+      const bool ok = stable(state_.environment, contacts, state_.T_world_object);
+      memo.emplace(key, ok);
+      return ok;
+    };
+    const auto initial_of = [&](int a) { return state_.contact[static_cast<std::size_t>(a)] ? 1 : 0; };
+    const auto target_of = [&](int a) { return target[static_cast<std::size_t>(a)].contact ? 2 : 0; };
+    for (Order& order : orders) {
+      int c[2] = {initial_of(0), initial_of(1)};
+      for (std::size_t k = 0; k + 1 < order.events.size(); ++k) {
+        const auto [a, e] = order.events[k];
+        c[a] = e == 'R' ? 0 : target_of(a);
+        order.held_sum += (c[0] != 0) + (c[1] != 0);
+      }
+    }
+    std::stable_sort(orders.begin(), orders.end(),
+                     [](const Order& x, const Order& y) { return x.held_sum > y.held_sum; });
+    // The stable orders, best first; each is executed until one succeeds (a motion that
+    // fails in one order, e.g. a pre-contact pose blocked by the other arm, may work in the next).
+    std::vector<const Order*> stable_orders;
+    for (const Order& order : orders) {
+      int c[2] = {initial_of(0), initial_of(1)};
+      bool ok = true;
+      for (const auto& [a, e] : order.events) {
+        c[a] = e == 'R' ? 0 : target_of(a);
+        if (!set_stable(c[0], c[1])) {
+          ok = false;
+          break;
+        }
+      }
+      if (ok) stable_orders.push_back(&order);
+    }
+    if (stable_orders.empty()) {
+      fail(ConfigChangeStatus::no_stable_order,
+           phase + ": no order of releases and new contacts keeps the object stable under "
+                   "gravity (" + std::to_string(orders.size()) + " orders tried)");
+      return false;
+    }
+    const State saved_state = state_;
+    const std::size_t saved_steps = result_.steps.size();
+    const int saved_motions = result_.motions;
+    std::optional<Failure> first_failure;
+    for (const Order* order : stable_orders) {
+      state_ = saved_state;
+      result_.steps.resize(saved_steps);
+      result_.motions = saved_motions;
+      failure_.reset();
+      bool ok = true;
+      for (const auto& [a, e] : order->events) {
+        const Arm arm = static_cast<Arm>(a);
+        if (e == 'R' ? !release(arm) : !make(arm, target[static_cast<std::size_t>(a)])) {
+          ok = false;
+          break;
+        }
+      }
+      if (ok) return true;
+      if (!first_failure) first_failure = failure_;
+    }
+    failure_ = first_failure;
+    return false;
+  }
+
+  // ---- case 2: transfer ---------------------------------------------------------------------
+
+  // Does the (arm, q) grasp put the object where it should be? (the IK of a candidate may use
+  // the other finger order than the site table's first variant).
+  bool grasp_matches(Arm arm, const ArmVector& q, const Pose& T_tip_object, const Pose& T_world_object) const {
+    return same_pose(arm_tip_pose(chain(arm), q) * T_tip_object, T_world_object, 1e-4);
+  }
+
+  std::vector<TransferOption> transfer_options(const Candidate& from, const Candidate& to) {
+    std::vector<TransferOption> options;
+    const Pose& T_a = from.T_world_object;
+    const Pose& T_b = to.T_world_object;
+    // Lift and carry when the grasp alone holds the object at both placements; else slide
+    // when the placements allow it and the grasp with the supports holds at both ends (the
+    // whole slide is checked when it is planned).
+    const bool can_slide = slidable(T_a, T_b);
+    const std::vector<EnvironmentContact> env_a = environment_of(from);
+    const std::vector<EnvironmentContact> env_b = environment_of(to);
+    // A press can only slide the object, and only if its fingertip friction at the largest
+    // pressing force beats the supports' friction under that force plus the weight
+    // (quasi-static drag of a translation; the yaw part of a slide is not analysed).
+    double mu_support = 0.0;
+    for (const auto* env : {&env_a, &env_b}) {
+      for (const EnvironmentContact& e : *env) mu_support = std::max(mu_support, e.mu);
+    }
+    const double weight_N = ctx_.object.mass_kg() * gravity_world_.norm();
+    const auto drags = [&](const RobotContact& c) {
+      return c.mu * c.max_normal_force_N > mu_support * (c.max_normal_force_N + weight_N);
+    };
+    const auto usable = [&](const RobotContact& c, bool& slide) {
+      slide = false;
+      if (c.kind == RobotContactKind::grasp && stable({}, {&c}, T_a) && stable({}, {&c}, T_b)) return true;
+      slide = can_slide && (c.kind == RobotContactKind::grasp || drags(c)) &&
+              stable(env_a, {&c}, T_a) && stable(env_b, {&c}, T_b);
+      return slide;
+    };
+    const auto q_of = [](const Candidate& c, int a) { return a == 0 ? c.q_left : c.q_right; };
+    const auto grip_of = [](const Candidate& c, int a) { return a == 0 ? c.gripper_left_m : c.gripper_right_m; };
+    // The backed-off pose of a grasp at q (its pre-grasp / after-release pose) has an IK.
+    const auto backs_off = [&](Arm arm, const ArmVector& q) {
+      const Pose T_tip = arm_tip_pose(chain(arm), q);
+      return ik(arm, shifted(T_tip, -s_.approach_distance_m * T_tip.linear().col(2)), q, false)
+          .has_value();
+    };
+    const auto add = [&](TransferOption o) {
+      for (const TransferOption& x : options) {
+        if (x.arm == o.arm && x.contact.kind == o.contact.kind && x.contact.site == o.contact.site) return;
+      }
+      if (static_cast<int>(options.size()) >= s_.transfer_options) return;
+      // Cheap IK pre-checks of the approach at the start and the release at the goal when the
+      // grasp has to be made there (not for a grasp `from` already holds / `to` keeps).
+      const RobotContact* fc = robot_contact(from.profile, o.arm);
+      const RobotContact* tc = robot_contact(to.profile, o.arm);
+      const bool held_before = fc && fc->kind == o.contact.kind && fc->site == o.contact.site;
+      const bool kept_after = tc && tc->kind == o.contact.kind && tc->site == o.contact.site;
+      if (!held_before && !backs_off(o.arm, o.q_start)) return;
+      if (!kept_after && !backs_off(o.arm, o.q_goal)) return;
+      options.push_back(std::move(o));
+    };
+    // 1. held in `from` and the grasp of `to`; 2. held in `from`; 3. the grasp of `to`.
+    for (int pass = 0; pass < 3; ++pass) {
+      for (int a = 0; a < 2; ++a) {
+        const Arm arm = static_cast<Arm>(a);
+        const RobotContact* fc = robot_contact(from.profile, arm);
+        const RobotContact* tc = robot_contact(to.profile, arm);
+        const bool f_grasp = fc != nullptr;  // a grasp or a press (a press can only slide)
+        const bool t_grasp = tc != nullptr;
+        TransferOption o;
+        o.arm = arm;
+        if (pass == 0 && f_grasp && t_grasp && fc->kind == tc->kind && fc->site == tc->site) {
+          o.contact = *fc;
+          o.q_start = q_of(from, a);
+          o.T_tip_object = arm_tip_pose(chain(arm), o.q_start).inverse() * T_a;
+          o.opening_m = grip_of(from, a);
+          o.origin = "held in both";
+          if (grasp_matches(arm, q_of(to, a), o.T_tip_object, T_b)) {
+            o.q_goal = q_of(to, a);
+          } else if (const auto q = ik(arm, T_b * o.T_tip_object.inverse(), q_of(to, a), true)) {
+            o.q_goal = *q;
+          } else {
+            continue;
+          }
+        } else if (pass == 1 && f_grasp) {
+          o.contact = *fc;
+          o.q_start = q_of(from, a);
+          o.T_tip_object = arm_tip_pose(chain(arm), o.q_start).inverse() * T_a;
+          o.opening_m = grip_of(from, a);
+          o.origin = "held in from";
+          const auto q = ik(arm, T_b * o.T_tip_object.inverse(), o.q_start, true);
+          if (!q) continue;
+          o.q_goal = *q;
+        } else if (pass == 2 && t_grasp) {
+          o.contact = *tc;
+          o.q_goal = q_of(to, a);
+          o.T_tip_object = arm_tip_pose(chain(arm), o.q_goal).inverse() * T_b;
+          o.opening_m = grip_of(to, a);
+          o.origin = "grasp of to";
+          const auto q = ik(arm, T_a * o.T_tip_object.inverse(), o.q_goal, true);
+          if (!q) continue;
+          o.q_start = *q;
+        } else {
+          continue;
+        }
+        if (usable(o.contact, o.slide)) add(std::move(o));
+      }
+    }
+    // 4. The site table: grasp sites (and, for a slide, press sites on an upward face) with IK
+    // at both placements, in a seeded order.
+    struct SiteChoice {
+      int arm = 0;
+      RobotContactKind kind = RobotContactKind::grasp;
+      int site = 0;
+    };
+    std::vector<SiteChoice> choices;
+    for (int a = 0; a < 2; ++a) {
+      for (std::size_t i = 0; i < ctx_.sites.grasp.size(); ++i) {
+        choices.push_back({a, RobotContactKind::grasp, static_cast<int>(i)});
+      }
+      if (!can_slide) continue;
+      for (std::size_t i = 0; i < ctx_.sites.press.size(); ++i) {
+        choices.push_back({a, RobotContactKind::press, static_cast<int>(i)});
+      }
+    }
+    std::mt19937_64 rng(mix_seed(s_.motion.seed, 0x517E5ULL));
+    std::shuffle(choices.begin(), choices.end(), rng);
+    int tries = 0;
+    for (const SiteChoice& choice : choices) {
+      if (static_cast<int>(options.size()) >= s_.transfer_options || tries >= s_.transfer_site_tries) break;
+      const Arm arm = static_cast<Arm>(choice.arm);
+      const bool grasp = choice.kind == RobotContactKind::grasp;
+      const auto si = static_cast<std::size_t>(choice.site);
+      const Pose& T_object_gripper = grasp ? ctx_.sites.grasp[si].T_object_gripper
+                                           : ctx_.sites.press[si].T_object_gripper;
+      const double opening_m = grasp ? ctx_.sites.grasp[si].opening_m : 0.0;
+      if (!grasp) {
+        const Eigen::Vector3d n_world =
+            T_a.linear() * ctx_.object.faces()[static_cast<std::size_t>(ctx_.sites.press[si].face)].normal;
+        if (n_world.dot(-gravity_world_.normalized()) < 0.5) continue;  // push down-ish only
+      }
+      const RobotContact contact =
+          grasp ? grasp_contact(ctx_.sites.grasp[si], choice.site, arm, ctx_.object, ctx_.gripper)
+                : press_contact(ctx_.sites.press[si], choice.site, arm, ctx_.object, ctx_.gripper);
+      // The fingers stay out of the supports at both placements (and along a slide).
+      const auto blocked_at = [&](const Pose& T) {
+        return shapes_penetrate_environment(gripper_shapes(ctx_.gripper, opening_m),
+                                            T * T_object_gripper, ctx_.environment, 1e-6);
+      };
+      if (blocked_at(T_a) || blocked_at(T_b)) continue;
+      bool slide = false;
+      if (!usable(contact, slide)) continue;
+      if (slide) {
+        bool blocked = false;
+        for (int k = 1; k < 10 && !blocked; ++k) blocked = blocked_at(interpolate(T_a, T_b, 0.1 * k));
+        if (blocked) continue;
+      }
+      ++tries;
+      Pose T_site_tip = Pose::Identity();
+      T_site_tip.translation().z() =
+          grasp ? ctx_.gripper.endpoint_beyond_pad_m : -ctx_.gripper.endpoint_behind_tip_m;
+      const int turns = grasp ? 2 : 4;  // grasp: swap fingers; press: any quarter turn
+      for (int turn = 0; turn < turns; ++turn) {
+        Pose R = Pose::Identity();
+        R.linear() = Eigen::AngleAxisd(2.0 * kPi * turn / turns, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        const Pose T_object_tip = T_object_gripper * R * T_site_tip;
+        const auto q_a = ik(arm, T_a * T_object_tip, chain(arm).neutral, true);
+        if (!q_a) continue;
+        const auto q_b = ik(arm, T_b * T_object_tip, *q_a, true);
+        if (!q_b) continue;
+        TransferOption o;
+        o.arm = arm;
+        o.contact = contact;
+        o.q_start = *q_a;
+        o.q_goal = *q_b;
+        o.T_tip_object = T_object_tip.inverse();
+        o.opening_m = opening_m;
+        o.origin = "site table";
+        o.slide = slide;
+        add(std::move(o));
+        break;
+      }
+    }
+    return options;
+  }
+
+  // Same support plane and the same orientation w.r.t. gravity: the object can slide from one
+  // placement to the other (a rotation about the vertical and a horizontal translation).
+  bool slidable(const Pose& T_a, const Pose& T_b) const {
+    const Eigen::Vector3d g = gravity_world_.normalized();
+    return (T_a.linear().transpose() * g - T_b.linear().transpose() * g).norm() < 1e-6 &&
+           std::abs((T_b.translation() - T_a.translation()).dot(g)) < 1e-6;
+  }
+
+  // The sliding transfer: the grasping arm drags the object along its support from the current
+  // placement to `to`'s; the grasp and the supports the object has at each instant hold it.
+  bool slide(TransferOption& o, const Candidate& to) {
+    const Arm arm = o.arm;
+    const auto ai = static_cast<std::size_t>(arm);
+    const std::string what = std::string("slide by ") + to_string(arm) + " arm with " +
+                             describe_contact(o.contact);
+    const Pose T_a = state_.T_world_object;
+    const Pose T_b = to.T_world_object;
+    const Pose T_object_tip = o.T_tip_object.inverse();
+    const double distance_m = (T_b.translation() - T_a.translation()).norm();
+    const double angle_rad = rotation_angle(T_a.linear(), T_b.linear());
+    // Paths of the object: turn and translate together; or translate, then turn; or turn,
+    // then translate (a long board turning next to an upright may need one of the latter).
+    struct Variant {
+      const char* name;
+      Pose via;
+      bool direct;
+    };
+    Pose translate_first = T_b;
+    translate_first.linear() = T_a.linear();
+    Pose turn_first = T_a;
+    turn_first.linear() = T_b.linear();
+    std::vector<Variant> variants{{"turning while translating", T_a, true}};
+    if (angle_rad > kDeg && distance_m > 0.01) {
+      variants.push_back({"translating, then turning", translate_first, false});
+      variants.push_back({"turning, then translating", turn_first, false});
+    }
+    std::optional<Failure> first_failure;
+    const auto note = [&](ConfigChangeStatus status, std::string message) {
+      if (!first_failure) first_failure = Failure{status, std::move(message)};
+    };
+    for (const Variant& v : variants) {
+      const auto T_object = [&](double s) {
+        if (v.direct) return interpolate(T_a, T_b, s);
+        return s <= 0.5 ? interpolate(T_a, v.via, 2.0 * s) : interpolate(v.via, T_b, 2.0 * s - 1.0);
+      };
+      const std::string label = what + " (" + v.name + ")";
+      // Stable under gravity along the whole slide (1 cm / 1 degree samples), the supports
+      // recomputed from geometry at each sample.
+      const int samples = std::max(1, static_cast<int>(std::ceil(std::max(distance_m / 0.01, angle_rad / kDeg)))) *
+                          (v.direct ? 1 : 2);
+      bool stable_all = true;
+      for (int k = 0; k <= samples && stable_all; ++k) {
+        const double s = static_cast<double>(k) / samples;
+        const Pose T = T_object(s);
+        if (!stable(environment_contacts_at(ctx_.object, ctx_.environment, T), {&o.contact}, T)) {
+          note(ConfigChangeStatus::no_transfer_grasp,
+               label + ": the object is not stable under gravity at " + std::to_string(s) +
+                   " of the slide");
+          stable_all = false;
+        }
+      }
+      if (!stable_all) continue;
+      const int pieces = std::max(1, static_cast<int>(std::ceil(distance_m / 0.05 + angle_rad / (10.0 * kDeg)))) *
+                         (v.direct ? 1 : 2);
+      auto path = tip_path(arm, state_.q[ai], [&](double s) { return T_object(s) * T_object_tip; },
+                           pieces, 0.1 * s_.straight_tolerance_m);
+      if (!path) {
+        note(ConfigChangeStatus::ik_failed, label + ": no continuous IK along the slide");
+        continue;
+      }
+      if ((path->back() - o.q_goal).cwiseAbs().maxCoeff() <= 1e-3) {
+        path->back() = o.q_goal;  // the target's own joints (same tip pose within IK tolerance)
+      }
+      const std::size_t steps_before = result_.steps.size();
+      const State state_before = state_;
+      begin_step(StepKind::transfer, arm, {o.contact});
+      if (!straight_move(arm, *path, true, arm, o.T_tip_object, label, T_a)) {
+        note(failure_->status, failure_->message);
+        failure_.reset();
+        result_.steps.resize(steps_before);
+        state_ = state_before;
+        continue;
+      }
+      o.q_goal = path->back();
+      state_.T_world_object = T_b;
+      state_.q[ai] = o.q_goal;
+      result_.steps.back().points.back().T_world_object = T_b;
+      state_.environment = environment_of(to);
+      end_step();
+      return true;
+    }
+    fail(first_failure->status, first_failure->message +
+                                    (variants.size() > 1 ? " (and the other slide paths failed)" : ""));
+    return false;
+  }
+
+  // The transfer itself: lift, carry, lower (one step), the object in the grasp alone.
+  bool carry(const TransferOption& o, const std::vector<ArmVector>& lift,
+             const std::vector<ArmVector>& lower, const Candidate& to) {
+    const Arm arm = o.arm;
+    const auto ai = static_cast<std::size_t>(arm);
+    const std::string what = std::string("transfer by ") + to_string(arm) + " arm with " +
+                             describe_contact(o.contact);
+    begin_step(StepKind::transfer, arm, {o.contact});
+    const std::size_t first = result_.steps.back().points.size();
+    if (!straight_move(arm, lift, true, arm, o.T_tip_object, what + " (lift)")) return false;
+    state_.environment.clear();
+    {
+      ArmMotionScene scene;
+      scene.q_robot = robot_q();
+      scene.T_world_object = state_.T_world_object;
+      scene.T_gripper_object = o.T_tip_object;
+      ArmMotionSettings motion = s_.motion;
+      motion.seed = mix_seed(s_.motion.seed, motion_calls_++);
+      const ArmMotionResult r =
+          plan_arm_motion(ctx_.robot, ctx_.collision, scene, arm, state_.q[ai], lower.front(),
+                          allowed(false, arm, std::nullopt), motion);
+      if (!r.solved()) {
+        fail(ConfigChangeStatus::motion_failed,
+             what + ": carry to above the target placement: " + to_string(r.status) +
+                 (r.message.empty() ? "" : ": " + r.message));
+        return false;
+      }
+      ++result_.motions;
+      follow(arm, r.trajectory, o.T_tip_object);
+    }
+    if (!straight_move(arm, lower, true, arm, o.T_tip_object, what + " (lower)")) return false;
+    // Land exactly on the target placement (the IK pose is within its tolerance of it).
+    state_.T_world_object = to.T_world_object;
+    state_.q[ai] = o.q_goal;
+    TrajectoryStep& step = result_.steps.back();
+    step.points.back().T_world_object = to.T_world_object;
+    state_.environment = environment_of(to);
+    // The grasp alone holds the object at every point of the transfer (its orientation changes).
+    for (std::size_t k = first - 1; k < step.points.size(); ++k) {
+      if (!stable({}, {&o.contact}, step.points[k].T_world_object)) {
+        fail(ConfigChangeStatus::no_transfer_grasp,
+             what + ": the grasp alone does not hold the object at point " + std::to_string(k) +
+                 " of the carry");
+        return false;
+      }
+    }
+    end_step();
+    return true;
+  }
+
+  // Unit direction off the supports: the sum of the distinct support faces' outward normals
+  // (world), or against gravity when there is none or they cancel.
+  Eigen::Vector3d lift_direction(const std::vector<EnvironmentContact>& environment) const {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::vector<int> seen;
+    for (const EnvironmentContact& e : environment) {
+      if (std::find(seen.begin(), seen.end(), e.support_face) != seen.end()) continue;
+      seen.push_back(e.support_face);
+      sum += ctx_.environment.support_faces()
+                 .at(static_cast<std::size_t>(e.support_face))
+                 .T_world_face.linear()
+                 .col(2);
+    }
+    if (sum.norm() < 1e-6) return -gravity_world_.normalized();
+    return sum.normalized();
+  }
+
+  // ---- case 2b: two-arm carry ----------------------------------------------------------------
+
+  // One two-arm carrying choice: a grasp per arm (index 0 left, 1 right).
+  struct DualOption {
+    std::array<RobotContact, 2> contact;
+    std::array<ArmVector, 2> q_start{ArmVector::Zero(), ArmVector::Zero()};
+    std::array<Pose, 2> T_object_tip{Pose::Identity(), Pose::Identity()};
+    std::array<double, 2> opening_m{0.0, 0.0};
+  };
+
+  // IK with a tight tolerance: in a two-arm carry the object must stay fixed in BOTH tips'
+  // frames (plan_check's match tolerance, 1e-6), so each arm's tip error must be far below it.
+  std::optional<ArmVector> ik_tight(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
+                                    bool allow_restarts) {
+    IkSettings ik;
+    ik.seed = mix_seed(s_.motion.seed ^ 0xD0A1ULL, ik_calls_++);
+    ik.max_restarts = allow_restarts ? s_.ik_attempts - 1 : 0;
+    const IkResult coarse = solve_ik(chain(arm), T_world_tip, ik, seed_q);
+    if (!coarse.solved()) return std::nullopt;
+    // Refined from the solution (no restarts: the same branch).
+    IkSettings fine = ik;
+    fine.max_restarts = 0;
+    fine.position_tolerance_m = 1e-9;
+    fine.orientation_tolerance_rad = 1e-9;
+    const IkResult r = solve_ik(chain(arm), T_world_tip, fine, coarse.q);
+    if (!r.solved()) return std::nullopt;
+    return r.q;
+  }
+
+  // Grasp-site pairs (left, right) that hold the object alone with both grasps at both
+  // placements, with IK for both arms at the start placement. Sites the configurations hold
+  // first, then the site table in a seeded order; at most dual_site_tries pairs get IK.
+  // Counts of the last dual_options() call, for the failure message.
+  struct DualScan {
+    int scanned = 0, blocked = 0, unstable = 0, ik_tries = 0, ik_failed = 0;
+  };
+  DualScan dual_scan_;
+
+  std::vector<DualOption> dual_options(const Candidate& from, const Candidate& to) {
+    std::vector<DualOption> options;
+    dual_scan_ = DualScan{};
+    const Pose& T_a = from.T_world_object;
+    const Pose& T_b = to.T_world_object;
+    const int n = static_cast<int>(ctx_.sites.grasp.size());
+    if (n == 0) return options;
+    std::array<std::vector<int>, 2> order;
+    std::mt19937_64 rng(mix_seed(s_.motion.seed, 0xD0A15ULL));
+    for (int a = 0; a < 2; ++a) {
+      std::vector<int>& o = order[static_cast<std::size_t>(a)];
+      for (const Candidate* c : {&from, &to}) {
+        const RobotContact* rc = robot_contact(c->profile, static_cast<Arm>(a));
+        if (rc && rc->kind == RobotContactKind::grasp && rc->site >= 0 && rc->site < n &&
+            std::find(o.begin(), o.end(), rc->site) == o.end()) {
+          o.push_back(rc->site);
+        }
+      }
+      const std::size_t preferred = o.size();
+      for (int i = 0; i < n; ++i) {
+        if (std::find(o.begin(), o.begin() + static_cast<std::ptrdiff_t>(preferred), i) ==
+            o.begin() + static_cast<std::ptrdiff_t>(preferred)) {
+          o.push_back(i);
+        }
+      }
+      std::shuffle(o.begin() + static_cast<std::ptrdiff_t>(preferred), o.end(), rng);
+      // Then the sites on the arm's own side of the COM (world y: left arm +y, right arm -y)
+      // first: an arm reaching across the object to the far edge rarely has an IK.
+      const Eigen::Vector3d com_world = T_a * ctx_.object.com_object_m();
+      std::stable_partition(o.begin() + static_cast<std::ptrdiff_t>(preferred), o.end(), [&](int i) {
+        const double dy = (T_a * ctx_.sites.grasp[static_cast<std::size_t>(i)].T_object_gripper.translation()).y() -
+                          com_world.y();
+        return a == 0 ? dy > 0.0 : dy < 0.0;
+      });
+    }
+    // The fingers out of the supports at both placements, per arm and site (memoized).
+    std::map<int, bool> clear;
+    const auto fingers_clear = [&](int site) {
+      if (const auto it = clear.find(site); it != clear.end()) return it->second;
+      const GraspSite& g = ctx_.sites.grasp[static_cast<std::size_t>(site)];
+      bool ok = true;
+      for (const Pose* T : {&T_a, &T_b}) {
+        ok = ok && !shapes_penetrate_environment(gripper_shapes(ctx_.gripper, g.opening_m),
+                                                 *T * g.T_object_gripper, ctx_.environment, 1e-6);
+      }
+      clear.emplace(site, ok);
+      return ok;
+    };
+    // Pairs in the order (rank of the left site + rank of the right site), bounded scans.
+    const int total = n * n;
+    const int max_scanned = std::min(total, 4000);
+    int scanned = 0;
+    int tries = 0;
+    for (int sum = 0; sum <= 2 * (n - 1) && scanned < max_scanned; ++sum) {
+      for (int i = std::max(0, sum - (n - 1)); i <= std::min(sum, n - 1) && scanned < max_scanned; ++i) {
+        if (tries >= s_.dual_site_tries || static_cast<int>(options.size()) >= s_.dual_options) {
+          return options;
+        }
+        ++scanned;
+        ++dual_scan_.scanned;
+        const int site_l = order[0][static_cast<std::size_t>(i)];
+        const int site_r = order[1][static_cast<std::size_t>(sum - i)];
+        if (site_l == site_r) continue;
+        if (!fingers_clear(site_l) || !fingers_clear(site_r)) {
+          ++dual_scan_.blocked;
+          continue;
+        }
+        DualOption o;
+        const std::array<int, 2> site{site_l, site_r};
+        for (int a = 0; a < 2; ++a) {
+          const auto ai = static_cast<std::size_t>(a);
+          o.contact[ai] = grasp_contact(ctx_.sites.grasp[static_cast<std::size_t>(site[ai])], site[ai],
+                                        static_cast<Arm>(a), ctx_.object, ctx_.gripper);
+          o.opening_m[ai] = ctx_.sites.grasp[static_cast<std::size_t>(site[ai])].opening_m;
+        }
+        // Eq. 2 with both grasps and nothing else, at both placements (the path is checked
+        // at every sample when it is planned).
+        if (!stable({}, {&o.contact[0], &o.contact[1]}, T_a) ||
+            !stable({}, {&o.contact[0], &o.contact[1]}, T_b)) {
+          ++dual_scan_.unstable;
+          continue;
+        }
+        ++tries;
+        ++dual_scan_.ik_tries;
+        bool ok = true;
+        for (int a = 0; a < 2 && ok; ++a) {
+          const auto ai = static_cast<std::size_t>(a);
+          const Arm arm = static_cast<Arm>(a);
+          const GraspSite& g = ctx_.sites.grasp[static_cast<std::size_t>(site[ai])];
+          // The configuration's own joints when it already holds this grasp there.
+          const RobotContact* fc = robot_contact(from.profile, arm);
+          Pose T_site_tip = Pose::Identity();
+          T_site_tip.translation().z() = ctx_.gripper.endpoint_beyond_pad_m;
+          bool found = false;
+          for (int turn = 0; turn < 2 && !found; ++turn) {
+            Pose R = Pose::Identity();
+            R.linear() = Eigen::AngleAxisd(kPi * turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+            const Pose T_object_tip = g.T_object_gripper * R * T_site_tip;
+            if (fc && fc->kind == RobotContactKind::grasp && fc->site == site[ai]) {
+              const ArmVector q_from = a == 0 ? from.q_left : from.q_right;
+              if (grasp_matches(arm, q_from, T_object_tip.inverse(), T_a)) {
+                // Refine to the tight tolerance from the configuration's joints.
+                if (const auto q = ik_tight(arm, T_a * T_object_tip, q_from, false)) {
+                  o.q_start[ai] = *q;
+                  o.T_object_tip[ai] = T_object_tip;
+                  found = true;
+                  continue;
+                }
+              }
+            }
+            const auto q = ik_tight(arm, T_a * T_object_tip, state_.q[ai], true);
+            if (!q) continue;
+            o.q_start[ai] = *q;
+            o.T_object_tip[ai] = T_object_tip;
+            found = true;
+          }
+          ok = found;
+        }
+        if (ok) {
+          options.push_back(o);
+        } else {
+          ++dual_scan_.ik_failed;
+        }
+      }
+    }
+    return options;
+  }
+
+  // Velocity limits (rad/s) of an arm's joints times `scale`; nullopt when the URDF gives none.
+  std::optional<ArmVector> velocity_limits(Arm arm, double scale) const {
+    ArmVector v;
+    for (int i = 0; i < ArmChain::kDof; ++i) {
+      const double limit = ctx_.robot.joint(chain(arm).joints[static_cast<std::size_t>(i)]).limits.velocity;
+      if (!(limit > 0.0) || !std::isfinite(limit)) return std::nullopt;
+      v[i] = scale * limit;
+    }
+    return v;
+  }
+
+  // The two-arm carry along lift / line / lower with a lift of height_m; on success appends
+  // one transfer step. The robot holds both grasps at the start placement.
+  bool dual_carry(const DualOption& o, const Candidate& to, double height_m, const std::string& what) {
+    const Pose T_a = state_.T_world_object;
+    const Pose T_b = to.T_world_object;
+    const Pose T_a_up = shifted(T_a, lift_direction(state_.environment) * height_m);
+    const Pose T_b_up = shifted(T_b, lift_direction(environment_of(to)) * height_m);
+    // The object path as samples of <= 1 cm / 1 degree, with the segment (0 lift, 1 carry,
+    // 2 lower) each sample ends.
+    std::vector<Pose> samples{T_a};
+    std::vector<int> segment_of{0};
+    const std::array<std::pair<Pose, Pose>, 3> segments{
+        std::make_pair(T_a, T_a_up), std::make_pair(T_a_up, T_b_up), std::make_pair(T_b_up, T_b)};
+    for (int sg = 0; sg < 3; ++sg) {
+      const Pose& A = segments[static_cast<std::size_t>(sg)].first;
+      const Pose& B = segments[static_cast<std::size_t>(sg)].second;
+      const double d = (B.translation() - A.translation()).norm();
+      const double r = rotation_angle(A.linear(), B.linear());
+      const int pieces = std::max(1, static_cast<int>(std::ceil(std::max(d / 0.01, r / kDeg) - 1e-9)));
+      for (int k = 1; k <= pieces; ++k) {
+        samples.push_back(interpolate(A, B, static_cast<double>(k) / pieces));
+        segment_of.push_back(sg);
+      }
+    }
+    samples.back() = T_b;
+    // Both grasps alone hold the object at every sample (Eq. 2, zero wrench).
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      if (!stable({}, {&o.contact[0], &o.contact[1]}, samples[k])) {
+        fail(ConfigChangeStatus::no_transfer_grasp,
+             what + ": the two grasps do not hold the object at sample " + std::to_string(k) +
+                 " of the carry");
+        return false;
+      }
+    }
+    // Both arms' IK at every sample, seeded by the previous one; jumps rejected.
+    std::vector<std::array<ArmVector, 2>> q(samples.size());
+    q[0] = {state_.q[0], state_.q[1]};
+    for (std::size_t k = 1; k < samples.size(); ++k) {
+      for (int a = 0; a < 2; ++a) {
+        const auto ai = static_cast<std::size_t>(a);
+        const Arm arm = static_cast<Arm>(a);
+        const Pose T_tip = samples[k] * o.T_object_tip[ai];
+        std::optional<ArmVector> qk = ik_tight(arm, T_tip, q[k - 1][ai], false);
+        if (!qk || (*qk - q[k - 1][ai]).cwiseAbs().maxCoeff() > s_.dual_max_joint_step_rad) {
+          fail(ConfigChangeStatus::ik_failed,
+               what + ": no continuous IK of the " + to_string(arm) + " arm at sample " +
+                   std::to_string(k) + " of " + std::to_string(samples.size() - 1) +
+                   (qk ? " (joint jump " + std::to_string((*qk - q[k - 1][ai]).cwiseAbs().maxCoeff()) +
+                             " rad)"
+                       : " (no solution)"));
+          return false;
+        }
+        q[k][ai] = *qk;
+      }
+    }
+    // Dense collision check with both arms moving: sub-steps of <= max_joint_step_rad of any
+    // joint between samples (the samples are <= 1 cm / 1 degree of the object apart); the
+    // object in the left tip's frame; hands touch the object; supports only in lift / lower.
+    const Pose T_tip_object_left = arm_tip_pose(chain(Arm::left), q[0][0]).inverse() * T_a;
+    std::vector<AllowedPair> allowed_touch;
+    for (int a = 0; a < 2; ++a) {
+      for (int b : hands_[static_cast<std::size_t>(a)]) allowed_touch.push_back({b, object_body_, PairRule::kTouch});
+    }
+    std::vector<AllowedPair> allowed_resting = allowed_touch;
+    allowed_resting.insert(allowed_resting.end(), resting_.begin(), resting_.end());
+    KinematicsWorkspace kinematics(ctx_.robot);
+    CollisionWorkspace collision_ws(ctx_.collision);
+    std::vector<Pose> poses;
+    Eigen::VectorXd q_full = robot_q();
+    const auto collides = [&](const ArmVector& ql, const ArmVector& qr, bool resting) -> std::string {
+      for (int a = 0; a < 2; ++a) {
+        const ArmChain& ch = chain(static_cast<Arm>(a));
+        const ArmVector& qa = a == 0 ? ql : qr;
+        if ((qa - ch.lower).minCoeff() < -1e-9 || (ch.upper - qa).minCoeff() < -1e-9) {
+          return std::string(to_string(static_cast<Arm>(a))) + " arm outside its joint limits";
+        }
+        set_arm_joint_values(ch, qa, q_full);
+      }
+      forward_kinematics(ctx_.robot, kinematics, q_full);
+      const Pose T_object = link_pose(ctx_.robot, kinematics, chain(Arm::left).tip_link) * T_tip_object_left;
+      scene_body_poses(ctx_.collision, kinematics, T_object, poses);
+      const CollisionResult c =
+          in_collision(ctx_.collision, collision_ws, poses, resting ? allowed_resting : allowed_touch);
+      if (!c.colliding) return {};
+      return std::string(c.name_a) + " / " + std::string(c.name_b);
+    };
+    for (std::size_t k = 0; k < samples.size(); ++k) {
+      const bool resting = segment_of[k] != 1;
+      if (k == 0) {
+        const std::string hit = collides(q[0][0], q[0][1], true);
+        if (!hit.empty()) {
+          fail(ConfigChangeStatus::motion_failed, what + ": collision at the start: " + hit);
+          return false;
+        }
+        continue;
+      }
+      const double max_dq = std::max((q[k][0] - q[k - 1][0]).cwiseAbs().maxCoeff(),
+                                     (q[k][1] - q[k - 1][1]).cwiseAbs().maxCoeff());
+      const int subs = std::max(1, static_cast<int>(std::ceil(max_dq / s_.motion.max_joint_step_rad)));
+      for (int j = 1; j <= subs; ++j) {
+        const double u = static_cast<double>(j) / subs;
+        const std::string hit = collides(q[k - 1][0] + u * (q[k][0] - q[k - 1][0]),
+                                         q[k - 1][1] + u * (q[k][1] - q[k - 1][1]), resting);
+        if (!hit.empty()) {
+          static const char* const names[3] = {"lift", "carry", "lower"};
+          fail(ConfigChangeStatus::motion_failed,
+               what + ": " + names[segment_of[k]] + " in collision at sample " + std::to_string(k) +
+                   " of " + std::to_string(samples.size() - 1) + ": " + hit);
+          return false;
+        }
+      }
+    }
+    // Timing: both arms synchronized, each segment as long as the slower arm needs.
+    const std::optional<ArmVector> v_carry_l = velocity_limits(Arm::left, s_.motion.velocity_scale);
+    const std::optional<ArmVector> v_carry_r = velocity_limits(Arm::right, s_.motion.velocity_scale);
+    const std::optional<ArmVector> v_straight_l = velocity_limits(Arm::left, s_.straight_velocity_scale);
+    const std::optional<ArmVector> v_straight_r = velocity_limits(Arm::right, s_.straight_velocity_scale);
+    if (!v_carry_l || !v_carry_r || !v_straight_l || !v_straight_r) {
+      fail(ConfigChangeStatus::motion_failed, what + ": an arm joint has no velocity limit for the timing");
+      return false;
+    }
+    begin_step(StepKind::transfer, Arm::left, {o.contact[0], o.contact[1]});
+    state_.environment.clear();
+    double t_s = 0.0;
+    for (std::size_t k = 1; k < samples.size(); ++k) {
+      const bool carry_segment = segment_of[k] == 1;
+      const double acc = s_.motion.acceleration_limit_rad_s2;
+      const double dt = std::max(
+          segment_duration_s(q[k - 1][0], q[k][0], carry_segment ? *v_carry_l : *v_straight_l, acc),
+          segment_duration_s(q[k - 1][1], q[k][1], carry_segment ? *v_carry_r : *v_straight_r, acc));
+      t_s += dt;
+      state_.q = {q[k][0], q[k][1]};
+      state_.T_world_object = arm_tip_pose(chain(Arm::left), q[k][0]) * T_tip_object_left;
+      result_.steps.back().points.push_back(point_now(t_s));
+    }
+    // Land exactly on the target placement (within the tight IK tolerance of it).
+    state_.T_world_object = T_b;
+    result_.steps.back().points.back().T_world_object = T_b;
+    state_.environment = environment_of(to);
+    end_step();
+    return true;
+  }
+
+  // Case 2b: both arms grasp the object at the start placement, carry it, and the contacts
+  // change to `to`'s at the new placement.
+  bool dual_transfer(const Candidate& from, const Candidate& to, const std::array<ArmTarget, 2>& target) {
+    const std::vector<DualOption> options = dual_options(from, to);
+    if (options.empty()) {
+      fail(ConfigChangeStatus::no_transfer_grasp,
+           "two-arm carry: no (left, right) grasp pair holds the object under gravity at both "
+           "placements with IK for both arms at the start (" +
+               std::to_string(ctx_.sites.grasp.size()) + " grasp sites; of " +
+               std::to_string(dual_scan_.scanned) + " pairs scanned, " +
+               std::to_string(dual_scan_.blocked) + " had fingers in a support, " +
+               std::to_string(dual_scan_.unstable) + " did not hold it, " +
+               std::to_string(dual_scan_.ik_failed) + " of " + std::to_string(dual_scan_.ik_tries) +
+               " had no IK)");
+      return false;
+    }
+    const State saved_state = state_;
+    const std::size_t saved_steps = result_.steps.size();
+    const int saved_motions = result_.motions;
+    std::optional<Failure> first;
+    for (const DualOption& o : options) {
+      const std::string label = "two-arm carry with left " + describe_contact(o.contact[0]) +
+                                " and right " + describe_contact(o.contact[1]);
+      std::array<ArmTarget, 2> mid;
+      for (std::size_t a = 0; a < 2; ++a) mid[a] = ArmTarget{o.contact[a], o.q_start[a], o.opening_m[a]};
+      bool done = false;
+      failure_.reset();
+      state_ = saved_state;
+      result_.steps.resize(saved_steps);
+      result_.motions = saved_motions;
+      if (change_contacts(mid, "before the " + label)) {
+        const std::size_t before_carry = result_.steps.size();
+        const State grasped = state_;
+        for (const double factor : {1.0, 2.0, 4.0}) {  // a higher lift when the carry collides
+          failure_.reset();
+          state_ = grasped;
+          result_.steps.resize(before_carry);
+          if (dual_carry(o, to, factor * s_.lift_height_m,
+                         label + " (lift " + std::to_string(factor * s_.lift_height_m) + " m)")) {
+            done = change_contacts(target, "after the " + label);
+            break;
+          }
+          if (!first) first = failure_;
+          if (failure_->status != ConfigChangeStatus::motion_failed) break;  // not a collision
+        }
+      }
+      if (done) return true;
+      if (!first && failure_) first = failure_;
+    }
+    state_ = saved_state;
+    result_.steps.resize(saved_steps);
+    result_.motions = saved_motions;
+    failure_ = first;
+    if (!failure_) failure_ = Failure{ConfigChangeStatus::motion_failed, "two-arm carry failed"};
+    return false;
+  }
+
+  bool transfer(const Candidate& from, const Candidate& to, const std::array<ArmTarget, 2>& target) {
+    const std::vector<TransferOption> options = transfer_options(from, to);
+    if (options.empty()) {
+      // No single grasp holds it alone and none slides it: both arms carry it (case 2b).
+      failure_.reset();
+      if (dual_transfer(from, to, target)) return true;
+      const Failure dual = *failure_;
+      failure_.reset();
+      fail(ConfigChangeStatus::no_transfer_grasp,
+           std::string("transfer: no grasp with IK at both placements holds the object alone "
+                       "under gravity (lift)") +
+               (slidable(from.T_world_object, to.T_world_object)
+                    ? ", and no grasp or press with IK at both placements slides it (stable with "
+                      "the supports at both ends, fingers clear of them)"
+                    : "; the placements differ in support plane or orientation, so it cannot "
+                      "slide") +
+               "; " + dual.message);
+      failure_->status = dual.status;
+      return false;
+    }
+    const State saved_state = state_;
+    const std::size_t saved_steps = result_.steps.size();
+    const int saved_motions = result_.motions;
+    std::optional<Failure> last;
+    for (TransferOption o : options) {
+      failure_.reset();
+      state_ = saved_state;
+      result_.steps.resize(saved_steps);
+      result_.motions = saved_motions;
+      const Arm arm = o.arm;
+      const int c = static_cast<int>(arm);
+      const int other = 1 - c;
+      const std::string label = std::string(to_string(arm)) + " arm with " +
+                                describe_contact(o.contact) + " (" + o.origin + ")";
+      // Lift and lower paths first (cheap failures before any motion): along the supports'
+      // normals (up off a table; up and away from a wall the object leans on).
+      std::optional<std::vector<ArmVector>> lift;
+      std::optional<std::vector<ArmVector>> lower;
+      if (!o.slide) {
+        const Eigen::Vector3d up_a = lift_direction(environment_of(from)) * s_.lift_height_m;
+        const Eigen::Vector3d up_b = lift_direction(environment_of(to)) * s_.lift_height_m;
+        lift = straight_path(arm, o.q_start, shifted(arm_tip_pose(chain(arm), o.q_start), up_a));
+        lower = straight_path(arm, o.q_goal, shifted(arm_tip_pose(chain(arm), o.q_goal), up_b));
+      }
+      if (!o.slide && (!lift || !lower)) {
+        last = Failure{ConfigChangeStatus::ik_failed,
+                       "transfer by " + label + ": no IK for the " + (lift ? "lowering" : "lift") +
+                           " pose"};
+        continue;
+      }
+      if (lower) std::reverse(lower->begin(), lower->end());
+      // Case 1 at the start placement: the carrying grasp only; the other arm lets go and parks.
+      std::array<ArmTarget, 2> mid;
+      mid[static_cast<std::size_t>(c)] = ArmTarget{o.contact, o.q_start, o.opening_m};
+      if (state_.contact[static_cast<std::size_t>(other)]) {
+        mid[static_cast<std::size_t>(other)] =
+            ArmTarget{std::nullopt, other == 0 ? s_.park_left : s_.park_right, 0.0};
+      } else {
+        mid[static_cast<std::size_t>(other)] =
+            ArmTarget{std::nullopt, state_.q[static_cast<std::size_t>(other)],
+                      state_.gripper[static_cast<std::size_t>(other)]};
+      }
+      // A grasp of `from` kept as it is keeps its contact struct (and joints).
+      if (!change_contacts(mid, "before the transfer by " + label) ||
+          !(o.slide ? slide(o, to) : carry(o, *lift, *lower, to)) ||
+          !change_contacts(target, "after the transfer by " + label)) {
+        last = failure_;
+        continue;
+      }
+      return true;
+    }
+    // Every single-arm choice failed (e.g. the lift or the slide collides): both arms carry it.
+    failure_.reset();
+    state_ = saved_state;
+    result_.steps.resize(saved_steps);
+    result_.motions = saved_motions;
+    if (dual_transfer(from, to, target)) return true;
+    const Failure dual = *failure_;
+    failure_ = last;
+    if (failure_) {
+      failure_->message += "; " + dual.message;
+    } else {
+      failure_ = dual;
+    }
+    return false;
+  }
+
+ private:
+  const ManipulationContext& ctx_;
+  const ManipulationSettings& s_;
+  ConfigChangeResult& result_;
+  StabilityWorkspace stability_ws_;
+  StabilityProblem problem_;
+  State state_;
+  std::optional<Failure> failure_;
+  int object_body_ = -1;
+  std::vector<AllowedPair> resting_;
+  std::array<std::vector<int>, 2> hands_;
+  Eigen::Vector3d gravity_world_ = Eigen::Vector3d(0.0, 0.0, -9.81);
+  ArmMotionSettings straight_;
+  std::uint64_t motion_calls_ = 0;
+  std::uint64_t ik_calls_ = 0;
+};
+
+State state_of(const Candidate& c, std::vector<EnvironmentContact> environment) {
+  State s;
+  s.q = {c.q_left, c.q_right};
+  s.gripper = {c.gripper_left_m, c.gripper_right_m};
+  s.T_world_object = c.T_world_object;
+  for (const RobotContact& rc : c.profile.robot) s.contact[static_cast<std::size_t>(rc.arm)] = rc;
+  s.environment = std::move(environment);
+  return s;
+}
+
+std::array<ArmTarget, 2> targets_of(const Candidate& c) {
+  std::array<ArmTarget, 2> t;
+  t[0].q = c.q_left;
+  t[1].q = c.q_right;
+  t[0].gripper = c.gripper_left_m;
+  t[1].gripper = c.gripper_right_m;
+  for (const RobotContact& rc : c.profile.robot) t[static_cast<std::size_t>(rc.arm)].contact = rc;
+  return t;
+}
+
+}  // namespace
+
+CollisionModel make_manipulation_collision_model(const RobotModel& robot,
+                                                const ObjectModel& object,
+                                                const EnvironmentModel& environment) {
+  CollisionModel model = make_scene_collision_model(robot, object, environment);
+  // The sampler's rule (sampler.cpp), so that candidates pass here exactly as they passed there.
+  CollisionWorkspace ws(model);
+  KinematicsWorkspace kinematics(robot);
+  Eigen::VectorXd q = robot.zero_configuration();
+  std::vector<Pose> poses;
+  Pose away = Pose::Identity();
+  away.translation() = Eigen::Vector3d(100.0, 100.0, 100.0);  // the object out of the way
+  std::map<std::pair<int, int>, int> hits;
+  std::mt19937_64 rng(0xACDCULL);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int samples = 300;
+  const int root_body = robot.num_links() > 0 ? robot.link(0).rigid_body : -1;
+  const auto is_static_link = [&](const CollisionBody& body) {
+    return body.group == CollisionGroup::kRobotLink && body.source_index >= 0 &&
+           robot.link(body.source_index).rigid_body == root_body;
+  };
+  std::vector<AllowedPair> extra;
+  for (int k = 0; k < samples; ++k) {
+    for (const ArmChain& arm : robot.arms()) {
+      ArmVector qa;
+      for (int j = 0; j < ArmChain::kDof; ++j) qa[j] = arm.lower[j] + unit(rng) * (arm.upper[j] - arm.lower[j]);
+      set_arm_joint_values(arm, qa, q);
+    }
+    apply_mimic_joints(robot, q);
+    forward_kinematics(robot, kinematics, q);
+    scene_body_poses(model, kinematics, away, poses);
+    for (const CollidingPair& cp : all_collisions(model, ws, poses)) {
+      const CollisionBody& a = model.body(cp.body_a);
+      const CollisionBody& b = model.body(cp.body_b);
+      if (a.group == CollisionGroup::kRobotLink && b.group == CollisionGroup::kRobotLink) {
+        ++hits[{cp.body_a, cp.body_b}];
+      }
+      if ((is_static_link(a) && b.group == CollisionGroup::kEnvironment) ||
+          (is_static_link(b) && a.group == CollisionGroup::kEnvironment)) {
+        extra.push_back({cp.body_a, cp.body_b, PairRule::kIgnore});
+      }
+    }
+  }
+  for (const auto& [pair, n] : hits) {
+    if (n * 10 > samples * 3) extra.push_back({pair.first, pair.second, PairRule::kIgnore});
+  }
+  if (extra.empty()) return model;
+  std::vector<AllowedPair> allowed = model.allowed_pairs();
+  allowed.insert(allowed.end(), extra.begin(), extra.end());
+  std::vector<CollisionBody> bodies = model.bodies();
+  return CollisionModel(std::move(bodies), allowed, model.settings());
+}
+
+ConfigChangeResult plan_configuration_change(const ManipulationContext& context,
+                                             const Candidate& from, const Candidate& to,
+                                             const ManipulationSettings& settings) {
+  const Clock::time_point start = Clock::now();
+  validate(settings);
+  ConfigChangeResult result;
+  const auto finish = [&](ConfigChangeStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    if (status != ConfigChangeStatus::planned) result.steps.clear();
+    result.planning_s = std::chrono::duration<double>(Clock::now() - start).count();
+    return result;
+  };
+  Planner planner(context, settings, result);
+  planner.state() = state_of(from, planner.environment_of(from));
+  const bool same_placement = same_pose(from.T_world_object, to.T_world_object);
+  const std::array<ArmTarget, 2> target = targets_of(to);
+  if (same_placement) {
+    bool same = true;
+    for (std::size_t a = 0; a < 2; ++a) {
+      same = same && same_contact(planner.state().contact[a], target[a].contact) &&
+             (planner.state().q[a] - target[a].q).cwiseAbs().maxCoeff() <= kSameJointsRad &&
+             planner.state().gripper[a] == target[a].gripper;
+    }
+    if (same) return finish(ConfigChangeStatus::unchanged, {});
+    if (!planner.change_contacts(target, "contact change")) {
+      return finish(planner.failure()->status, planner.failure()->message);
+    }
+    return finish(ConfigChangeStatus::planned, {});
+  }
+  if (!planner.transfer(from, to, target)) {
+    return finish(planner.failure()->status, planner.failure()->message);
+  }
+  return finish(ConfigChangeStatus::planned, {});
+}
+
+}  // namespace holdfast

@@ -1,0 +1,420 @@
+#include "holdfast/execute/plan_verify.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "holdfast/model/scene_loader.hpp"
+#include "holdfast/plan/sampler.hpp"
+#include "holdfast/plan/stability.hpp"
+
+namespace holdfast {
+namespace {
+
+PlacedShape box(const std::string& name, const Eigen::Vector3d& size_m, const Eigen::Vector3d& at_m) {
+  PlacedShape s;
+  s.name = name;
+  s.shape = BoxShape{size_m};
+  s.T_parent_shape.translation() = at_m;
+  return s;
+}
+
+int face_of(const ObjectModel& object, BoxSide side) {
+  for (std::size_t f = 0; f < object.faces().size(); ++f) {
+    if (object.faces()[f].side == side) return static_cast<int>(f);
+  }
+  return -1;
+}
+
+// The board of rectangle_cut (0.50 x 0.40 x 0.01 m, 0.25 kg) overhanging the table's +x edge
+// (x = 1.20 m) by 0.10 m; a fingertip presses its top face 0.35 m inside the edge (20 N) and a
+// 40 N push down lands on the overhang 0.08 m beyond the edge. Tipping about the edge: margin
+// about 2.3 with the press, about 0.11 without (tests/execute/candidate_check_test.cpp).
+Scene overhang_scene() {
+  Structure table;
+  table.name = "table";
+  table.material = Material{"wood", 0.4};
+  table.boxes.push_back(box("top", {0.75, 1.40, 0.05}, {0.825, 0.0, -0.125}));
+  return Scene{{},
+               {},
+               ObjectModel::from_mass("board", {box("board", {0.50, 0.40, 0.01}, Eigen::Vector3d::Zero())},
+                                      0.25, Material{"foam_board", 0.5}),
+               EnvironmentModel{std::vector<Structure>{table}},
+               {},
+               {},
+               {}};
+}
+
+struct OverhangPlan {
+  Scene scene = overhang_scene();
+  Plan plan;
+  RobotModel robot;
+
+  OverhangPlan() {
+
+    Candidate c;
+    c.T_world_object.translation() = Eigen::Vector3d(1.05, 0.0, -0.095);
+    c.profile.environment = environment_contacts_at(scene.object, scene.environment, c.T_world_object);
+    PlannedConfiguration q0;
+    q0.q = c;
+    PressSite site;
+    site.face = face_of(scene.object, BoxSide::pos_z);
+    site.point_object_m = Eigen::Vector3d(-0.20, 0.0, 0.005);  // world x = 0.85
+    c.profile.robot.push_back(press_contact(site, 0, Arm::left, scene.object, GripperGeometry{}));
+    PlannedConfiguration q1;
+    q1.candidate = 0;
+    q1.q = c;
+
+    Operation push;
+    push.kind = OperationKind::custom;
+    push.label = "push down";
+    push.T_object_tool.translation() = Eigen::Vector3d(0.23, 0.0, 0.005);  // world x = 1.28
+    push.T_object_tool.linear() = rotation_from_rpy({M_PI, 0.0, 0.0});     // tool z = -z
+    push.wrench_tool.force_N = Eigen::Vector3d(0.0, 0.0, 40.0);
+    scene.task.operations = {push};
+
+    plan.operations = scene.task.operations;
+    plan.configurations = {q0, q1};
+    PlanSegment segment;
+    segment.configuration = 1;
+    segment.first_operation = 0;
+    segment.last_operation = 0;
+    segment.margins = {margin(q1.q)};
+    plan.segments = {segment};
+  }
+
+  double margin(const Candidate& c) const {
+    StabilityQuery q;
+    q.want_margin = true;
+    return check_stability(build_stability_problem(c.profile, scene.object, 9.81, scene.task.operations[0]), {}, q)
+        .margin;
+  }
+
+  // A pinch of the board's top and bottom faces at object (x, 0).
+  RobotContact grasp(Arm arm, double x_m = 0.23) const {
+    GraspSite site;
+    site.face_a = face_of(scene.object, BoxSide::pos_z);
+    site.pad_a_object_m = Eigen::Vector3d(x_m, 0.0, 0.005);
+    site.pad_b_object_m = Eigen::Vector3d(x_m, 0.0, -0.005);
+    return grasp_contact(site, 0, arm, scene.object, GripperGeometry{});
+  }
+};
+
+TrajectoryStep step_of(StepKind kind, Arm arm, const Pose& T_from, const Pose& T_to, double duration_s) {
+  TrajectoryStep step;
+  step.kind = kind;
+  step.arm = arm;
+  TrajectoryPoint a;
+  a.T_world_object = T_from;
+  TrajectoryPoint b = a;
+  b.t_s = duration_s;
+  b.T_world_object = T_to;
+  b.q_left[0] = 0.5;  // the arm moves
+  step.points = {a, b};
+  return step;
+}
+
+TEST(PlanVerify, MarginAbove1_3IsStableAndTwiceTheMarginIsNot) {
+  const OverhangPlan c;
+  const double margin = c.plan.segments[0].margins[0];
+  ASSERT_GE(margin, 1.3);
+  const PlanVerifyReport held = verify_plan(c.plan, c.scene, c.robot);
+  ASSERT_EQ(held.operations.size(), 1u);
+  EXPECT_TRUE(held.operations[0].stable) << held.operations[0].message;
+  EXPECT_LT(held.operations[0].drift_m, 1e-4);
+  EXPECT_DOUBLE_EQ(held.operations[0].planned_margin, margin);
+  EXPECT_TRUE(held.all_stable());
+  EXPECT_GT(held.counts.rhs_evaluations, 0);
+  EXPECT_NEAR(held.simulated_s, 0.2 + 0.1 + 0.5 + 0.1 + 0.05, 1e-9);
+
+  PlanVerifySettings stress;
+  stress.force_scale = 2.0 * margin;
+  const PlanVerifyReport tipped = verify_plan(c.plan, c.scene, c.robot, stress);
+  EXPECT_FALSE(tipped.operations[0].stable);
+  EXPECT_GT(tipped.operations[0].rotation_rad, 5.0 * M_PI / 180.0);
+  EXPECT_FALSE(tipped.all_stable());
+  EXPECT_FALSE(tipped.operations[0].message.empty());
+}
+
+TEST(PlanVerify, RemovingTheNeededPressMakesItUnstable) {
+  OverhangPlan c;
+  c.plan.configurations[1].q.profile.robot.clear();
+  EXPECT_LT(c.margin(c.plan.configurations[1].q), 1.0);
+  const PlanVerifyReport r = verify_plan(c.plan, c.scene, c.robot);
+  EXPECT_FALSE(r.operations[0].stable);
+  EXPECT_GT(r.operations[0].rotation_rad, 5.0 * M_PI / 180.0);
+}
+
+// The board fully on the table, pinched at its +x end (object x = 0.23), pulled straight up
+// there with P. Lifting about the -x edge: P 0.48 <= F 0.48 + W 0.25 with the top finger's push F
+// capped at the 20 N limit (QP: each grasp point <= 20 N), P_max = 21.3 N. Uncapped, the finger
+// held its place like a rigid clamp and held any P.
+TEST(PlanVerify, AGraspFingerPushesNoHarderThanItsLimit) {
+  OverhangPlan c;
+  Candidate& q1 = c.plan.configurations[1].q;
+  q1.T_world_object.translation() = Eigen::Vector3d(0.70, 0.0, -0.095);
+  q1.profile.environment = environment_contacts_at(c.scene.object, c.scene.environment, q1.T_world_object);
+  q1.profile.robot = {c.grasp(Arm::right)};
+  Operation pull;
+  pull.label = "pull up";
+  pull.T_object_tool.translation() = Eigen::Vector3d(0.23, 0.0, 0.005);  // tool z = +z (up)
+  pull.wrench_tool.force_N = Eigen::Vector3d(0.0, 0.0, 1.0);
+  c.scene.task.operations = {pull};
+  c.plan.operations = {pull};
+  const double p_max = 20.0 + 0.25 * 9.81 * 0.25 / 0.48;
+  StabilityQuery q;
+  q.want_margin = true;
+  const double qp_limit =
+      check_stability(build_stability_problem(q1.profile, c.scene.object, 9.81, pull), {}, q).margin;
+  EXPECT_NEAR(qp_limit, p_max, 0.05 * p_max);
+  c.plan.segments[0].margins = {qp_limit};
+  PlanVerifySettings s;
+  s.force_scale = 0.8 * p_max;
+  EXPECT_TRUE(verify_plan(c.plan, c.scene, c.robot, s).operations[0].stable);
+  s.force_scale = 1.3 * p_max;
+  const PlanVerifyReport lifted = verify_plan(c.plan, c.scene, c.robot, s);
+  EXPECT_FALSE(lifted.operations[0].stable);
+  s.pads.cap_grasp_at_limit = false;  // the earlier model: a rigid clamp
+  EXPECT_TRUE(verify_plan(c.plan, c.scene, c.robot, s).operations[0].stable);
+}
+
+TEST(PlanVerify, ATransferHoldsWithItsGraspAndDropsWithout) {
+  OverhangPlan c;
+  // Lift the board 0.10 m and carry it 0.10 m towards -y in 1 s, turning it 10 degrees.
+  const Pose T0 = c.plan.configurations[1].q.T_world_object;
+  Pose T1 = T0;
+  T1.translation() += Eigen::Vector3d(0.0, -0.10, 0.10);
+  T1.linear() = rotation_from_rpy({0.0, 0.0, 10.0 * M_PI / 180.0}) * T0.linear();
+  TrajectoryStep carry = step_of(StepKind::transfer, Arm::right, T0, T1, 1.0);
+  // Pinched 0.02 m from the COM: gravity's 0.05 N m about the pinch stays within the couple of
+  // the two pads' friction across the board's thickness (0.01 m x 0.5 x 20 N = 0.1 N m).
+  carry.holding = {c.grasp(Arm::right, 0.02)};
+  Trajectory tr;
+  tr.from = 1;
+  tr.to = 1;
+  tr.steps = {carry};
+  c.plan.trajectories = {tr};
+  PlanVerifySettings only_motions;
+  c.plan.segments.clear();
+  const PlanVerifyReport held = verify_plan(c.plan, c.scene, c.robot, only_motions);
+  ASSERT_EQ(held.motions.size(), 1u);
+  EXPECT_EQ(held.motions[0].kind, StepKind::transfer);
+  EXPECT_TRUE(held.motions[0].stable) << held.motions[0].message;
+  EXPECT_LT(held.motions[0].drift_m, 1e-3);
+
+  c.plan.trajectories[0].steps[0].holding.clear();  // the grasp is missing
+  const PlanVerifyReport dropped = verify_plan(c.plan, c.scene, c.robot, only_motions);
+  EXPECT_FALSE(dropped.motions[0].stable);
+  EXPECT_GT(dropped.motions[0].drift_m, 0.5);  // free fall for 1 s: about 4.9 m
+  EXPECT_NE(dropped.motions[0].message.find("relative to the gripper"), std::string::npos);
+}
+
+TEST(PlanVerify, ReleaseTransitAndGraspStepsLeaveTheRestingBoardInPlace) {
+  OverhangPlan c;
+  // The press of q1 is released, the arm moves away, the right arm grasps the overhang: q2.
+  PlannedConfiguration q2 = c.plan.configurations[1];
+  q2.q.profile.robot = {c.grasp(Arm::right)};
+  c.plan.configurations.push_back(q2);
+  const Pose T = c.plan.configurations[1].q.T_world_object;
+  Trajectory tr;
+  tr.from = 1;
+  tr.to = 2;
+  tr.steps = {step_of(StepKind::release, Arm::left, T, T, 0.3),
+              step_of(StepKind::transit, Arm::left, T, T, 0.3),
+              step_of(StepKind::grasp, Arm::right, T, T, 0.3)};
+  c.plan.trajectories = {tr};
+  int samples = 0;
+  double last_t = -1.0;
+  bool monotonic = true;
+  const PlanVerifyReport r = verify_plan(c.plan, c.scene, c.robot, {}, [&](const ExecutionSample& s) {
+    ++samples;
+    monotonic &= s.sim_time_s > last_t;
+    last_t = s.sim_time_s;
+  });
+  ASSERT_EQ(r.motions.size(), 3u);
+  for (const MotionVerdict& m : r.motions) {
+    EXPECT_TRUE(m.stable) << to_string(m.kind) << ": " << m.message;
+    EXPECT_LT(m.drift_m, 5e-4) << to_string(m.kind);
+  }
+  // 100 Hz over everything simulated.
+  EXPECT_TRUE(monotonic);
+  EXPECT_NEAR(samples, 100.0 * r.simulated_s, 5.0);
+  EXPECT_NEAR(r.simulated_s, 0.95 + 3 * (0.05 + 0.3), 1e-9);
+}
+
+TEST(PlanVerify, SamplesCarryTheConfigurationOperationAndVerdict) {
+  const OverhangPlan c;
+  int with_operation = 0, stable_verdicts = 0;
+  const PlanVerifyReport r = verify_plan(c.plan, c.scene, c.robot, {}, [&](const ExecutionSample& s) {
+    EXPECT_EQ(s.configuration, 1);
+    with_operation += s.operation == 0;
+    stable_verdicts += s.verdict == ExecutionVerdict::stable;
+    EXPECT_LT(s.drift_m, 1e-3);
+  });
+  EXPECT_TRUE(r.all_stable());
+  EXPECT_GE(with_operation, 70);  // the 0.75 s window at 100 Hz
+  EXPECT_GE(stable_verdicts, 1);
+}
+
+TEST(PlanVerify, RejectsBadSettingsAndPlansThatDoNotFit) {
+  OverhangPlan c;
+  PlanVerifySettings bad;
+  bad.force_scale = -1.0;
+  try {
+    (void)verify_plan(c.plan, c.scene, c.robot, bad);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("force_scale = -1"), std::string::npos) << e.what();
+  }
+  bad = {};
+  bad.operation.hold_s = 0.0;
+  EXPECT_THROW((void)verify_plan(c.plan, c.scene, c.robot, bad), std::invalid_argument);
+
+  Plan wrong = c.plan;
+  wrong.segments[0].configuration = 5;
+  try {
+    (void)verify_plan(wrong, c.scene, c.robot);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("segments[0].configuration = 5"), std::string::npos) << e.what();
+  }
+  wrong = c.plan;
+  wrong.configurations[1].q.profile.environment[0].object_face = 40;
+  try {
+    (void)verify_plan(wrong, c.scene, c.robot);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("object_face = 40"), std::string::npos) << e.what();
+  }
+  wrong = c.plan;
+  wrong.segments[0].margins = {1.0, 2.0};
+  EXPECT_THROW((void)verify_plan(wrong, c.scene, c.robot), std::invalid_argument);
+}
+
+// Sampled candidates of a real scene (rectangle_cut, coarse): configurations whose QP margin is
+// >= 1.3 come out stable, the same at 2x their margin unstable; a grasp-needing configuration
+// without its grasp unstable.
+class SampledPlanVerify : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scene_ = new Scene(load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/rectangle_cut.yaml"));
+    robot_ = new RobotModel(load_urdf_file(scene_->urdf_path.string()));
+    CandidateSamplerSettings ss;
+    ss.resolution = SamplerResolution::coarse;
+    ss.seed = 1;
+    ss.threads = 2;
+    sampled_ = new SampledCandidates(
+        sample_candidates({scene_->object, scene_->environment, scene_->task, robot_}, ss));
+  }
+  static void TearDownTestSuite() {
+    delete sampled_;
+    delete robot_;
+    delete scene_;
+  }
+  static double margin(const Candidate& c, std::size_t op) {
+    StabilityQuery q;
+    q.want_margin = true;
+    return check_stability(build_stability_problem(c.profile, scene_->object, 9.81, scene_->task.operations[op]),
+                           scene_->settings.stability, q)
+        .margin;
+  }
+  // A plan of q0 + the given (candidate, operation) pairs, one segment each.
+  static Plan plan_of(const std::vector<std::pair<std::size_t, std::size_t>>& pairs) {
+    Plan plan;
+    plan.operations = scene_->task.operations;
+    PlannedConfiguration q0;
+    q0.q = sampled_->candidates.at(pairs.at(0).first);
+    q0.q.profile.robot.clear();
+    plan.configurations.push_back(q0);
+    for (const auto& [c, op] : pairs) {
+      PlannedConfiguration q;
+      q.candidate = static_cast<int>(c);
+      q.q = sampled_->candidates[c];
+      plan.configurations.push_back(q);
+      PlanSegment s;
+      s.configuration = static_cast<int>(plan.configurations.size()) - 1;
+      s.first_operation = s.last_operation = static_cast<int>(op);
+      s.margins = {margin(q.q, op)};
+      plan.segments.push_back(s);
+    }
+    return plan;
+  }
+  static Scene* scene_;
+  static RobotModel* robot_;
+  static SampledCandidates* sampled_;
+};
+Scene* SampledPlanVerify::scene_ = nullptr;
+RobotModel* SampledPlanVerify::robot_ = nullptr;
+SampledCandidates* SampledPlanVerify::sampled_ = nullptr;
+
+TEST_F(SampledPlanVerify, MarginAbove1_3StableAndTwiceTheMarginUnstable) {
+  // The first three candidates (sampler order) with a robot contact and a finite margin in
+  // [1.3, 10] for some accessible operation, each with its first such operation.
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  for (std::size_t c = 0; c < sampled_->candidates.size() && pairs.size() < 3; ++c) {
+    if (sampled_->candidates[c].profile.robot.empty()) continue;
+    for (std::size_t op = 0; op < scene_->task.operations.size(); ++op) {
+      if (!sampled_->access[c].test(op)) continue;
+      const double m = margin(sampled_->candidates[c], op);
+      if (std::isfinite(m) && m >= 1.3 && m <= 10.0) {
+        pairs.emplace_back(c, op);
+        break;
+      }
+    }
+  }
+  ASSERT_EQ(pairs.size(), 3u);
+  const Plan plan = plan_of(pairs);
+  const PlanVerifyReport held = verify_plan(plan, *scene_, *robot_);
+  ASSERT_EQ(held.operations.size(), 3u);
+  for (const OperationVerdict& v : held.operations) {
+    EXPECT_TRUE(v.stable) << "configuration " << v.configuration << " margin " << v.planned_margin << ": "
+                          << v.message;
+  }
+  for (std::size_t j = 0; j < pairs.size(); ++j) {
+    Plan one = plan_of({pairs[j]});
+    PlanVerifySettings stress;
+    stress.force_scale = 2.0 * one.segments[0].margins[0];
+    const PlanVerifyReport r = verify_plan(one, *scene_, *robot_, stress);
+    std::string robot;
+    for (const RobotContact& rc : sampled_->candidates[pairs[j].first].profile.robot) robot += std::string(to_string(rc.kind)) + " ";
+    EXPECT_FALSE(r.operations[0].stable) << "candidate " << pairs[j].first << " op " << pairs[j].second << " (" << robot << ") at 2x margin "
+                                         << one.segments[0].margins[0] << ": drift "
+                                         << r.operations[0].drift_m;
+  }
+}
+
+TEST_F(SampledPlanVerify, RemovingANeededGraspIsUnstable) {
+  // The first candidate with a grasp whose margin is >= 1.3 with it and < 0.8 without it.
+  for (std::size_t c = 0; c < sampled_->candidates.size(); ++c) {
+    const Candidate& cand = sampled_->candidates[c];
+    bool has_grasp = false;
+    for (const RobotContact& r : cand.profile.robot) has_grasp |= r.kind == RobotContactKind::grasp;
+    if (!has_grasp) continue;
+    for (std::size_t op = 0; op < scene_->task.operations.size(); ++op) {
+      if (!sampled_->access[c].test(op)) continue;
+      const double m = margin(cand, op);
+      Candidate without = cand;
+      std::vector<RobotContact> kept;
+      for (const RobotContact& r : cand.profile.robot) {
+        if (r.kind != RobotContactKind::grasp) kept.push_back(r);
+      }
+      without.profile.robot = kept;
+      const double m0 = margin(without, op);
+      if (!(std::isfinite(m) && m >= 1.3 && m <= 10.0 && m0 < 0.8)) continue;
+      Plan plan = plan_of({{c, op}});
+      const PlanVerifyReport held = verify_plan(plan, *scene_, *robot_);
+      EXPECT_TRUE(held.operations[0].stable) << held.operations[0].message;
+      plan.configurations[1].q = without;
+      const PlanVerifyReport r = verify_plan(plan, *scene_, *robot_);
+      EXPECT_FALSE(r.operations[0].stable) << "candidate " << c << " op " << op << " margin without "
+                                           << m0 << ": drift " << r.operations[0].drift_m;
+      return;
+    }
+  }
+  FAIL() << "no candidate needing its grasp found";
+}
+
+}  // namespace
+}  // namespace holdfast

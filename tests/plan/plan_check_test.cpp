@@ -1,0 +1,390 @@
+// check_plan (plan_check.cpp): a hand-made valid plan on a small scene passes, and each kind of
+// defect is caught: a waypoint in the table, a joint beyond its limit, a too-fast step, a lift
+// without its holding grasp, a segment gap, a wrong margin, a step that does not join the
+// previous one.
+//
+// The valid plan: a light board (16 x 12 x 1 cm, 30 g) on rectangle_cut's table, a sampled
+// candidate whose one grasp holds it alone; the grasping arm lifts it 3 cm and puts it back
+// (two transfers, straight in joint space), then the other arm waves (a transit out and back).
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "holdfast/model/inverse_kinematics.hpp"
+#include "holdfast/model/kinematics.hpp"
+#include "holdfast/model/scene_collision.hpp"
+#include "holdfast/model/scene_loader.hpp"
+#include "holdfast/plan/manipulation.hpp"
+#include "holdfast/plan/planner.hpp"
+#include "holdfast/plan/plan_check.hpp"
+#include "holdfast/plan/plan_io.hpp"
+#include "holdfast/plan/sampler.hpp"
+#include "holdfast/plan/stability.hpp"
+
+namespace holdfast {
+namespace {
+
+struct World {
+  explicit World(Scene s) : scene(std::move(s)) {}
+  Scene scene;
+  RobotModel robot;
+  Plan plan;
+  Arm carrier = Arm::left;
+  double upper_s0 = 0.0;
+};
+
+TrajectoryPoint point_of(const Candidate& c) {
+  TrajectoryPoint p;
+  p.q_left = c.q_left;
+  p.q_right = c.q_right;
+  p.gripper_left_m = c.gripper_left_m;
+  p.gripper_right_m = c.gripper_right_m;
+  p.T_world_object = c.T_world_object;
+  return p;
+}
+
+// Duration of a straight piece at half the slowest joint's velocity limit.
+double piece_time_s(const RobotModel& robot, const TrajectoryPoint& a, const TrajectoryPoint& b) {
+  double t = 0.0;
+  for (int arm = 0; arm < 2; ++arm) {
+    const ArmChain& chain = robot.arms()[static_cast<std::size_t>(arm)];
+    const ArmVector dq = arm == 0 ? ArmVector(b.q_left - a.q_left) : ArmVector(b.q_right - a.q_right);
+    for (int i = 0; i < 7; ++i) {
+      const double v = robot.joint(chain.joints[static_cast<std::size_t>(i)]).limits.velocity;
+      if (v > 0) t = std::max(t, 2.0 * std::abs(dq[i]) / v);  // half the limit
+    }
+  }
+  return t;
+}
+
+// Points from `a` to `b` linearly in joint space (n pieces); a carried object follows the tip.
+void add_line(const RobotModel& robot, TrajectoryStep& step, const TrajectoryPoint& a,
+              const TrajectoryPoint& b, int n, const ArmChain* carrier, const Pose& T_tip_object) {
+  double t = step.points.empty() ? 0.0 : step.points.back().t_s;
+  for (int k = step.points.empty() ? 0 : 1; k <= n; ++k) {
+    const double u = static_cast<double>(k) / n;
+    TrajectoryPoint p = a;
+    p.q_left = a.q_left + u * (b.q_left - a.q_left);
+    p.q_right = a.q_right + u * (b.q_right - a.q_right);
+    if (k == n) p = b;
+    if (carrier != nullptr) {
+      const ArmVector& q = carrier->name == "left" ? p.q_left : p.q_right;
+      p.T_world_object = arm_tip_pose(*carrier, q) * T_tip_object;
+    }
+    if (!step.points.empty()) t += piece_time_s(robot, step.points.back(), p);
+    p.t_s = t;
+    step.points.push_back(p);
+  }
+}
+
+std::unique_ptr<World> build_world() {
+  Scene scene =
+      load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/rectangle_cut.yaml");
+  PlacedShape board;
+  board.name = "board";
+  board.shape = BoxShape{Eigen::Vector3d(0.16, 0.12, 0.01)};
+  scene.object = ObjectModel::from_mass("board", {board}, 0.03, scene.object.material());
+  auto w = std::make_unique<World>(std::move(scene));
+  w->robot = load_urdf_file(w->scene.urdf_path.string());
+
+  CandidateSamplerSettings ss;
+  ss.resolution = SamplerResolution::coarse;
+  ss.target_count = 40;
+  ss.seed = 1;
+  ss.threads = 2;
+  const SampledCandidates sampled = sample_candidates(
+      SamplerInputs{w->scene.object, w->scene.environment, w->scene.task, &w->robot}, ss);
+  const double g = w->scene.environment.gravity_world_m_s2().norm();
+
+  for (std::size_t ci = 0; ci < sampled.candidates.size(); ++ci) {
+    const Candidate& c = sampled.candidates[ci];
+    if (c.profile.robot.size() != 1 || c.profile.robot[0].kind != RobotContactKind::grasp) continue;
+    // The grasp alone must hold the board in the air.
+    ContactProfile air;
+    air.robot = c.profile.robot;
+    air.gravity_dir_object = c.profile.gravity_dir_object;
+    if (!check_stability(build_stability_problem(air, w->scene.object, g, Operation{})).stable())
+      continue;
+    const Arm carrier = c.profile.robot[0].arm;
+    const ArmChain& chain = w->robot.arm(to_string(carrier));
+    const ArmChain& other = w->robot.arm(carrier == Arm::left ? "right" : "left");
+    const ArmVector q_grasp = carrier == Arm::left ? c.q_left : c.q_right;
+    const Pose T_tip = arm_tip_pose(chain, q_grasp);
+    const Pose T_tip_object = T_tip.inverse() * c.T_world_object;
+    Pose T_lift = T_tip;
+    T_lift.translation().z() += 0.03;
+    const IkResult ik = solve_ik(chain, T_lift, IkSettings{}, q_grasp);
+    if (!ik.solved() || (ik.q - q_grasp).cwiseAbs().maxCoeff() > 0.5) continue;
+
+    Plan plan;
+    plan.scene_file = "rectangle_cut.yaml (light board)";
+    plan.scene_name = "rectangle_cut";
+    plan.settings.resolution = "coarse";
+    plan.operations = w->scene.task.operations;
+    plan.configurations.push_back({-1, c});
+    plan.configurations.push_back({static_cast<int>(ci), c});
+    PlanSegment seg;
+    seg.configuration = 1;
+    seg.first_operation = 0;
+    seg.last_operation = static_cast<int>(plan.operations.size()) - 1;
+    for (const Operation& op : plan.operations)
+      seg.margins.push_back(
+          check_stability(build_stability_problem(c.profile, w->scene.object, g, op), {},
+                          StabilityQuery{false, true})
+              .margin);
+    plan.segments.push_back(seg);
+
+    const TrajectoryPoint rest = point_of(c);
+    TrajectoryPoint lifted = rest;
+    (carrier == Arm::left ? lifted.q_left : lifted.q_right) = ik.q;
+    lifted.T_world_object = arm_tip_pose(chain, ik.q) * T_tip_object;
+    Trajectory traj;
+    TrajectoryStep up;
+    up.kind = StepKind::transfer;
+    up.arm = carrier;
+    up.holding = c.profile.robot;
+    add_line(w->robot, up, rest, lifted, 4, &chain, T_tip_object);
+    TrajectoryStep down = up;
+    down.points.clear();
+    add_line(w->robot, down, up.points.back(), rest, 4, &chain, T_tip_object);
+    down.points.back().T_world_object = c.T_world_object;
+    // The free arm waves: s0 and e1 move out and back.
+    TrajectoryStep wave;
+    wave.kind = StepKind::transit;
+    wave.arm = carrier == Arm::left ? Arm::right : Arm::left;
+    wave.holding = c.profile.robot;
+    TrajectoryPoint out = rest;
+    ArmVector& q_out = carrier == Arm::left ? out.q_right : out.q_left;
+    q_out[0] += carrier == Arm::left ? -0.3 : 0.3;
+    q_out[3] += 0.2;
+    add_line(w->robot, wave, rest, out, 3, nullptr, Pose::Identity());
+    add_line(w->robot, wave, out, rest, 3, nullptr, Pose::Identity());
+    traj.steps = {up, down, wave};
+    plan.trajectories.push_back(traj);
+    plan.statistics.operations = static_cast<int>(plan.operations.size());
+    plan.statistics.configuration_changes = 1;
+    for (const TrajectoryStep& s : traj.steps)
+      plan.statistics.trajectory_duration_s += step_duration_s(s);
+
+    if (!check_plan(plan, w->scene, w->robot).ok()) continue;
+    w->plan = plan;
+    w->carrier = carrier;
+    w->upper_s0 = other.upper[0];
+    return w;
+  }
+  return nullptr;
+}
+
+class PlanCheck : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { world_ = build_world().release(); }
+  static void TearDownTestSuite() {
+    delete world_;
+    world_ = nullptr;
+  }
+  static World* world_;
+
+  void SetUp() override { ASSERT_NE(world_, nullptr) << "no candidate gave a valid plan"; }
+
+  PlanCheckReport check(const Plan& plan) const {
+    return check_plan(plan, world_->scene, world_->robot);
+  }
+
+  // Some issue's text contains `what` (and its location `where`, when given).
+  static void expect_issue(const PlanCheckReport& r, const std::string& what,
+                           const std::string& where = "") {
+    bool found = false;
+    std::string all;
+    for (const PlanIssue& i : r.issues) {
+      all += i.where + ": " + i.what + "\n";
+      found = found || (i.what.find(what) != std::string::npos &&
+                        i.where.find(where) != std::string::npos);
+    }
+    EXPECT_TRUE(found) << "no issue with \"" << what << "\" at \"" << where << "\"; issues:\n"
+                       << all;
+  }
+};
+World* PlanCheck::world_ = nullptr;
+
+TEST_F(PlanCheck, TheHandMadePlanPasses) {
+  const PlanCheckReport r = check(world_->plan);
+  EXPECT_TRUE(r.ok());
+  EXPECT_FALSE(r.truncated);
+  long long points = 0;
+  for (const TrajectoryStep& s : world_->plan.trajectories[0].steps)
+    points += static_cast<long long>(s.points.size());
+  EXPECT_EQ(r.waypoints_checked, points);
+  EXPECT_GT(r.states_checked, 3 * points);  // dense: several sub-steps per piece
+  EXPECT_EQ(r.margins_checked, static_cast<long long>(world_->plan.operations.size()));
+  // The lift really leaves the table: the object is 3 cm up at the top of the first step.
+  const auto& up = world_->plan.trajectories[0].steps[0].points;
+  EXPECT_NEAR(up.back().T_world_object.translation().z() -
+                  up.front().T_world_object.translation().z(),
+              0.03, 1e-4);
+}
+
+TEST_F(PlanCheck, ThePlanFileRoundTripStillPasses) {
+  const std::filesystem::path path =
+      std::filesystem::path(::testing::TempDir()) / "holdfast_plan_check.json";
+  write_plan_file(world_->plan, path);
+  EXPECT_TRUE(check(read_plan_file(path)).ok());
+}
+
+TEST_F(PlanCheck, CatchesAWaypointInTheTable) {
+  Plan plan = world_->plan;
+  Trajectory& t = plan.trajectories[0];
+  // The top of the lift goes 2 cm down instead: the board is pushed into the table.
+  const ArmChain& chain = world_->robot.arm(to_string(world_->carrier));
+  const TrajectoryPoint& rest = t.steps[0].points.front();
+  const ArmVector q_rest = world_->carrier == Arm::left ? rest.q_left : rest.q_right;
+  Pose T_low = arm_tip_pose(chain, q_rest);
+  T_low.translation().z() -= 0.02;
+  const IkResult ik = solve_ik(chain, T_low, IkSettings{}, q_rest);
+  ASSERT_TRUE(ik.solved());
+  const Pose T_tip_object = arm_tip_pose(chain, q_rest).inverse() * rest.T_world_object;
+  for (TrajectoryPoint* p : {&t.steps[0].points.back(), &t.steps[1].points.front()}) {
+    (world_->carrier == Arm::left ? p->q_left : p->q_right) = ik.q;
+    p->T_world_object = arm_tip_pose(chain, ik.q) * T_tip_object;
+  }
+  const PlanCheckReport r = check(plan);
+  EXPECT_FALSE(r.ok());
+  expect_issue(r, "environment/table", "trajectories[0].steps[0]");
+}
+
+TEST_F(PlanCheck, CatchesAJointBeyondItsLimit) {
+  Plan plan = world_->plan;
+  TrajectoryPoint& p = plan.trajectories[0].steps[2].points[3];  // the wave's far point
+  ArmVector& q = world_->carrier == Arm::left ? p.q_right : p.q_left;
+  q[0] = world_->upper_s0 + 0.05;
+  const PlanCheckReport r = check(plan);
+  expect_issue(r, "outside its limits", "trajectories[0].steps[2].points[3]");
+}
+
+TEST_F(PlanCheck, CatchesATooFastStep) {
+  Plan plan = world_->plan;
+  for (TrajectoryPoint& p : plan.trajectories[0].steps[2].points) p.t_s /= 3.0;  // 1.5x the limit
+  const PlanCheckReport r = check(plan);
+  expect_issue(r, "above its velocity limit", "trajectories[0].steps[2]");
+  // The unchanged steps stay clean.
+  for (const PlanIssue& i : r.issues) EXPECT_NE(i.where.find("steps[2]"), std::string::npos);
+}
+
+TEST_F(PlanCheck, CatchesALiftWithoutItsHoldingGrasp) {
+  Plan plan = world_->plan;
+  plan.trajectories[0].steps[0].holding.clear();
+  const PlanCheckReport r = check(plan);
+  // At the top of the lift the board has no support at all: the whole weight is left over.
+  expect_issue(r, "with 0 environment and 0 robot contacts", "trajectories[0].steps[0].points[4]");
+  // The other steps keep their grasp: no stability issue there.
+  for (const PlanIssue& i : r.issues)
+    if (i.what.find("not stable") != std::string::npos)
+      EXPECT_NE(i.where.find("steps[0]"), std::string::npos) << i.where << ": " << i.what;
+}
+
+TEST_F(PlanCheck, CatchesASegmentGap) {
+  Plan plan = world_->plan;
+  plan.segments[0].first_operation = 1;
+  plan.segments[0].margins.erase(plan.segments[0].margins.begin());
+  const PlanCheckReport r = check(plan);
+  expect_issue(r, "expected 0", "segments[0]");
+}
+
+TEST_F(PlanCheck, CatchesAWrongMargin) {
+  Plan plan = world_->plan;
+  double& m = plan.segments[0].margins[3];
+  m = std::isfinite(m) ? m + 0.25 : 1.0;
+  const PlanCheckReport r = check(plan);
+  ASSERT_EQ(r.issues.size(), 1u);
+  EXPECT_EQ(r.issues[0].where, "segments[0].margins[3]");
+  EXPECT_NE(r.issues[0].what.find("planned margin"), std::string::npos) << r.issues[0].what;
+}
+
+TEST_F(PlanCheck, CatchesStepsThatDoNotJoinOrEndElsewhere) {
+  Plan plan = world_->plan;
+  // The wave no longer returns to configuration 1.
+  TrajectoryPoint& last = plan.trajectories[0].steps[2].points.back();
+  (world_->carrier == Arm::left ? last.q_right : last.q_left)[3] += 0.05;
+  PlanCheckReport r = check(plan);
+  expect_issue(r, "does not match configuration 1", "trajectories[0].steps[2]");
+  plan = world_->plan;
+  plan.trajectories[0].steps[1].points.front().gripper_left_m += 0.01;
+  r = check(plan);
+  expect_issue(r, "previous step's last point", "trajectories[0].steps[1].points[0]");
+}
+
+TEST_F(PlanCheck, CatchesAnObjectMovedWithoutATransfer) {
+  Plan plan = world_->plan;
+  plan.trajectories[0].steps[2].points[2].T_world_object.translation().y() += 0.01;
+  const PlanCheckReport r = check(plan);
+  expect_issue(r, "only a transfer moves it", "trajectories[0].steps[2].points[2]");
+}
+
+// The structural pairs: the planner's rule re-implemented with its parameters gives the same
+// set, so the check neither hides collisions the planner avoids nor flags pairs the planner
+// was told to ignore. (With another seed, pairs near the 30 % threshold flip.)
+TEST_F(PlanCheck, StructuralPairsAgreeWithThePlannersCollisionRule) {
+  const PlanCheckReport r = check(world_->plan);
+  ASSERT_FALSE(r.structural_pairs.empty());
+  bool shoulder_elbow = false;
+  for (const std::string& p : r.structural_pairs)
+    shoulder_elbow = shoulder_elbow || (p.find("upper_shoulder") != std::string::npos &&
+                                        p.find("upper_elbow") != std::string::npos);
+  EXPECT_TRUE(shoulder_elbow);
+  const CollisionModel plain =
+      make_scene_collision_model(world_->robot, world_->scene.object, world_->scene.environment);
+  const CollisionModel planner = make_manipulation_collision_model(
+      world_->robot, world_->scene.object, world_->scene.environment);
+  std::vector<std::string> planner_extra;
+  for (int a = 0; a < plain.num_bodies(); ++a)
+    for (int b = a + 1; b < plain.num_bodies(); ++b)
+      if (plain.rule(a, b) == PairRule::kCheck && planner.rule(a, b) == PairRule::kIgnore)
+        planner_extra.push_back(plain.body(a).name + " / " + plain.body(b).name);
+  std::vector<std::string> ours = r.structural_pairs;
+  std::sort(ours.begin(), ours.end());
+  std::sort(planner_extra.begin(), planner_extra.end());
+  EXPECT_EQ(ours, planner_extra);
+}
+
+// A plan made by the planner itself (plan_task, Alg. 1) on the paper's first task at the
+// scene's size passes the independent re-check, also after a trip through plan.json.
+TEST(PlanCheckPlanner, APlannedRectangleCutPasses) {
+  const Scene scene =
+      load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/rectangle_cut.yaml");
+  const RobotModel robot = load_urdf_file(scene.urdf_path.string());
+  PlannerOptions options;
+  options.seed = 1;  // the scene's medium size (coarse has an impossible operation)
+  options.run_baseline = false;
+  const PlanResult result = plan_task(scene, robot, options);
+  // The planner is being finished in parallel (issue 6); until it plans this task the re-check
+  // has nothing to check, and says so rather than failing.
+  if (!result.ok())
+    GTEST_SKIP() << "the planner gives no plan yet: " << to_string(result.status) << ": "
+                 << result.message;
+  const Plan plan = parse_plan(plan_to_json(result.plan), "planned.json");
+  const PlanCheckReport r = check_plan(plan, scene, robot);
+  std::string all;
+  for (const PlanIssue& i : r.issues) all += i.where + ": " + i.what + "\n";
+  EXPECT_TRUE(r.ok()) << r.issues.size() << " issues:\n" << all;
+  EXPECT_GT(r.waypoints_checked, 0);
+  EXPECT_EQ(r.margins_checked, static_cast<long long>(scene.task.operations.size()));
+  std::fprintf(stderr, "planned: %zu configurations, %lld waypoints, %lld dense states\n",
+               plan.configurations.size(), r.waypoints_checked, r.states_checked);
+}
+
+TEST_F(PlanCheck, RejectsBadSettings) {
+  PlanCheckSettings s;
+  s.max_link_step_m = 0.0;
+  EXPECT_THROW((void)check_plan(world_->plan, world_->scene, world_->robot, s),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace holdfast

@@ -1,0 +1,367 @@
+// plan_task (Alg. 1) on real scenes at small sizes: the plan's structure (segments cover the
+// operations, trajectories chain q0 -> ... -> last), the independent re-check (plan_check.hpp),
+// determinism across runs and thread counts (issue 9), budgets, an impossible operation, and a
+// scene where a configuration change is impossible (issue 6: a walled-off placement).
+
+#include "holdfast/plan/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "holdfast/model/robot_model.hpp"
+#include "holdfast/model/scene_loader.hpp"
+#include "holdfast/plan/plan_check.hpp"
+#include "holdfast/plan/plan_io.hpp"
+
+namespace holdfast {
+namespace {
+
+const Scene& example_scene(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<Scene>> scenes;
+  auto& slot = scenes[name];
+  if (!slot) {
+    const std::string path =
+        name.find('/') == std::string::npos
+            ? std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" + name + ".yaml"
+            : std::string(HOLDFAST_TEST_DATA_DIR) + "/" + name + ".yaml";
+    slot = std::make_unique<Scene>(load_scene(path));
+  }
+  return *slot;
+}
+
+const RobotModel& baxter() {
+  static const RobotModel robot =
+      load_urdf_file(std::string(HOLDFAST_SOURCE_DIR) + "/robots/baxter/baxter.urdf");
+  return robot;
+}
+
+PlannerOptions small(std::size_t candidates, int threads = 2) {
+  PlannerOptions options;
+  options.resolution = SamplerResolution::coarse;
+  options.target_count = candidates;
+  options.threads = threads;
+  return options;
+}
+
+bool same_joints(const ArmVector& a, const Eigen::Matrix<double, 7, 1>& b, double tol = 1e-9) {
+  return (a - b).cwiseAbs().maxCoeff() <= tol;
+}
+
+bool same_pose(const Pose& a, const Pose& b, double tol = 1e-9) {
+  return (a.matrix() - b.matrix()).cwiseAbs().maxCoeff() <= tol;
+}
+
+// The structure every complete plan must have (each problem is a test failure).
+void expect_well_formed(const Plan& plan, const Scene& scene) {
+  const int m = static_cast<int>(scene.task.operations.size());
+  ASSERT_TRUE(plan.complete) << plan.incomplete_reason;
+  ASSERT_GE(plan.configurations.size(), 2u);
+  EXPECT_EQ(plan.configurations[0].candidate, -1);
+  EXPECT_EQ(plan.operations.size(), scene.task.operations.size());
+  // Segments: configuration j + 1 holds segment j; every operation once, in order.
+  ASSERT_EQ(plan.segments.size(), plan.configurations.size() - 1);
+  int next_operation = 0;
+  for (std::size_t j = 0; j < plan.segments.size(); ++j) {
+    const PlanSegment& s = plan.segments[j];
+    EXPECT_EQ(s.configuration, static_cast<int>(j) + 1);
+    EXPECT_EQ(s.first_operation, next_operation);
+    EXPECT_GE(s.last_operation, s.first_operation);
+    ASSERT_EQ(s.margins.size(), static_cast<std::size_t>(s.last_operation - s.first_operation + 1));
+    for (double margin : s.margins) EXPECT_GE(margin, 1.0 - 1e-6) << "segment " << j;
+    next_operation = s.last_operation + 1;
+    const int candidate = plan.configurations[j + 1].candidate;
+    EXPECT_GE(candidate, 0);
+    EXPECT_LT(candidate, plan.statistics.candidates);
+  }
+  EXPECT_EQ(next_operation, m);
+  // Trajectories chain q0 -> q1 -> ... -> q_k, each step starting where the last one ended.
+  ASSERT_EQ(plan.trajectories.size(), plan.configurations.size() - 1);
+  for (std::size_t j = 0; j < plan.trajectories.size(); ++j) {
+    const Trajectory& t = plan.trajectories[j];
+    EXPECT_EQ(t.from, static_cast<int>(j));
+    EXPECT_EQ(t.to, static_cast<int>(j) + 1);
+    const Candidate& a = plan.configurations[j].q;
+    const Candidate& b = plan.configurations[j + 1].q;
+    if (t.steps.empty()) {
+      EXPECT_TRUE(same_pose(a.T_world_object, b.T_world_object)) << "trajectory " << j;
+      EXPECT_TRUE(same_joints(a.q_left, b.q_left) && same_joints(a.q_right, b.q_right));
+      continue;
+    }
+    const TrajectoryPoint& first = t.steps.front().points.front();
+    const TrajectoryPoint& last = t.steps.back().points.back();
+    EXPECT_TRUE(same_joints(first.q_left, a.q_left, 1e-6)) << "trajectory " << j;
+    EXPECT_TRUE(same_joints(first.q_right, a.q_right, 1e-6)) << "trajectory " << j;
+    EXPECT_TRUE(same_pose(first.T_world_object, a.T_world_object, 1e-6)) << "trajectory " << j;
+    EXPECT_TRUE(same_joints(last.q_left, b.q_left, 1e-6)) << "trajectory " << j;
+    EXPECT_TRUE(same_joints(last.q_right, b.q_right, 1e-6)) << "trajectory " << j;
+    EXPECT_TRUE(same_pose(last.T_world_object, b.T_world_object, 1e-6)) << "trajectory " << j;
+    for (std::size_t k = 0; k + 1 < t.steps.size(); ++k) {
+      const TrajectoryPoint& end = t.steps[k].points.back();
+      const TrajectoryPoint& start = t.steps[k + 1].points.front();
+      EXPECT_TRUE(same_joints(end.q_left, start.q_left, 1e-9) &&
+                  same_joints(end.q_right, start.q_right, 1e-9) &&
+                  same_pose(end.T_world_object, start.T_world_object, 1e-9))
+          << "trajectory " << j << " step " << k;
+    }
+  }
+  const PlanStatistics& s = plan.statistics;
+  EXPECT_EQ(s.operations, m);
+  EXPECT_EQ(s.configuration_changes, static_cast<int>(plan.segments.size()));
+  EXPECT_GT(s.motions, 0);
+  EXPECT_GT(s.trajectory_duration_s, 0.0);
+  EXPECT_GT(s.stability_solves, 0);
+  EXPECT_GE(s.searches, 1);
+  if (s.removed_links == 0) EXPECT_EQ(s.searches, 1);
+  EXPECT_LE(s.searches, s.removed_links + 1);
+}
+
+void expect_check_plan_ok(const Plan& plan, const Scene& scene) {
+  const PlanCheckReport report = check_plan(plan, scene, baxter());
+  std::string issues;
+  for (std::size_t i = 0; i < report.issues.size() && i < 10; ++i) {
+    issues += report.issues[i].where + ": " + report.issues[i].what + "\n";
+  }
+  EXPECT_TRUE(report.ok()) << report.issues.size() << " issues, e.g.\n" << issues;
+  EXPECT_GT(report.states_checked, 0);
+  EXPECT_GT(report.waypoints_checked, 0);
+}
+
+TEST(PlanTask, StoolPlansAndEveryTrajectoryPassesTheIndependentCheck) {
+  const Scene& scene = example_scene("stool");
+  const PlanResult result = plan_task(scene, baxter(), small(0));
+  ASSERT_EQ(result.status, PlanStatus::planned) << result.message;
+  EXPECT_TRUE(result.ok());
+  EXPECT_EQ(result.plan.statistics.candidates, 144);
+  EXPECT_EQ(result.plan.statistics.operations, 28);
+  EXPECT_LE(result.plan.statistics.configuration_changes, result.plan.statistics.baseline_changes);
+  EXPECT_EQ(result.plan.scene_name, "stool");
+  EXPECT_EQ(result.plan.settings.resolution, "coarse");
+  EXPECT_EQ(result.plan.settings.strategy, "containment");
+  expect_well_formed(result.plan, scene);
+  expect_check_plan_ok(result.plan, scene);
+  // Wall-clock figures are there for the command, per stage.
+  for (const char* stage : {"sample", "graph", "search", "motion"}) {
+    bool found = false;
+    for (const StageTime& t : result.plan.statistics.stage_times) found = found || t.stage == stage;
+    EXPECT_TRUE(found) << stage;
+  }
+}
+
+TEST(PlanTask, ThePlanFileIsIdenticalAcrossRunsAndThreadCounts) {
+  const Scene& scene = example_scene("chair_assembly");
+  // Whatever the outcome (planned, or no feasible sequence while motion planning fails on this
+  // task), it is the same, byte for byte.
+  const PlanResult one = plan_task(scene, baxter(), small(60, 1));
+  const PlanResult two = plan_task(scene, baxter(), small(60, 2));
+  const PlanResult again = plan_task(scene, baxter(), small(60, 2));
+  const std::string text = plan_to_json(one.plan);
+  EXPECT_EQ(text, plan_to_json(two.plan));
+  EXPECT_EQ(text, plan_to_json(again.plan));
+  EXPECT_EQ(one.message, two.message);
+  EXPECT_EQ(one.plan.statistics.removed_links, two.plan.statistics.removed_links);
+  EXPECT_GT(text.size(), 1000u);
+
+  // A plan with removed links and re-searches (the walled-off scene): the same too.
+  const Scene& walled = example_scene("plan_scenes/walled_off");
+  const PlanResult w1 = plan_task(walled, baxter(), small(0, 1));
+  const PlanResult w2 = plan_task(walled, baxter(), small(0, 2));
+  EXPECT_TRUE(w1.ok()) << w1.message;
+  EXPECT_GT(w1.plan.statistics.removed_links, 0);
+  EXPECT_FALSE(w1.plan.trajectories.empty());
+  EXPECT_EQ(plan_to_json(w1.plan), plan_to_json(w2.plan));
+}
+
+TEST(PlanTask, NaiveAndContainmentGiveTheSameSequence) {
+  const Scene& scene = example_scene("plan_scenes/walled_off");
+  PlannerOptions naive = small(0);
+  naive.strategy = FindStableMethod::naive;
+  const PlanResult a = plan_task(scene, baxter(), small(0));
+  const PlanResult b = plan_task(scene, baxter(), naive);
+  ASSERT_TRUE(a.ok() && b.ok()) << a.message << " / " << b.message;
+  ASSERT_EQ(a.plan.configurations.size(), b.plan.configurations.size());
+  for (std::size_t j = 0; j < a.plan.configurations.size(); ++j) {
+    EXPECT_EQ(a.plan.configurations[j].candidate, b.plan.configurations[j].candidate);
+  }
+  EXPECT_EQ(b.plan.settings.strategy, "naive");
+  EXPECT_GE(b.plan.statistics.stability_solves, a.plan.statistics.stability_solves);
+}
+
+TEST(PlanTask, ATinyTotalBudgetStopsCleanlyWithAnIncompletePlan) {
+  const Scene& scene = example_scene("stool");
+  PlannerOptions options = small(0);
+  options.budgets.total_s = 0.001;
+  const PlanResult result = plan_task(scene, baxter(), options);
+  EXPECT_EQ(result.status, PlanStatus::budget_exhausted);
+  EXPECT_FALSE(result.plan.complete);
+  EXPECT_NE(result.plan.incomplete_reason.find("total budget"), std::string::npos)
+      << result.plan.incomplete_reason;
+  EXPECT_NE(result.message.find("stage sample"), std::string::npos) << result.message;
+  // The sampler cannot be interrupted: the run stops right after it (well under 10 s here).
+  EXPECT_LT(result.plan.statistics.total_s, 10.0);
+  ASSERT_EQ(result.plan.configurations.size(), 1u);  // q0 only
+  EXPECT_EQ(result.plan.configurations[0].candidate, -1);
+}
+
+TEST(PlanTask, AMotionBudgetKeepsTheSequenceFoundSoFar) {
+  const Scene& scene = example_scene("stool");
+  PlannerOptions options = small(0);
+  options.budgets.motion_s = 1e-6;
+  const PlanResult result = plan_task(scene, baxter(), options);
+  EXPECT_EQ(result.status, PlanStatus::budget_exhausted);
+  EXPECT_FALSE(result.plan.complete);
+  EXPECT_NE(result.message.find("stage motion"), std::string::npos) << result.message;
+  EXPECT_NE(result.plan.incomplete_reason.find("motion budget"), std::string::npos)
+      << result.plan.incomplete_reason;
+  // The sequence is there, its trajectories are not.
+  EXPECT_GE(result.plan.configurations.size(), 2u);
+  EXPECT_EQ(result.plan.segments.size(), result.plan.configurations.size() - 1);
+  EXPECT_LT(result.plan.trajectories.size(), result.plan.configurations.size() - 1);
+}
+
+TEST(PlanTask, AnImpossibleOperationIsNamedWithItsBestMargin) {
+  Scene scene = example_scene("stool");
+  // Hole 1 (operation 21, index 20) with a drag torque no candidate can resist.
+  Operation& hole = scene.task.operations[20];
+  ASSERT_EQ(hole.label, "hole 1");
+  hole.wrench_tool.torque_Nm = Eigen::Vector3d(0.0, 0.0, 1000.0);
+  const PlanResult result = plan_task(scene, baxter(), small(0));
+  ASSERT_EQ(result.status, PlanStatus::operation_impossible) << result.message;
+  EXPECT_EQ(result.impossible_operation, 20);
+  EXPECT_TRUE(std::isfinite(result.best_margin));
+  EXPECT_GE(result.best_margin, 0.0);
+  EXPECT_LT(result.best_margin, 0.01);  // 0.2 N m was resisted, 1000 N m is not
+  for (const char* part : {"operation 21 of 28", "'hole 1'", "0-based index 20", "margin"}) {
+    EXPECT_NE(result.message.find(part), std::string::npos) << part << ": " << result.message;
+  }
+  EXPECT_FALSE(result.plan.complete);
+  EXPECT_EQ(result.plan.configurations.size(), 1u);
+}
+
+// Issue 6: the first sequences need a configuration change into a roofed cage the block cannot
+// be carried into (tests/data/plan_scenes/walled_off.yaml); the planner removes those links and
+// finds the stop block on the side table instead.
+TEST(PlanTask, AWalledOffPlacementIsRemovedAndAnotherSequenceFound) {
+  const Scene& scene = example_scene("plan_scenes/walled_off");
+  const PlanResult result = plan_task(scene, baxter(), small(0));
+  ASSERT_EQ(result.status, PlanStatus::planned) << result.message;
+  const PlanStatistics& s = result.plan.statistics;
+  EXPECT_GT(s.removed_links, 0);
+  EXPECT_EQ(s.searches, s.removed_links + 1);  // one change per sequence: one removal a search
+  ASSERT_EQ(result.plan.configurations.size(), 2u);
+  // The chosen placement is on the side table (y > 0.1 m), not in the cage (y < -0.05 m).
+  EXPECT_GT(result.plan.configurations[1].q.T_world_object.translation().y(), 0.1);
+  expect_well_formed(result.plan, scene);
+}
+
+TEST(PlanTask, TheWalledOffPlanPassesTheIndependentCheck) {
+  const Scene& scene = example_scene("plan_scenes/walled_off");
+  const PlanResult result = plan_task(scene, baxter(), small(0));
+  ASSERT_TRUE(result.ok()) << result.message;
+  expect_check_plan_ok(result.plan, scene);
+}
+
+// The same cage without the stop block (walled_in.yaml): every change into the cage fails, its
+// link is removed, and the planner fails with a message listing the changes.
+TEST(PlanTask, AWalledInTaskFailsWithTheChangesThatCouldNotBePlanned) {
+  const Scene& scene = example_scene("plan_scenes/walled_in");
+  const PlanResult result = plan_task(scene, baxter(), small(0));
+  ASSERT_EQ(result.status, PlanStatus::no_feasible_sequence) << result.message;
+  const PlanStatistics& s = result.plan.statistics;
+  EXPECT_GT(s.removed_links, 0);
+  EXPECT_EQ(s.searches, s.removed_links + 1);  // one change per sequence: one removal a search
+  EXPECT_NE(result.message.find("no feasible sequence"), std::string::npos) << result.message;
+  EXPECT_NE(result.message.find(std::to_string(s.removed_links) + " removed links"),
+            std::string::npos)
+      << result.message;
+  // One line per failed change: "q0 -> candidate N: <status>: <why>".
+  std::size_t lines = 0;
+  for (std::size_t at = result.message.find("\n  q0 -> candidate "); at != std::string::npos;
+       at = result.message.find("\n  q0 -> candidate ", at + 1)) {
+    ++lines;
+  }
+  EXPECT_EQ(lines, static_cast<std::size_t>(std::min(s.removed_links, 30)));
+  EXPECT_FALSE(result.plan.complete);
+  EXPECT_EQ(result.plan.configurations.size(), 1u);
+  EXPECT_TRUE(result.plan.trajectories.empty());
+}
+
+TEST(PlanTask, TheOtherExampleTasksPassTheIndependentCheck) {
+  // The smallest sizes at which each task is possible (Table I: rectangle_cut needs the fine
+  // set; wave_cut about 300 candidates). The stool is checked above at the coarse size.
+  struct Case {
+    const char* name;
+    SamplerResolution resolution;
+    std::size_t candidates;
+  };
+  const Case cases[] = {{"rectangle_cut", SamplerResolution::fine, 0},
+                        {"chair_assembly", SamplerResolution::coarse, 60},
+                        {"wave_cut", SamplerResolution::coarse, 300}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const Scene& scene = example_scene(c.name);
+    PlannerOptions options = small(c.candidates);
+    options.resolution = c.resolution;
+    const PlanResult result = plan_task(scene, baxter(), options);
+    ASSERT_EQ(result.status, PlanStatus::planned) << result.message;
+    expect_well_formed(result.plan, scene);
+    expect_check_plan_ok(result.plan, scene);
+  }
+}
+
+TEST(PlanTask, ProgressReportsEveryStageInOrder) {
+  const Scene& scene = example_scene("plan_scenes/walled_off");
+  std::vector<std::string> stages;
+  const PlanResult result = plan_task(scene, baxter(), small(0), [&](const PlanProgress& p) {
+    EXPECT_GE(p.fraction, 0.0);
+    EXPECT_LE(p.fraction, 1.0);
+    if (stages.empty() || stages.back() != p.stage) stages.push_back(p.stage);
+  });
+  ASSERT_TRUE(result.ok()) << result.message;
+  ASSERT_GE(stages.size(), 3u);
+  EXPECT_EQ(stages[0], "sample");
+  EXPECT_EQ(stages[1], "graph");
+  EXPECT_EQ(stages[2], "motion");
+  // Links were removed: the graph was searched again between motion attempts.
+  EXPECT_NE(std::find(stages.begin(), stages.end(), "search"), stages.end());
+  EXPECT_EQ(stages.back(), "motion");
+}
+
+TEST(PlanTask, InvalidOptionsThrowNamingTheField) {
+  const Scene& scene = example_scene("chair_assembly");
+  PlannerOptions options = small(60);
+  options.threads = 0;
+  try {
+    (void)plan_task(scene, baxter(), options);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("threads"), std::string::npos) << e.what();
+  }
+  options = small(60);
+  options.budgets.graph_s = -1.0;
+  try {
+    (void)plan_task(scene, baxter(), options);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("graph_s"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlanTask, InitialConfigurationIsTheScenesQ0) {
+  const Scene& scene = example_scene("stool");
+  const Candidate q0 = initial_configuration(scene, baxter());
+  EXPECT_TRUE(same_pose(q0.T_world_object, scene.initial.T_world_object));
+  EXPECT_TRUE(same_joints(q0.q_left, baxter().arm("left").neutral));
+  EXPECT_TRUE(same_joints(q0.q_right, baxter().arm("right").neutral));
+  EXPECT_TRUE(q0.profile.environment.empty());
+  EXPECT_TRUE(q0.profile.robot.empty());
+  // Gravity in the object frame: the board is turned about z only, so it points down.
+  EXPECT_NEAR(q0.profile.gravity_dir_object.z(), -1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace holdfast
