@@ -6,6 +6,7 @@ holdfast_module(NAME plan
     src/dense_lp.cpp
     src/stability.cpp
     src/stability_io.cpp
+    src/json_input.cpp
     src/candidate.cpp
     src/containment.cpp
     src/find_stable.cpp

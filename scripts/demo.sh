@@ -3,7 +3,10 @@
 # it on the paper's stool task (examples/scenes/stool.yaml): validates the scene, then plans the
 # whole task with `holdfast plan` (Alg. 1: samples the candidate configurations Q_s, builds and
 # searches the operation graph, plans every configuration change as arm motions) and writes
-# plan.json; then writes the candidate set Q_s (`holdfast sample`) and reproduces the paper's
+# plan.json with its pictures and 3-D viewer; verifies the plan in simulation (`holdfast verify`:
+# Baxter's grippers, the object and its supports in Simbody, integrated by CVODE, every
+# operation's wrench applied, every motion replayed) and draws the simulated drift into the
+# pictures (`holdfast render`); then writes the candidate set Q_s (`holdfast sample`) and reproduces the paper's
 # Tables I-III for the task (`holdfast bench`: naive vs containment-based graph building, the
 # minimal sequence against the baseline).
 # Outputs go to out/. Usage (as root): bash scripts/demo.sh [SCENE.yaml]
@@ -24,16 +27,34 @@ echo "== holdfast check-scene $scene"
 "$holdfast" check-scene "$scene"
 
 echo
-echo "== holdfast plan $scene --resolution fine -o $out/$task-plan.json"
-# Exit 1 (no plan: an impossible operation, no feasible sequence or a budget) is an answer, not
-# a crash: the demo reports it and goes on; the incomplete plan is in $task-plan.incomplete.json.
-plan_status=0
-"$holdfast" plan "$scene" --resolution fine --time-budget 120 -o "$out/$task-plan.json" \
-  --stats "$out/$task-plan-stats.json" || plan_status=$?
-if [ "$plan_status" -ne 0 ]; then
-  [ "$plan_status" -eq 1 ] || exit "$plan_status"
-  echo "(holdfast plan found no complete plan: exit 1, see above)"
-fi
+# plan_and_verify SCENE NAME: holdfast plan (exit 1 = no plan: an answer, reported, not a crash),
+# then, when it planned, holdfast verify and holdfast render with the simulated drift.
+plan_and_verify() {
+  local scene=$1 name=$2 status=0
+  echo "== holdfast plan $scene --resolution fine -o $out/$name-plan.json"
+  "$holdfast" plan "$scene" --resolution fine --time-budget 120 -o "$out/$name-plan.json" \
+    --stats "$out/$name-plan-stats.json" || status=$?
+  if [ "$status" -ne 0 ]; then
+    [ "$status" -eq 1 ] || exit "$status"
+    echo "(holdfast plan found no complete plan for $name: exit 1, see above)"
+    return
+  fi
+  echo
+  echo "== holdfast verify $out/$name-plan.json --json $out/$name-verify.json"
+  status=0
+  "$holdfast" verify "$out/$name-plan.json" --json "$out/$name-verify.json" || status=$?
+  [ "$status" -le 1 ] || exit "$status"
+  [ "$status" -eq 0 ] || echo "(holdfast verify: not everything was verified stable, see above)"
+  echo
+  echo "== holdfast render $out/$name-plan.json -o $out/$name-plan-render --verification $out/$name-verify.json"
+  "$holdfast" render "$out/$name-plan.json" -o "$out/$name-plan-render" \
+    --verification "$out/$name-verify.json"
+  echo
+}
+plan_and_verify "$scene" "$task"
+# The same task on a narrow stand, which holdfast plans end to end today (the paper's stool
+# scene does not plan yet: README, "Status").
+plan_and_verify "$root/examples/scenes/stool_on_stand.yaml" stool_on_stand
 
 echo
 echo "== holdfast sample $scene --resolution fine -o $out/$task-candidates.json"
@@ -44,5 +65,7 @@ echo "== holdfast bench --tasks $task --sizes fine (operation graph, search, bas
 "$holdfast" bench --scenes "$(dirname "$scene")" --tasks "$task" --sizes fine --repeat 1 --show-plan \
   --json "$out/$task-bench.json" --markdown "$out/$task-bench.md"
 echo
-echo "Results: $out/$task-plan.json (or $task-plan.incomplete.json), $out/$task-plan-stats.json,"
+echo "Results: $out/<task>-plan.json (or <task>-plan.incomplete.json), <task>-plan-stats.json,"
+echo "         <task>-verify.json, <task>-plan-render/ (open viewer.html in a browser) for"
+echo "         $task and stool_on_stand;"
 echo "         $out/$task-candidates.json, $out/$task-bench.json, $out/$task-bench.md"

@@ -91,6 +91,7 @@ std::string report_json(const VerifyOptions& o, const Plan& plan, const PlanVeri
     e["drift_m"] = v.drift_m;
     e["rotation_rad"] = v.rotation_rad;
     e["stable"] = v.stable;
+    e["replayed"] = v.replayed;
     out["motions"].push_back(e);
   }
   out["simulated_s"] = r.simulated_s;
@@ -115,17 +116,21 @@ void print_tables(const Plan& plan, const PlanVerifyReport& r) {
     for (const MotionVerdict& v : r.motions) {
       std::printf("%-10d %-4d %-9s %-5s %9.3f %8.3f %s\n", v.trajectory, v.step, to_string(v.kind),
                   to_string(v.arm), 1e3 * v.drift_m, kDeg * v.rotation_rad,
-                  v.stable ? "stable" : "UNSTABLE");
+                  !v.replayed ? "NOT REPLAYED (slide)" : v.stable ? "stable" : "UNSTABLE");
     }
   }
   int bad_ops = 0, bad_motions = 0;
   for (const OperationVerdict& v : r.operations) bad_ops += !v.stable;
-  for (const MotionVerdict& v : r.motions) bad_motions += !v.stable;
-  std::printf("\n%s: %zu operations (%d unstable), %zu motion steps (%d unstable); %.2f s simulated "
-              "in %.2f s, %ld rhs evaluations, %ld steps\n",
-              r.all_stable() ? "STABLE" : "UNSTABLE", r.operations.size(), bad_ops,
-              r.motions.size(), bad_motions, r.simulated_s, r.wall_s, r.counts.rhs_evaluations,
-              r.counts.steps);
+  int not_replayed = 0;
+  for (const MotionVerdict& v : r.motions) {
+    bad_motions += v.replayed && !v.stable;
+    not_replayed += !v.replayed;
+  }
+  std::printf("\n%s: %zu operations (%d unstable), %zu motion steps (%d unstable, %d slides not "
+              "replayed); %.2f s simulated in %.2f s, %ld rhs evaluations, %ld steps\n",
+              r.all_stable() ? "STABLE" : "NOT VERIFIED", r.operations.size(), bad_ops,
+              r.motions.size(), bad_motions, not_replayed, r.simulated_s, r.wall_s,
+              r.counts.rhs_evaluations, r.counts.steps);
 }
 
 int run_verify(const VerifyOptions& o) {

@@ -184,6 +184,22 @@ void from_idl_robot(const dds_sequence_holdfast_RobotContact& in, std::vector<Ro
   }
 }
 
+// The scalar counters of PlanStatistics, the same field names on both sides
+// (stage_times is a sequence and is converted separately in each direction).
+template <class From, class To>
+void copy_statistics_scalars(const From& st, To& so) {
+  so.candidates = st.candidates;
+  so.operations = st.operations;
+  so.configuration_changes = st.configuration_changes;
+  so.baseline_changes = st.baseline_changes;
+  so.stability_solves = st.stability_solves;
+  so.removed_links = st.removed_links;
+  so.searches = st.searches;
+  so.motions = st.motions;
+  so.trajectory_duration_s = st.trajectory_duration_s;
+  so.total_s = st.total_s;
+}
+
 }  // namespace
 
 // ---- Plan ----
@@ -301,16 +317,7 @@ void to_idl(const PlanMessage& msg, Scratch<PlanMessage>& s, holdfast_Plan& out)
 
   const PlanStatistics& st = in.statistics;
   holdfast_PlanStatistics& so = out.statistics;
-  so.candidates = st.candidates;
-  so.operations = st.operations;
-  so.configuration_changes = st.configuration_changes;
-  so.baseline_changes = st.baseline_changes;
-  so.stability_solves = st.stability_solves;
-  so.removed_links = st.removed_links;
-  so.searches = st.searches;
-  so.motions = st.motions;
-  so.trajectory_duration_s = st.trajectory_duration_s;
-  so.total_s = st.total_s;
+  copy_statistics_scalars(st, so);
   for (std::size_t i = 0; i < st.stage_times.size(); ++i) {
     s.stage_times[i].stage = borrow(st.stage_times[i].stage);
     s.stage_times[i].seconds = st.stage_times[i].seconds;
@@ -400,16 +407,7 @@ void from_idl(const holdfast_Plan& in, PlanMessage& msg) {
 
   const holdfast_PlanStatistics& st = in.statistics;
   PlanStatistics& so = out.statistics;
-  so.candidates = st.candidates;
-  so.operations = st.operations;
-  so.configuration_changes = st.configuration_changes;
-  so.baseline_changes = st.baseline_changes;
-  so.stability_solves = st.stability_solves;
-  so.removed_links = st.removed_links;
-  so.searches = st.searches;
-  so.motions = st.motions;
-  so.trajectory_duration_s = st.trajectory_duration_s;
-  so.total_s = st.total_s;
+  copy_statistics_scalars(st, so);
   so.stage_times.resize(st.stage_times._length);
   for (uint32_t i = 0; i < st.stage_times._length; ++i) {
     assign(st.stage_times._buffer[i].stage, so.stage_times[i].stage);

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include "holdfast/execute/scene_builders.hpp"
+#include "holdfast/plan/sampler.hpp"
 
 namespace holdfast {
 namespace {
@@ -158,6 +159,20 @@ void check_plan_fits(const Plan& plan, const Scene& scene) {
   }
 }
 
+// The message of an unstable verdict: the integrator's failure, or how far the object moved
+// (drift in mm, rotation in deg) followed by `detail`.
+void describe_instability(bool completed, const std::string& integrator_message, double drift_m,
+                          double rotation_rad, const std::string& detail, std::string& message) {
+  if (!completed) {
+    message = "integrator failed: " + integrator_message;
+    return;
+  }
+  std::ostringstream m;
+  m << "drift " << 1e3 * drift_m << " mm, rotation " << rotation_rad * 180.0 / M_PI << " deg"
+    << detail;
+  message = m.str();
+}
+
 }  // namespace
 
 const RobotContact* robot_contact_of(const std::vector<RobotContact>& contacts, Arm arm) {
@@ -295,12 +310,11 @@ struct Run {
       v.stable = completed && reached && v.drift_m <= op.drift_tolerance_m &&
                  v.rotation_rad <= op.rotation_tolerance_rad &&
                  v.final_speed_mps <= op.speed_tolerance_mps;
-      if (!completed) v.message = "integrator failed: " + sim.message;
-      else if (!v.stable) {
-        std::ostringstream m;
-        m << "drift " << 1e3 * v.drift_m << " mm, rotation " << v.rotation_rad * 180.0 / M_PI
-          << " deg, final speed " << v.final_speed_mps << " m/s";
-        v.message = m.str();
+      if (!v.stable) {
+        std::ostringstream speed;
+        speed << ", final speed " << v.final_speed_mps << " m/s";
+        describe_instability(completed, sim.message, v.drift_m, v.rotation_rad, speed.str(),
+                             v.message);
       }
       verdicts.push_back(v);
     }
@@ -327,6 +341,19 @@ struct Run {
     for (OperationVerdict& v : verdicts) report.operations.push_back(std::move(v));
   }
 
+  // A transfer whose object touches a support at every waypoint: a slide, not a lift.
+  bool slides_on_support(const TrajectoryStep& step) const {
+    constexpr double kTouch_m = 1e-4, kAngle_rad = 1e-3;
+    for (const TrajectoryPoint& point : step.points) {
+      if (environment_contacts_at(scene.object, scene.environment, point.T_world_object, kTouch_m,
+                                  kAngle_rad)
+              .empty()) {
+        return false;
+      }
+    }
+    return !step.points.empty();
+  }
+
   // One motion step with the robot contacts `before` (and `after` at its end).
   void verify_step(int trajectory, int step_index, const TrajectoryStep& step,
                    const std::vector<RobotContact>& before, const std::vector<RobotContact>& after) {
@@ -335,6 +362,14 @@ struct Run {
     v.step = step_index;
     v.kind = step.kind;
     v.arm = step.arm;
+    if (step.kind == StepKind::transfer && slides_on_support(step)) {
+      v.stable = false;
+      v.replayed = false;
+      v.message = "slide along the support: not replayed (no model of fingertips dragging the "
+                  "object over a support yet)";
+      report.motions.push_back(std::move(v));
+      return;
+    }
     double step_s = step_duration_s(step);
     if (settings.max_motion_s > 0.0) step_s = std::min(step_s, settings.max_motion_s);
     step_s = std::max(step_s, settings.contact_change_s);
@@ -454,12 +489,10 @@ struct Run {
     v.stable = completed && sim.final_sample().time_s >= duration - 1e-9 &&
                v.drift_m <= settings.motion_drift_tolerance_m &&
                v.rotation_rad <= settings.motion_rotation_tolerance_rad;
-    if (!completed) v.message = "integrator failed: " + sim.message;
-    else if (!v.stable) {
-      std::ostringstream m;
-      m << "drift " << 1e3 * v.drift_m << " mm, rotation " << v.rotation_rad * 180.0 / M_PI
-        << " deg" << (step.kind == StepKind::transfer ? " relative to the gripper" : "");
-      v.message = m.str();
+    if (!v.stable) {
+      describe_instability(completed, sim.message, v.drift_m, v.rotation_rad,
+                           step.kind == StepKind::transfer ? " relative to the gripper" : "",
+                           v.message);
     }
     emit_samples(sim, time_offset_s, settings.state_rate_hz, next_emit_s, on_sample,
                  [&](const ObjectSample& s, ExecutionSample& e) {

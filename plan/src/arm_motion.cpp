@@ -389,6 +389,26 @@ std::vector<ArmTrajectoryPoint> time_path(const std::vector<ArmVector>& path,
   return points;
 }
 
+// Copies the query's scene and step settings into a fresh context; a held object may touch
+// the hand that holds it.
+void load_scene(MotionContext& ctx, const ArmMotionScene& scene,
+                const std::vector<AllowedPair>& extra_allowed, const ArmMotionSettings& settings) {
+  ctx.q = scene.q_robot;
+  ctx.T_world_object = scene.T_world_object;
+  ctx.T_gripper_object = scene.T_gripper_object;
+  ctx.allowed = extra_allowed;
+  ctx.max_link_step_m = settings.max_link_step_m;
+  ctx.max_joint_step_rad = settings.max_joint_step_rad;
+  if (scene.T_gripper_object) {
+    const int object = object_body(ctx.model);
+    if (object >= 0) {
+      for (int b : hand_bodies(ctx.model, ctx.robot, ctx.chain)) {
+        ctx.allowed.push_back({b, object, PairRule::kTouch});
+      }
+    }
+  }
+}
+
 }  // namespace
 
 double segment_duration_s(const ArmVector& q_a, const ArmVector& q_b,
@@ -421,20 +441,7 @@ ArmMotionResult plan_arm_motion(const RobotModel& robot, const CollisionModel& c
 
   ArmMotionResult result;
   MotionContext ctx(robot, collision_model, chain);
-  ctx.q = scene.q_robot;
-  ctx.T_world_object = scene.T_world_object;
-  ctx.T_gripper_object = scene.T_gripper_object;
-  ctx.allowed = extra_allowed;
-  ctx.max_link_step_m = settings.max_link_step_m;
-  ctx.max_joint_step_rad = settings.max_joint_step_rad;
-  if (scene.T_gripper_object) {
-    const int object = object_body(collision_model);
-    if (object >= 0) {
-      for (int b : hand_bodies(collision_model, robot, chain)) {
-        ctx.allowed.push_back({b, object, PairRule::kTouch});
-      }
-    }
-  }
+  load_scene(ctx, scene, extra_allowed, settings);
   const auto finish = [&](ArmMotionStatus status, std::string message) {
     result.status = status;
     result.message = std::move(message);
@@ -572,20 +579,7 @@ ArmPathCheck check_arm_path(const RobotModel& robot, const CollisionModel& colli
   ArmPathCheck result;
   if (path.empty()) return result;
   MotionContext ctx(robot, collision_model, chain);
-  ctx.q = scene.q_robot;
-  ctx.T_world_object = scene.T_world_object;
-  ctx.T_gripper_object = scene.T_gripper_object;
-  ctx.allowed = extra_allowed;
-  ctx.max_link_step_m = settings.max_link_step_m;
-  ctx.max_joint_step_rad = settings.max_joint_step_rad;
-  if (scene.T_gripper_object) {
-    const int object = object_body(collision_model);
-    if (object >= 0) {
-      for (int b : hand_bodies(collision_model, robot, chain)) {
-        ctx.allowed.push_back({b, object, PairRule::kTouch});
-      }
-    }
-  }
+  load_scene(ctx, scene, extra_allowed, settings);
   const auto fail = [&](std::string message) {
     result.free = false;
     result.message = std::move(message);

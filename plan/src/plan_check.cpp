@@ -472,14 +472,14 @@ class Checker {
         const Pose expected =
             link_pose(robot_, kinematics_, arms_[carrier]->tip_link) * T_tip_object;
         const double d = pose_distance(expected, pts[i].T_world_object);
-        if (d > std::max(settings_.match_tolerance, 1e-9))
+        if (d > settings_.carried_tolerance)
           issue(pw, "the carried object is not rigidly held by the " +
                         std::string(to_string(step.arm)) + " gripper (off by " + fmt(d) + ")");
         if (second >= 0) {
           const Pose expected2 =
               link_pose(robot_, kinematics_, arms_[second]->tip_link) * T_tip2_object;
           const double d2 = pose_distance(expected2, pts[i].T_world_object);
-          if (d2 > std::max(settings_.match_tolerance, 1e-9))
+          if (d2 > settings_.carried_tolerance)
             issue(pw, "the carried object is not rigidly held by the " +
                           std::string(to_string(static_cast<Arm>(second))) +
                           " gripper of the two-arm transfer (off by " + fmt(d2) + ")");
@@ -645,6 +645,7 @@ void validate(const PlanCheckSettings& s) {
   non_negative(s.joint_tolerance_rad, "joint_tolerance_rad");
   non_negative(s.velocity_tolerance, "velocity_tolerance");
   non_negative(s.match_tolerance, "match_tolerance");
+  non_negative(s.carried_tolerance, "carried_tolerance");
   non_negative(s.margin_tolerance, "margin_tolerance");
   if (s.friction_edges < 3)
     throw std::invalid_argument("PlanCheckSettings::friction_edges must be >= 3, got " +

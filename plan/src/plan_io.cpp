@@ -21,6 +21,7 @@
 #include "holdfast/model/input_error.hpp"
 #include "holdfast/model/output_file.hpp"
 #include "holdfast/plan/plan_io.hpp"
+#include "json_input.hpp"
 
 namespace holdfast {
 namespace {
@@ -283,68 +284,17 @@ void print_pretty(const ojson& v, int indent, std::string& out) {
 
 // ---- reading -------------------------------------------------------------------------------
 
-std::string index_key(const std::string& where, std::size_t i) {
-  return where + "[" + std::to_string(i) + "]";
-}
+using detail::child_key;
+using detail::index_key;
 
-std::string child_key(const std::string& where, const char* key) {
-  return where.empty() ? std::string(key) : where + "." + key;
-}
-
-class Reader {
+class Reader : public detail::JsonInput {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
-    throw InputError(file_, key, message);
-  }
-
-  /// The value as short JSON text for messages (at most 60 characters). Bounded in depth and
-  /// length: json::dump() would recurse through a hostile 100,000-deep nesting.
-  static std::string show(const json& value) {
-    std::string text;
-    show_into(value, text, 0);
-    if (text.size() > 60) text = text.substr(0, 57) + "...";
-    return text;
-  }
-
-  static void show_into(const json& value, std::string& out, int depth) {
-    if (out.size() > 60) return;
-    if (!value.is_array() && !value.is_object()) {
-      std::string scalar = value.dump();
-      if (scalar.size() > 60) scalar = scalar.substr(0, 60);
-      out += scalar;
-      return;
-    }
-    const bool array = value.is_array();
-    out += array ? '[' : '{';
-    if (depth >= 3 && !value.empty()) {
-      out += "...";
-    } else {
-      bool first = true;
-      for (auto it = value.begin(); it != value.end() && out.size() <= 60; ++it) {
-        if (!first) out += ',';
-        first = false;
-        if (!array) out += json(it.key()).dump() + ':';
-        show_into(*it, out, depth + 1);
-      }
-    }
-    out += array ? ']' : '}';
-  }
+  explicit Reader(std::string file) : JsonInput(std::move(file)) {}
 
   const json& object(const json& v, const std::string& key,
                      std::initializer_list<const char*> allowed) const {
     if (!v.is_object()) fail(key.empty() ? "(document)" : key, "expected an object, got " + show(v));
-    for (auto it = v.begin(); it != v.end(); ++it) {
-      bool known = false;
-      for (const char* name : allowed) known = known || it.key() == name;
-      if (!known) {
-        std::string list;
-        for (const char* name : allowed) list += std::string(list.empty() ? "" : ", ") + name;
-        fail(key.empty() ? it.key() : key + "." + it.key(),
-             "unknown key (expected one of: " + list + ")");
-      }
-    }
+    check_known_keys(v, key, allowed);
     return v;
   }
 
@@ -357,19 +307,6 @@ class Reader {
   const json& array(const json& v, const std::string& key) const {
     if (!v.is_array()) fail(key, "expected an array, got " + show(v));
     return v;
-  }
-
-  double number(const json& v, const std::string& key) const {
-    if (!v.is_number()) fail(key, "expected a number, got " + show(v));
-    const double d = v.get<double>();
-    if (!std::isfinite(d)) fail(key, "expected a finite number, got " + show(v));
-    return d;
-  }
-
-  double non_negative(const json& v, const std::string& key) const {
-    const double d = number(v, key);
-    if (!(d >= 0.0)) fail(key, "expected a number >= 0, got " + show(v));
-    return d;
   }
 
   long long integer(const json& v, const std::string& key, long long lo, long long hi) const {
@@ -409,15 +346,6 @@ class Reader {
     return v.get<bool>();
   }
 
-  template <int N>
-  Eigen::Matrix<double, N, 1> vector(const json& v, const std::string& key) const {
-    if (!v.is_array() || v.size() != static_cast<std::size_t>(N))
-      fail(key, "expected an array of " + std::to_string(N) + " numbers, got " + show(v));
-    Eigen::Matrix<double, N, 1> out;
-    for (int i = 0; i < N; ++i)
-      out[i] = number(v[static_cast<std::size_t>(i)], index_key(key, static_cast<std::size_t>(i)));
-    return out;
-  }
 
   Eigen::Vector3d unit_vector(const json& v, const std::string& key) const {
     const Eigen::Vector3d n = vector<3>(v, key);
@@ -643,18 +571,7 @@ class Reader {
     return s;
   }
 
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
 };
-
-int line_of_offset(const std::string& text, std::size_t offset) {
-  int line = 1;
-  for (std::size_t i = 0; i < offset && i < text.size(); ++i)
-    if (text[i] == '\n') ++line;
-  return line;
-}
 
 void check_cross_references(const Reader& r, const Plan& plan) {
   const int n_ops = static_cast<int>(plan.operations.size());
@@ -725,16 +642,7 @@ void write_plan_file(const Plan& plan, const std::filesystem::path& path) {
 
 Plan parse_plan(const std::string& json_text, const std::string& file_name_for_messages) {
   const std::string& path = file_name_for_messages;
-  json root;
-  try {
-    root = json::parse(json_text);
-  } catch (const json::parse_error& e) {
-    const std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-    throw InputError(path, "", std::string("invalid JSON: ") + e.what(),
-                     line_of_offset(json_text, offset));
-  } catch (const json::exception& e) {
-    throw InputError(path, "", std::string("invalid JSON: ") + e.what());
-  }
+  const json root = detail::parse_json_document(json_text, path);
 
   const Reader r(path);
   r.object(root, "",

@@ -5,51 +5,34 @@
 #include <initializer_list>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "holdfast/model/input_error.hpp"
 #include "holdfast/plan/stability.hpp"
+#include "json_input.hpp"
 
 namespace holdfast {
 namespace {
 
 using nlohmann::json;
 
-class Reader {
+// The shared JSON checks, plus this file's magnitude bound: larger magnitudes overflow the
+// check's products (mass times gravity, lever arm times force); no physical problem in SI
+// units needs them (docs/degenerate-inputs.md).
+class Reader : public detail::JsonInput {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
-    throw InputError(file_, key, message);
-  }
-
-  static std::string show(const json& value) {
-    std::string text = value.dump();
-    if (text.size() > 60) text = text.substr(0, 57) + "...";
-    return text;
-  }
+  explicit Reader(std::string file) : JsonInput(std::move(file), 1e100, "1e100") {}
 
   void only_keys(const json& object, const std::string& where,
                  std::initializer_list<const char*> allowed) const {
-    for (auto it = object.begin(); it != object.end(); ++it) {
-      bool known = false;
-      for (const char* name : allowed) known = known || it.key() == name;
-      if (!known) {
-        std::string list;
-        for (const char* name : allowed) list += std::string(list.empty() ? "" : ", ") + name;
-        fail(join(where, it.key()), "unknown key (expected one of: " + list + ")");
-      }
-    }
-  }
-
-  static std::string join(const std::string& where, const std::string& key) {
-    return where.empty() ? key : where + "." + key;
+    check_known_keys(object, where, allowed);
   }
 
   const json& require(const json& object, const std::string& where, const char* key) const {
     auto it = object.find(key);
-    if (it == object.end()) fail(join(where, key), "missing required key");
+    if (it == object.end()) fail(detail::child_key(where, key), "missing required key");
     return *it;
   }
 
@@ -58,43 +41,10 @@ class Reader {
     return value;
   }
 
-  double number(const json& value, const std::string& key) const {
-    if (!value.is_number()) fail(key, "expected a number, got " + show(value));
-    const double v = value.get<double>();
-    if (!std::isfinite(v)) fail(key, "expected a finite number, got " + show(value));
-    // Larger magnitudes overflow the check's products (mass times gravity, lever arm times
-    // force); no physical problem in SI units needs them (docs/degenerate-inputs.md).
-    if (std::abs(v) > 1e100)
-      fail(key, "expected a number of magnitude at most 1e100, got " + show(value));
-    return v;
-  }
-
-  double non_negative(const json& value, const std::string& key) const {
-    const double v = number(value, key);
-    if (v < 0.0) fail(key, "expected a number >= 0, got " + show(value));
-    return v;
-  }
-
   Eigen::Vector3d vec3(const json& value, const std::string& key) const {
-    if (!value.is_array() || value.size() != 3)
-      fail(key, "expected an array of 3 numbers, got " + show(value));
-    Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i) v[i] = number(value[i], key + "[" + std::to_string(i) + "]");
-    return v;
+    return vector<3>(value, key);
   }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
 };
-
-int line_of_offset(const std::string& text, std::size_t offset) {
-  int line = 1;
-  for (std::size_t i = 0; i < offset && i < text.size(); ++i)
-    if (text[i] == '\n') ++line;
-  return line;
-}
 
 }  // namespace
 
@@ -107,18 +57,7 @@ StabilityProblemFile read_stability_problem(const std::string& path) {
 }
 
 StabilityProblemFile parse_stability_problem(const std::string& text, const std::string& path) {
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
-    // e.what() carries "line L, column C"; the line also goes into InputError's own field.
-    const std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
-    throw InputError(path, "", std::string("invalid JSON: ") + e.what(),
-                     line_of_offset(text, offset));
-  } catch (const json::exception& e) {
-    // e.g. out_of_range 406: a number literal too large for a double (1e999).
-    throw InputError(path, "", std::string("invalid JSON: ") + e.what());
-  }
+  const json root = detail::parse_json_document(text, path);
 
   const Reader r(path);
   StabilityProblemFile out;

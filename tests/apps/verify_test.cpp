@@ -28,7 +28,7 @@ TEST(VerifyCommand, AStablePlanExits0AndWritesTheJsonReport) {
   const ProgramRun r = run_holdfast("verify '" + kPlan + "' --json '" + json + "'");
   EXPECT_EQ(r.exit_code, 0) << r.all;
   EXPECT_TRUE(contains(r.out, "push down")) << r.out;
-  EXPECT_TRUE(contains(r.out, "STABLE: 1 operations (0 unstable), 1 motion steps (0 unstable)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "STABLE: 1 operations (0 unstable), 1 motion steps (0 unstable, 0 slides not replayed)")) << r.out;
   std::ifstream in(json);
   ASSERT_TRUE(in.good()) << json;
   const nlohmann::json report = nlohmann::json::parse(in);

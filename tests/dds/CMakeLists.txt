@@ -43,7 +43,7 @@ set_tests_properties(dds.late_joiner_gets_latched_plans dds.state_stream_10000_c
   PROPERTIES TIMEOUT 120 RESOURCE_LOCK holdfast_dds_work)
 
 # The service in separate processes with the example client: `holdfast serve` with the real
-# planner on a small task (tests/data/dds/press_drill.yaml, coarse, 100 candidates; skipped, not
+# planner on a small task (tests/data/dds/stool_on_stand.yaml, coarse, 100 candidates; skipped, not
 # failed, while the planner finds no plan for it), and the same PlanServer with hand-built plans
 # (holdfast_dds_peer serve-fake) so the plan path is always exercised.
 set(HOLDFAST_DDS_SCENES ${PROJECT_SOURCE_DIR}/tests/data/dds)
@@ -52,7 +52,7 @@ if(TARGET 03_dds_client)
     add_test(NAME dds.serve_${mode}_bad_requests_late_joiner_restart
       COMMAND ${HOLDFAST_NETNS} ${CMAKE_CURRENT_SOURCE_DIR}/serve_client.sh ${mode}
               $<TARGET_FILE:holdfast> $<TARGET_FILE:03_dds_client> $<TARGET_FILE:holdfast_dds_peer>
-              ${HOLDFAST_DDS_WORK} ${HOLDFAST_DDS_SCENES} press_drill 100)
+              ${HOLDFAST_DDS_WORK} ${HOLDFAST_DDS_SCENES} stool_on_stand 100)
     set_tests_properties(dds.serve_${mode}_bad_requests_late_joiner_restart
       PROPERTIES TIMEOUT 600 RESOURCE_LOCK holdfast_dds_work SKIP_RETURN_CODE 77)
   endforeach()
@@ -91,7 +91,7 @@ if(fastrtps_FOUND AND fastcdr_FOUND AND HOLDFAST_FASTDDSGEN)
                 $<TARGET_FILE:holdfast> $<TARGET_FILE:03_dds_client> $<TARGET_FILE:holdfast_dds_peer>
                 $<TARGET_FILE:holdfast_fastdds_subscriber>
                 ${PROJECT_SOURCE_DIR}/dds/config/fastdds-loopback.xml ${HOLDFAST_DDS_WORK}
-                ${HOLDFAST_DDS_SCENES} press_drill 100 50)
+                ${HOLDFAST_DDS_SCENES} stool_on_stand 100 50)
       set_tests_properties(dds.fastdds_interop_${mode}_serve
         PROPERTIES TIMEOUT 900 RESOURCE_LOCK holdfast_dds_work SKIP_RETURN_CODE 77)
     endforeach()

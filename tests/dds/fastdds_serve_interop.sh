@@ -26,7 +26,9 @@ sub=
 for _ in $(seq 100); do grep -q "serve: ready" "$work/fdserve_server.log" && break; sleep 0.1; done
 grep -q "serve: ready" "$work/fdserve_server.log" || fail "server not ready"
 
-"$fast" "$profile" --plans 1 --expect-dir "$dir" --state-id fd-1 --idle-s 5 --no-wall-clock --timeout 600 \
+# --idle-s 30: the dynamic check streams in bursts (a phase's samples after its simulation),
+# seconds apart on a loaded machine.
+"$fast" "$profile" --plans 1 --expect-dir "$dir" --state-id fd-1 --idle-s 30 --no-wall-clock --timeout 600 \
   > "$work/fdserve_sub.log" 2>&1 &
 sub=$!
 for _ in $(seq 100); do grep -q "fastdds: ready" "$work/fdserve_sub.log" && break; sleep 0.1; done

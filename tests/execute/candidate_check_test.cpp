@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_shapes.hpp"
+
 #include "holdfast/model/environment.hpp"
 #include "holdfast/model/object.hpp"
 #include "holdfast/plan/sampler.hpp"
@@ -14,13 +16,7 @@
 namespace holdfast {
 namespace {
 
-PlacedShape box(const std::string& name, const Eigen::Vector3d& size_m, const Eigen::Vector3d& at_m) {
-  PlacedShape s;
-  s.name = name;
-  s.shape = BoxShape{size_m};
-  s.T_parent_shape.translation() = at_m;
-  return s;
-}
+using test::box;
 
 // A 0.50 x 0.40 x 0.01 m board of 0.25 kg overhanging a table's +x edge (x = 1.20 m) by 0.10 m,
 // a fingertip pressing its top face 0.35 m inside the edge, and a 40 N push down on the overhang

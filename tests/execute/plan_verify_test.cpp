@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_shapes.hpp"
+
 #include "holdfast/model/scene_loader.hpp"
 #include "holdfast/plan/sampler.hpp"
 #include "holdfast/plan/stability.hpp"
@@ -13,13 +15,7 @@
 namespace holdfast {
 namespace {
 
-PlacedShape box(const std::string& name, const Eigen::Vector3d& size_m, const Eigen::Vector3d& at_m) {
-  PlacedShape s;
-  s.name = name;
-  s.shape = BoxShape{size_m};
-  s.T_parent_shape.translation() = at_m;
-  return s;
-}
+using test::box;
 
 int face_of(const ObjectModel& object, BoxSide side) {
   for (std::size_t f = 0; f < object.faces().size(); ++f) {

@@ -2,18 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "test_shapes.hpp"
+
 #include "holdfast/execute/simulation.hpp"
 
 namespace holdfast {
 namespace {
 
-PlacedShape box(const std::string& name, const Eigen::Vector3d& size_m, const Eigen::Vector3d& at_m) {
-  PlacedShape s;
-  s.name = name;
-  s.shape = BoxShape{size_m};
-  s.T_parent_shape.translation() = at_m;
-  return s;
-}
+using test::box;
 
 TEST(SceneBuilders, BoardOnTableFromTheSceneModels) {
   const ObjectModel board = ObjectModel::from_mass(

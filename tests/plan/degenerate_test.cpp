@@ -19,6 +19,7 @@
 #include "apps/program.hpp"
 #include "holdfast/model/input_error.hpp"
 #include "holdfast/plan/stability.hpp"
+#include "plan/stability_fixtures.hpp"
 
 namespace holdfast {
 namespace {
@@ -26,27 +27,8 @@ namespace {
 constexpr double kG = 9.81;
 const std::filesystem::path kData = std::filesystem::path(HOLDFAST_TEST_DATA_DIR) / "degenerate";
 
-PointContact contact(Eigen::Vector3d p, Eigen::Vector3d n, double mu,
-                     std::optional<double> max_N = std::nullopt) {
-  PointContact c;
-  c.position_m = p;
-  c.normal = n.normalized();
-  c.mu = mu;
-  c.max_normal_force_N = max_N;
-  return c;
-}
-
-// A 0.2 x 0.2 m footprint on its four bottom corners, COM 0.05 m above the table; the
-// operation acts at the COM. Tipping under a horizontal push F at the COM: F <= m g 0.1 / 0.05.
-StabilityProblem box_on_table(double mass_kg, double mu) {
-  StabilityProblem p;
-  p.mass_kg = mass_kg;
-  p.com_m = {0.0, 0.0, 0.05};
-  for (double x : {-0.1, 0.1})
-    for (double y : {-0.1, 0.1}) p.contacts.push_back(contact({x, y, 0.0}, {0, 0, 1}, mu));
-  p.point_m = p.com_m;
-  return p;
-}
+using test::box_on_table;
+using test::contact;
 
 StabilityResult check(const StabilityProblem& p) {
   return check_stability(p, StabilitySettings{}, StabilityQuery{true, true});

@@ -353,21 +353,25 @@ TEST_F(PlanCheck, StructuralPairsAgreeWithThePlannersCollisionRule) {
   EXPECT_EQ(ours, planner_extra);
 }
 
-// A plan made by the planner itself (plan_task, Alg. 1) on the paper's first task at the
-// scene's size passes the independent re-check, also after a trip through plan.json.
-TEST(PlanCheckPlanner, APlannedRectangleCutPasses) {
+// A plan made by the planner itself (plan_task, Alg. 1) passes the independent re-check, also
+// after a trip through plan.json: the stool task on a narrow stand (examples/scenes/
+// stool_on_stand.yaml: presses, grasps, slides), and, once it plans (issue 6), the paper's first
+// task (skipped until then, saying why).
+void expect_planned_plan_passes(const std::string& scene_name, std::size_t candidates,
+                                bool may_skip) {
   const Scene scene =
-      load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/rectangle_cut.yaml");
+      load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" + scene_name + ".yaml");
   const RobotModel robot = load_urdf_file(scene.urdf_path.string());
   PlannerOptions options;
-  options.seed = 1;  // the scene's medium size (coarse has an impossible operation)
+  options.seed = 1;
+  options.target_count = candidates;
   options.run_baseline = false;
   const PlanResult result = plan_task(scene, robot, options);
-  // The planner is being finished in parallel (issue 6); until it plans this task the re-check
-  // has nothing to check, and says so rather than failing.
-  if (!result.ok())
+  if (!result.ok() && may_skip)
     GTEST_SKIP() << "the planner gives no plan yet: " << to_string(result.status) << ": "
                  << result.message;
+  ASSERT_TRUE(result.ok()) << to_string(result.status) << ": " << result.message;
+  ASSERT_GE(result.plan.trajectories.size(), 1u);
   const Plan plan = parse_plan(plan_to_json(result.plan), "planned.json");
   const PlanCheckReport r = check_plan(plan, scene, robot);
   std::string all;
@@ -377,6 +381,14 @@ TEST(PlanCheckPlanner, APlannedRectangleCutPasses) {
   EXPECT_EQ(r.margins_checked, static_cast<long long>(scene.task.operations.size()));
   std::fprintf(stderr, "planned: %zu configurations, %lld waypoints, %lld dense states\n",
                plan.configurations.size(), r.waypoints_checked, r.states_checked);
+}
+
+TEST(PlanCheckPlanner, APlannedStoolOnAStandPasses) {
+  expect_planned_plan_passes("stool_on_stand", 200, false);
+}
+
+TEST(PlanCheckPlanner, APlannedRectangleCutPasses) {
+  expect_planned_plan_passes("rectangle_cut", 0, true);  // the scene's medium size
 }
 
 TEST_F(PlanCheck, RejectsBadSettings) {

@@ -20,43 +20,38 @@
 #include "holdfast/model/task.hpp"
 #include "holdfast/plan/sampler.hpp"
 #include "holdfast/plan/stability.hpp"
+#include "test_shapes.hpp"
 
 namespace holdfast {
 namespace {
 
-PlacedShape make_box(const std::string& name, const Eigen::Vector3d& size, const Eigen::Vector3d& centre) {
-  PlacedShape b;
-  b.name = name;
-  b.shape = BoxShape{size};
-  b.T_parent_shape.translation() = centre;
-  return b;
-}
+using test::box;
 
 ObjectModel make_board(double thickness = 0.01) {
-  return ObjectModel::from_mass("board", {make_box("board", {0.30, 0.20, thickness}, Eigen::Vector3d::Zero())},
+  return ObjectModel::from_mass("board", {box("board", {0.30, 0.20, thickness}, Eigen::Vector3d::Zero())},
                                 0.2, Material{"foam", 0.5});
 }
 
 // A table whose top is at z = -0.10, in front of Baxter.
 EnvironmentModel flat_table() {
-  Structure t{"table", {"wood", 0.4}, {make_box("top", {0.5, 1.0, 0.05}, {0.75, 0.0, -0.125})}};
+  Structure t{"table", {"wood", 0.4}, {box("top", {0.5, 1.0, 0.05}, {0.75, 0.0, -0.125})}};
   return EnvironmentModel({t});
 }
 
 // An L: shelf top at z = -0.10 with an upright at its far end (near face at x = 0.90).
 EnvironmentModel l_shape() {
   Structure l{"l", {"plywood", 0.4},
-              {make_box("shelf", {0.4, 0.8, 0.05}, {0.70, 0.0, -0.125}),
-               make_box("upright", {0.05, 0.8, 0.25}, {0.925, 0.0, -0.025})}};
+              {box("shelf", {0.4, 0.8, 0.05}, {0.70, 0.0, -0.125}),
+               box("upright", {0.05, 0.8, 0.25}, {0.925, 0.0, -0.025})}};
   return EnvironmentModel({l});
 }
 
 // A U: two blocks, tops at z = -0.10, with a 0.10 m gap between y = -0.05 and y = 0.05.
 EnvironmentModel u_shape() {
   Structure u{"u", {"plywood", 0.4},
-              {make_box("left", {0.4, 0.3, 0.1}, {0.7, 0.20, -0.15}),
-               make_box("right", {0.4, 0.3, 0.1}, {0.7, -0.20, -0.15}),
-               make_box("base", {0.4, 0.7, 0.05}, {0.7, 0.0, -0.225})}};
+              {box("left", {0.4, 0.3, 0.1}, {0.7, 0.20, -0.15}),
+               box("right", {0.4, 0.3, 0.1}, {0.7, -0.20, -0.15}),
+               box("base", {0.4, 0.7, 0.05}, {0.7, 0.0, -0.225})}};
   return EnvironmentModel({u});
 }
 
@@ -241,7 +236,7 @@ TEST(Sites, GraspSitesRespectTheGripperOpening) {
   EXPECT_FALSE(thin.press.empty());
   // A 5 cm thick block is wider than the gripper opens (38.7 mm): no grasp site.
   const ObjectModel block = ObjectModel::from_mass(
-      "block", {make_box("b", {0.30, 0.20, 0.05}, Eigen::Vector3d::Zero())}, 1.0, Material{"foam", 0.5});
+      "block", {box("b", {0.30, 0.20, 0.05}, Eigen::Vector3d::Zero())}, 1.0, Material{"foam", 0.5});
   EXPECT_TRUE(make_sites(block, g, 0.05, 0.02).grasp.empty());
   EXPECT_THROW((void)make_sites(block, g, 0.0, 0.02), std::invalid_argument);
 }
@@ -652,7 +647,7 @@ TEST_F(SamplerWithRobot, UnreachableTableKeepsNothingWithTheRobot) {
   // A table 3 m in front of the robot: every robot contact is out of reach; only candidates
   // without robot contact (that rest stably alone) can be kept.
   const ObjectModel board = make_board();
-  Structure t{"far_table", {"wood", 0.4}, {make_box("top", {0.5, 1.0, 0.05}, {3.0, 0.0, -0.125})}};
+  Structure t{"far_table", {"wood", 0.4}, {box("top", {0.5, 1.0, 0.05}, {3.0, 0.0, -0.125})}};
   const EnvironmentModel env({t});
   const TaskModel task = board_task(board);
   SamplerInputs in{board, env, task, robot_};

@@ -9,31 +9,15 @@
 
 #include <gtest/gtest.h>
 
+#include "plan/stability_fixtures.hpp"
+
 namespace holdfast {
 namespace {
 
 constexpr double kG = 9.81;
 
-PointContact contact(Eigen::Vector3d p, Eigen::Vector3d n, double mu,
-                     std::optional<double> max_N = std::nullopt) {
-  PointContact c;
-  c.position_m = p;
-  c.normal = n.normalized();
-  c.mu = mu;
-  c.max_normal_force_N = max_N;
-  return c;
-}
-
-// A 0.2 x 0.2 box footprint (COM 0.05 above the table) on its four bottom corners.
-StabilityProblem box_on_table(double mass_kg, double mu) {
-  StabilityProblem p;
-  p.mass_kg = mass_kg;
-  p.com_m = {0.0, 0.0, 0.05};
-  for (double x : {-0.1, 0.1})
-    for (double y : {-0.1, 0.1}) p.contacts.push_back(contact({x, y, 0.0}, {0, 0, 1}, mu));
-  p.point_m = p.com_m;
-  return p;
-}
+using test::box_on_table;
+using test::contact;
 
 // Checks Eq. 2b and the pyramid/limit constraints of a returned distribution.
 void expect_valid_distribution(const StabilityProblem& p, const StabilityResult& r, int k) {

@@ -112,6 +112,10 @@ struct MotionVerdict {
   Arm arm = Arm::left;
   double drift_m = 0.0, rotation_rad = 0.0;
   bool stable = false;
+  /// false: the step was not simulated (a slide of the object along its support: the replay has
+  /// no model of fingertips dragging the object over a support yet); `stable` is then false too
+  /// and `message` says so, so a plan with slides never verifies as all stable.
+  bool replayed = true;
   std::string message;
 };
 

@@ -23,6 +23,10 @@ struct PlanCheckSettings {
   double joint_tolerance_rad = 1e-6;        ///< slack on position limits
   double velocity_tolerance = 1e-6;         ///< relative slack on velocity limits
   double match_tolerance = 1e-6;            ///< start/end vs configuration (rad, m)
+  /// A carried object must stay this close (m, rad) to where it sits in the carrying gripper:
+  /// the planner's IK solutions for grasp poses along a transfer are accurate to the IK
+  /// tolerance (1e-4 m, inverse_kinematics.hpp defaults), not to machine precision.
+  double carried_tolerance = 1e-4;
   double margin_tolerance = 1e-6;           ///< re-solved margin vs the plan's
   int friction_edges = 8;
   /// Finger joints from a jaw opening: finger = (opening - gripper_closed_gap_m) / 2, clamped to
