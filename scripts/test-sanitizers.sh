@@ -10,6 +10,9 @@
 # The cut that keeps this build affordable:
 #  * RelWithDebInfo (-O2 -g: line numbers in the reports, tests not slowed further by -O0);
 #  * no benchmarks, no fuzzers (they have their own ASan build: scripts/fuzz.sh);
+#  * Simulation.CvodeAgreesWithSimbodyCPodes excluded: Simbody's own CPodes integrator (the
+#    cross-check, not holdfast's) aborts on an assertion inside Debian's libSimTKmath
+#    (nvector_SimTK.h: !treatAsConst) in this build only; the Release suite runs it.
 #  * one test excluded: package.consumer_builds_against_installed_holdfast installs the
 #    (ASan-instrumented) static libraries and builds a consumer without the sanitizer runtime,
 #    which cannot link; it tests the installed package, not code, and runs in the Release suite.
@@ -35,7 +38,8 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 cd "$build"
 status=0
 ctest --output-on-failure -j"$jobs" --timeout 1800 \
-  -E '^package\.consumer_builds_against_installed_holdfast$' || status=$?
+  -E '^(package\.consumer_builds_against_installed_holdfast|Simulation\.CvodeAgreesWithSimbodyCPodes)$' \
+  || status=$?
 end=$(date +%s)
 echo "test-sanitizers: build $((built - start)) s, tests $((end - built)) s, total $((end - start)) s, ctest exit $status"
 exit "$status"

@@ -17,7 +17,11 @@ sleep 0.5  # the Fast DDS reader joins late: the Plans must come from the durabi
 
 # The expected plans, as "path value" lines (tests/dds/plan_dump.hpp) from holdfast's own types.
 "$peer" expect-synthetic --plans "$plans" --dir "$work/interop" || fail "writing the expected plans"
-"$fast" "$profile" --plans "$plans" --states "$states" --synthetic --expect-dir "$work/interop" \
+# Fast DDS 2.9 (Debian's libfastrtps) frees its RTPSReader with the wrong size in its own
+# destructor, which AddressSanitizer reports as new-delete-type-mismatch when the subscriber exits
+# (sanitizer build only); that one check is off for the Fast DDS process, nowhere else.
+fast_env="ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}new_delete_type_mismatch=0"
+env "$fast_env" "$fast" "$profile" --plans "$plans" --states "$states" --synthetic --expect-dir "$work/interop" \
   --timeout 60 > "$work/interop_sub.log" 2>&1 || fail "Fast DDS subscriber"
 [ "$(grep -c "fastdds: plan plan-[0-9]* ok" "$work/interop_sub.log")" = "$plans" ] || fail "plans not compared"
 for _ in $(seq 100); do grep -q "states published and acknowledged" "$work/interop_pub.log" && break; sleep 0.1; done

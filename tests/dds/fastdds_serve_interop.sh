@@ -26,9 +26,13 @@ sub=
 for _ in $(seq 100); do grep -q "serve: ready" "$work/fdserve_server.log" && break; sleep 0.1; done
 grep -q "serve: ready" "$work/fdserve_server.log" || fail "server not ready"
 
+# Fast DDS 2.9 (Debian's libfastrtps) frees its RTPSReader with the wrong size in its own
+# destructor, which AddressSanitizer reports as new-delete-type-mismatch when the subscriber exits
+# (sanitizer build only); that one check is off for the Fast DDS process, nowhere else.
+fast_env="ASAN_OPTIONS=${ASAN_OPTIONS:+$ASAN_OPTIONS:}new_delete_type_mismatch=0"
 # --idle-s 30: the dynamic check streams in bursts (a phase's samples after its simulation),
 # seconds apart on a loaded machine.
-"$fast" "$profile" --plans 1 --expect-dir "$dir" --state-id fd-1 --idle-s 30 --no-wall-clock --timeout 600 \
+env "$fast_env" "$fast" "$profile" --plans 1 --expect-dir "$dir" --state-id fd-1 --idle-s 30 --no-wall-clock --timeout 600 \
   > "$work/fdserve_sub.log" 2>&1 &
 sub=$!
 for _ in $(seq 100); do grep -q "fastdds: ready" "$work/fdserve_sub.log" && break; sleep 0.1; done
@@ -65,7 +69,7 @@ n_client=$(grep -o "states received: [0-9]*" "$work/fdserve_client.log" | grep -
 
 # A late Fast DDS joiner gets the latched plan and compares it itself.
 rm -f "$dir/fd-1.fastdds.txt"
-"$fast" "$profile" --plans 1 --expect-dir "$dir" --timeout 30 > "$work/fdserve_late.log" 2>&1 || fail "late Fast DDS joiner"
+env "$fast_env" "$fast" "$profile" --plans 1 --expect-dir "$dir" --timeout 30 > "$work/fdserve_late.log" 2>&1 || fail "late Fast DDS joiner"
 grep -q "fastdds: plan fd-1 ok" "$work/fdserve_late.log" || fail "late joiner did not compare"
 
 kill -TERM "$srv"; wait "$srv" || fail "server exit code"
