@@ -484,17 +484,22 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
     motion_totals();
   };
 
+  // Alg. 1 ran out of sequences: the plan keeps q0 only.
+  auto no_feasible_sequence = [&](const std::string& message) {
+    stop_motion_stage();
+    plan.configurations.resize(1);
+    plan.segments.clear();
+    plan.trajectories.clear();
+    stats.configuration_changes = 0;
+    return finish(PlanStatus::no_feasible_sequence, message);
+  };
+
   for (;;) {
     if (!current.found()) {
-      stop_motion_stage();
-      plan.configurations.resize(1);
-      plan.segments.clear();
-      plan.trajectories.clear();
-      stats.configuration_changes = 0;
-      return finish(PlanStatus::no_feasible_sequence,
-                    "no feasible sequence: every sequence of stable configurations needs a "
-                    "configuration change that could not be planned (" + removal_text() +
-                        ", " + std::to_string(stats.searches) + " searches):" + failure_list());
+      return no_feasible_sequence(
+          "no feasible sequence: every sequence of stable configurations needs a configuration "
+          "change that could not be planned (" +
+          removal_text() + ", " + std::to_string(stats.searches) + " searches):" + failure_list());
     }
     const std::vector<std::pair<int, int>> changes = changes_of(current);
     std::vector<std::pair<int, int>> pending;
@@ -590,16 +595,10 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
       ++stats.removed_links;
     }
     if (stats.removed_links > options.max_removed_links) {
-      stop_motion_stage();
-      plan.configurations.resize(1);
-      plan.segments.clear();
-      plan.trajectories.clear();
-      stats.configuration_changes = 0;
-      return finish(PlanStatus::no_feasible_sequence,
-                    "no feasible sequence: gave up after " + removal_text() +
-                        " (max_removed_links " +
-                        std::to_string(options.max_removed_links) +
-                        "); changes that could not be planned:" + failure_list());
+      return no_feasible_sequence("no feasible sequence: gave up after " + removal_text() +
+                                  " (max_removed_links " +
+                                  std::to_string(options.max_removed_links) +
+                                  "); changes that could not be planned:" + failure_list());
     }
     const auto search_start = Clock::now();
     current = sequence.graph.search(search_options);  // Alg. 1 line 3 again
