@@ -17,6 +17,7 @@ holdfast_module(NAME plan
     src/sampler.cpp
     src/sampler_reach.cpp
     src/arm_motion.cpp
+    src/slide_path.cpp
     src/manipulation.cpp
     src/plan.cpp
     src/plan_io.cpp

@@ -154,6 +154,7 @@ dds_sequence_holdfast_RobotContact to_idl_robot(const std::vector<RobotContact>&
       po.mu = p.mu;
       po.max_normal_force_given = p.max_normal_force_N.has_value();
       po.max_normal_force_N = p.max_normal_force_N.value_or(0.0);
+      po.limit_group = p.limit_group;
     }
     o.max_normal_force_N = c.max_normal_force_N;
     o.mu = c.mu;
@@ -178,6 +179,7 @@ void from_idl_robot(const dds_sequence_holdfast_RobotContact& in, std::vector<Ro
       po.mu = p.mu;
       po.max_normal_force_N =
           p.max_normal_force_given ? std::optional<double>(p.max_normal_force_N) : std::nullopt;
+      po.limit_group = p.limit_group;
     }
     o.max_normal_force_N = c.max_normal_force_N;
     o.mu = c.mu;

@@ -33,6 +33,44 @@ Eigen::Matrix3d frame_with_z(const Eigen::Vector3d& z) {
 
 }  // namespace
 
+std::vector<PadFootprint> pad_footprints(const RobotContact& contact, double pad_face_m) {
+  std::vector<PadFootprint> out;
+  const auto& pts = contact.points_object;
+  for (std::size_t first = 0; first < pts.size(); ++first) {
+    const int group = pts[first].limit_group;
+    bool seen = false;
+    for (std::size_t j = 0; j < first && group >= 0; ++j) seen = seen || pts[j].limit_group == group;
+    if (seen) continue;
+    std::vector<Eigen::Vector3d> members;
+    for (std::size_t i = first; i < pts.size(); ++i) {
+      if (i == first || (group >= 0 && pts[i].limit_group == group))
+        members.push_back(pts[i].position_m);
+      if (group < 0) break;
+    }
+    PadFootprint pad;
+    pad.normal_object = pts[first].normal.normalized();
+    const Eigen::Vector3d& n = pad.normal_object;
+    for (const Eigen::Vector3d& m : members) pad.centre_object_m += m;
+    pad.centre_object_m /= static_cast<double>(members.size());
+    pad.axis_x_object = frame_with_z(n).col(0);
+    if (members.size() >= 2) {
+      const Eigen::Vector3d d = members[1] - members[0];
+      const Eigen::Vector3d in_plane = d - d.dot(n) * n;
+      if (in_plane.norm() > 1e-9) pad.axis_x_object = in_plane.normalized();
+    }
+    const Eigen::Vector3d axis_y = n.cross(pad.axis_x_object);
+    double hx = 0.0, hy = 0.0;
+    for (const Eigen::Vector3d& m : members) {
+      hx = std::max(hx, std::abs((m - pad.centre_object_m).dot(pad.axis_x_object)));
+      hy = std::max(hy, std::abs((m - pad.centre_object_m).dot(axis_y)));
+    }
+    pad.size_x_m = std::max(2.0 * hx, pad_face_m);
+    pad.size_y_m = std::max(2.0 * hy, pad_face_m);
+    out.push_back(pad);
+  }
+  return out;
+}
+
 void validate_candidate_pad_settings(const CandidatePadSettings& p) {
   if (!(p.pad_face_m > 0.0)) fail("pad_face_m", p.pad_face_m, "> 0");
   if (!(p.pad_thickness_m > 0.0)) fail("pad_thickness_m", p.pad_thickness_m, "> 0");
@@ -62,7 +100,6 @@ PhysicsScene physics_scene_from_candidate(
   if (!pads.include_robot_contacts) return scene;
   // Pads start at their equilibrium penetration d = F / (k A) under the commanded force.
   const double k = resolve_contact(scene).stiffness_N_per_m3;
-  const double area_m2 = pads.pad_face_m * pads.pad_face_m;
   const Pose& T_wo = candidate.T_world_object;
   for (std::size_t c = 0; c < candidate.profile.robot.size(); ++c) {
     const RobotContact& contact = candidate.profile.robot[c];
@@ -73,16 +110,21 @@ PhysicsScene physics_scene_from_candidate(
     const double limit_N = pads.force_fraction * contact.max_normal_force_N;
     std::function<double(double)> force = [limit_N](double) { return limit_N; };
     if (!robot_force_N.empty() && robot_force_N[c]) force = robot_force_N[c];
-    const double depth_m = std::max(0.0, force(0.0)) / (k * area_m2);
-    for (std::size_t i = 0; i < contact.points_object.size(); ++i) {
-      const PointContact& point = contact.points_object[i];
-      const Eigen::Vector3d n_world = (T_wo.linear() * point.normal).normalized();  // into object
-      const Eigen::Vector3d p_world = T_wo * point.position_m;
+    const std::vector<PadFootprint> footprints = pad_footprints(contact, pads.pad_face_m);
+    for (std::size_t i = 0; i < footprints.size(); ++i) {
+      const PadFootprint& foot = footprints[i];
+      const double depth_m =
+          std::max(0.0, force(0.0)) / (k * foot.size_x_m * foot.size_y_m);
+      const Eigen::Vector3d n_world = (T_wo.linear() * foot.normal_object).normalized();  // into object
+      const Eigen::Vector3d x_world = T_wo.linear() * foot.axis_x_object;
+      const Eigen::Vector3d p_world = T_wo * foot.centre_object_m;
       PhysicsFingerPad pad;
       pad.name = std::string(to_string(contact.arm)) + "_" + to_string(contact.kind) + "_" +
                  std::to_string(i);
-      pad.size_m = Eigen::Vector3d(pads.pad_face_m, pads.pad_face_m, pads.pad_thickness_m);
-      pad.T_world_pad.linear() = frame_with_z(n_world);
+      pad.size_m = Eigen::Vector3d(foot.size_x_m, foot.size_y_m, pads.pad_thickness_m);
+      pad.T_world_pad.linear().col(0) = x_world;
+      pad.T_world_pad.linear().col(1) = n_world.cross(x_world);
+      pad.T_world_pad.linear().col(2) = n_world;
       // The pad's +z face lies depth_m inside the object's surface at the contact point.
       pad.T_world_pad.translation() = p_world - (0.5 * pads.pad_thickness_m - depth_m) * n_world;
       pad.press_direction_world = n_world;
@@ -93,7 +135,7 @@ PhysicsScene physics_scene_from_candidate(
       if (contact.kind == RobotContactKind::grasp) {
         pad.kp_N_per_m = pads.grasp_kp_N_per_m;  // set point 0: where it started
         pad.kd_N_s_per_m = pads.grasp_kd_N_s_per_m;
-        // A finger pushes at most with the gripper's force limit (the QP's per-point bound).
+        // A finger pushes at most with the gripper's force limit (the QP's per-pad bound).
         if (pads.cap_grasp_at_limit) pad.max_drive_force_N = contact.max_normal_force_N;
       } else {
         pad.kp_N_per_m = 0.0;

@@ -453,15 +453,14 @@ struct Run {
       // Pads of a closing grasp follow the squeeze in to its equilibrium penetration; pads of an
       // opening contact back off.
       const ResolvedContact rc = resolve_contact(physics);
-      const double area = settings.pads.pad_face_m * settings.pads.pad_face_m;
       std::size_t pad = 0;
       for (std::size_t c = 0; c < all.size(); ++c) {
         const double F = settings.pads.force_fraction * all[c].max_normal_force_N;
-        const double depth = F / (rc.stiffness_N_per_m3 * area);
         const bool is_closing = closing != nullptr && c + 1 == all.size();
         const bool is_opening = opening != nullptr && all[c].arm == step.arm;
-        for (std::size_t i = 0; i < all[c].points_object.size(); ++i, ++pad) {
-          PhysicsFingerPad& p = physics.pads.at(pad);
+        for (const PadFootprint& foot : pad_footprints(all[c], settings.pads.pad_face_m)) {
+          const double depth = F / (rc.stiffness_N_per_m3 * foot.size_x_m * foot.size_y_m);
+          PhysicsFingerPad& p = physics.pads.at(pad++);
           if (is_closing) {
             p.position_m = [depth, t_close, change](double time) {
               return depth * std::clamp((time - t_close) / change, 0.0, 1.0);

@@ -27,6 +27,8 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include "ompl_seeded.hpp"
+
 #include "holdfast/model/input_error.hpp"
 #include "holdfast/model/scene_collision.hpp"
 
@@ -34,6 +36,10 @@ namespace holdfast {
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
+using detail::quiet_ompl_once;
+using detail::SeededRRTConnect;
+using detail::SeededSampler;
+using detail::SeededSimplifier;
 
 const char* to_string(ArmMotionStatus status) {
   switch (status) {
@@ -319,35 +325,6 @@ class EdgeValidator final : public ob::MotionValidator {
 };
 
 // OMPL's components with their RNGs seeded locally (see the header on determinism).
-class SeededSampler final : public ob::RealVectorStateSampler {
- public:
-  SeededSampler(const ob::StateSpace* space, std::uint_fast32_t seed)
-      : ob::RealVectorStateSampler(space) {
-    rng_.setLocalSeed(seed);
-  }
-};
-
-class SeededRRTConnect final : public og::RRTConnect {
- public:
-  SeededRRTConnect(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed)
-      : og::RRTConnect(si) {
-    rng_.setLocalSeed(seed);
-  }
-};
-
-class SeededSimplifier final : public og::PathSimplifier {
- public:
-  SeededSimplifier(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed)
-      : og::PathSimplifier(si) {
-    rng_.setLocalSeed(seed);
-  }
-};
-
-void quiet_ompl_once() {
-  static std::once_flag once;
-  std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); });
-}
-
 ArmVector velocity_limits(const RobotModel& robot, const ArmChain& chain, double scale) {
   ArmVector v;
   for (int i = 0; i < ArmChain::kDof; ++i) {

@@ -1,5 +1,6 @@
 #include "holdfast/plan/candidate.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -46,16 +47,23 @@ void build_stability_problem(const ContactProfile& profile,
       c.normal = -face.normal;  // the support pushes into the object
       c.mu = env.mu;
       c.max_normal_force_N.reset();
+      c.limit_group = -1;
     }
   }
+  // A robot contact's limit groups (its pads) are numbered apart from the other contact's.
+  int group_base = 0;
   for (const RobotContact& rob : profile.robot) {
+    int groups = 0;
     for (const PointContact& p : rob.points_object) {
       PointContact& c = problem.contacts[k++];
       c.position_m = p.position_m;
       c.normal = p.normal;
       c.mu = rob.mu;
       c.max_normal_force_N = rob.max_normal_force_N;
+      c.limit_group = p.limit_group < 0 ? -1 : group_base + p.limit_group;
+      groups = std::max(groups, p.limit_group + 1);
     }
+    group_base += groups;
   }
 
   // Eq. 1 / Eq. 2b: R(p) f — the operation's wrench in the object frame, applied at p's origin;

@@ -344,23 +344,37 @@ std::vector<PlacedShape> gripper_shapes(const GripperGeometry& g, double opening
 
 RobotContact grasp_contact(const GraspSite& site, int site_index, Arm arm,
                            const ObjectModel& object, const GripperGeometry& gripper) {
-  const Eigen::Vector3d n_a = object.faces().at(static_cast<std::size_t>(site.face_a)).normal;
+  const BoxFace& face_a = object.faces().at(static_cast<std::size_t>(site.face_a));
   RobotContact contact;
   contact.arm = arm;
   contact.kind = RobotContactKind::grasp;
   contact.site = site_index;
   contact.max_normal_force_N = gripper.grip_force_limit_N;
   contact.mu = gripper.pad_mu;
-  PointContact pa, pb;
-  pa.position_m = site.pad_a_object_m;
-  pa.normal = -n_a;  // the pad on face a pushes into the object
-  pb.position_m = site.pad_b_object_m;
-  pb.normal = n_a;
-  for (PointContact* p : {&pa, &pb}) {
-    p->mu = gripper.pad_mu;
-    p->max_normal_force_N = gripper.grip_force_limit_N;
+  // Each pad is its patch (pad_width_m along the edge x pad_length_m along the approach),
+  // centred on the pad centre and kept on the face: its four corners, one limit group per pad
+  // (the finger's force limit is the patch's total, Eq. 2 with a shared bound).
+  const bool along_u = site.edge < 2;
+  const double half_across = along_u ? face_a.half_extents_m.x() : face_a.half_extents_m.y();
+  const double half_along = along_u ? face_a.half_extents_m.y() : face_a.half_extents_m.x();
+  const double hw = std::min(0.5 * gripper.pad_width_m, half_along);
+  const double hl = std::max(0.0, std::min({0.5 * gripper.pad_length_m, gripper.pad_depth_m,
+                                            2.0 * half_across - gripper.pad_depth_m}));
+  const Eigen::Vector3d x_edge = site.T_object_gripper.linear().col(0);
+  const Eigen::Vector3d z_in = site.T_object_gripper.linear().col(2);
+  contact.points_object.clear();
+  for (int pad = 0; pad < 2; ++pad) {
+    const Eigen::Vector3d centre = pad == 0 ? site.pad_a_object_m : site.pad_b_object_m;
+    for (int corner = 0; corner < 4; ++corner) {
+      PointContact p;
+      p.position_m = centre + ((corner & 1) ? hw : -hw) * x_edge + ((corner & 2) ? hl : -hl) * z_in;
+      p.normal = pad == 0 ? Eigen::Vector3d(-face_a.normal) : face_a.normal;  // into the object
+      p.mu = gripper.pad_mu;
+      p.max_normal_force_N = gripper.grip_force_limit_N;
+      p.limit_group = pad;
+      contact.points_object.push_back(p);
+    }
   }
-  contact.points_object = {pa, pb};
   return contact;
 }
 

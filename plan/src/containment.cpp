@@ -285,7 +285,8 @@ bool robot_contact_equal(const RobotContact& a, const RobotContact& b,
     const PointContact& p = a.points_object[k];
     const PointContact& q = b.points_object[k];
     if (!((p.position_m - q.position_m).cwiseAbs().maxCoeff() <= s.value_tolerance) ||
-        !((p.normal - q.normal).cwiseAbs().maxCoeff() <= s.value_tolerance)) {
+        !((p.normal - q.normal).cwiseAbs().maxCoeff() <= s.value_tolerance) ||
+        p.limit_group != q.limit_group) {
       return false;
     }
   }
@@ -352,6 +353,7 @@ void append_robot_contact_key(std::string& key, const RobotContact& c) {
   for (const PointContact& p : c.points_object) {
     for (int i = 0; i < 3; ++i) append_value(key, p.position_m[i]);
     for (int i = 0; i < 3; ++i) append_value(key, p.normal[i]);
+    append_value(key, p.limit_group);
   }
 }
 

@@ -73,6 +73,14 @@ void validate(const ManipulationSettings& s) {
   require(s.transfer_options >= 1, "transfer_options", s.transfer_options, ">= 1");
   require(s.transfer_site_tries >= 0, "transfer_site_tries", s.transfer_site_tries, ">= 0");
   require(s.dual_site_tries >= 0, "dual_site_tries", s.dual_site_tries, ">= 0 (0: no two-arm carry)");
+  require(s.overhang_tries >= 0, "overhang_tries", s.overhang_tries, ">= 0 (0: no rest placements for a lift)");
+  require(s.slide_waypoints >= 0, "slide_waypoints", s.slide_waypoints, ">= 0 (0: slides in one leg)");
+  require(positive(s.slide_leg_max_m), "slide_leg_max_m", s.slide_leg_max_m, "> 0");
+  require(positive(s.slide_leg_max_rad), "slide_leg_max_rad", s.slide_leg_max_rad, "> 0");
+  require(std::isfinite(s.slide_end_zone_m) && s.slide_end_zone_m >= 0.0, "slide_end_zone_m",
+          s.slide_end_zone_m, ">= 0");
+  require(s.overhang_step_m > 0.0, "overhang_step_m", s.overhang_step_m, "> 0");
+  require(s.overhang_max_m >= 0.0, "overhang_max_m", s.overhang_max_m, ">= 0");
   require(s.dual_options >= 1, "dual_options", s.dual_options, ">= 1");
   require(positive(s.dual_max_joint_step_rad), "dual_max_joint_step_rad", s.dual_max_joint_step_rad,
           "> 0");
@@ -212,6 +220,116 @@ class Planner {
                             problem_);
     ++result_.stability_solves;
     return check_stability(problem_, s_.stability, stability_ws_).stable();
+  }
+
+  // Does the object rest at T alone on the supports (Eq. 2, gravity) without entering a
+  // structure, clear of the robot with both arms parked (a rest placement to slide through)?
+  bool rests_alone(const Pose& T) {
+    const std::vector<EnvironmentContact> env = environment_contacts_at(ctx_.object, ctx_.environment, T);
+    return !env.empty() && !shapes_penetrate_environment(ctx_.object.boxes(), T, ctx_.environment, 1e-6) &&
+           stable(env, {}, T) && clear_of_robot(T);
+  }
+
+  bool clear_of_robot(const Pose& T) {
+    if (!rest_check_) rest_check_.emplace(ctx_);
+    Eigen::VectorXd q = robot_q();
+    set_arm_joint_values(chain(Arm::left), s_.park_left, q);
+    set_arm_joint_values(chain(Arm::right), s_.park_right, q);
+    forward_kinematics(ctx_.robot, rest_check_->kinematics, q);
+    scene_body_poses(ctx_.collision, rest_check_->kinematics, T, rest_check_->poses);
+    return !in_collision(ctx_.collision, rest_check_->collision, rest_check_->poses, resting_).colliding;
+  }
+
+  // The rest placements that split a slide from T_a to T_b into legs: the vertices of an object
+  // path on the support plane (plan_slide_path: clear of the structures and of the robot with
+  // its arms parked, on the supports, resting alone except within slide_end_zone_m of either
+  // end) and points between them, so that no leg is longer than slide_leg_max_m or turns more
+  // than slide_leg_max_rad (`extra` more per segment); each one a rest placement
+  // (rests_alone). Empty when one leg will do; nullopt when the placements cannot slide, no
+  // path is found or a waypoint does not rest. A long slide can change arms on the way.
+  std::optional<std::vector<Pose>> slide_waypoints(const Pose& T_a, const Pose& T_b, int extra) {
+    if (!slidable(T_a, T_b)) return std::nullopt;
+    const double w = s_.slide_path.yaw_weight_m_per_rad;
+    const auto scaled_distance = [w](const Pose& x, const Pose& y) {
+      const double dp = (x.translation() - y.translation()).norm();
+      const double dr = w * rotation_angle(x.linear(), y.linear());
+      return std::sqrt(dp * dp + dr * dr);
+    };
+    const auto valid = [&](const Pose& T) {
+      const std::vector<EnvironmentContact> env = environment_contacts_at(ctx_.object, ctx_.environment, T);
+      if (env.empty() || shapes_penetrate_environment(ctx_.object.boxes(), T, ctx_.environment, 1e-6) ||
+          !clear_of_robot(T)) {
+        return false;
+      }
+      return scaled_distance(T, T_a) < s_.slide_end_zone_m || scaled_distance(T, T_b) < s_.slide_end_zone_m ||
+             stable(env, {}, T);
+    };
+    SlidePathSettings ps = s_.slide_path;
+    ps.seed = mix_seed(s_.motion.seed, 0x511DEULL + static_cast<std::uint64_t>(extra));
+    const SlidePathResult path = plan_slide_path(T_a, T_b, -gravity_world_, valid, ps);
+    if (!path.found) return std::nullopt;
+    std::vector<Pose> out;
+    for (std::size_t i = 1; i < path.poses.size(); ++i) {
+      const Pose& p0 = path.poses[i - 1];
+      const Pose& p1 = path.poses[i];
+      const double legs = std::max((p1.translation() - p0.translation()).norm() / s_.slide_leg_max_m,
+                                   rotation_angle(p0.linear(), p1.linear()) / s_.slide_leg_max_rad);
+      const int pieces = std::max(1, static_cast<int>(std::ceil(legs))) + extra;
+      for (int k = 1; k < pieces; ++k) out.push_back(interpolate(p0, p1, static_cast<double>(k) / pieces));
+      if (i + 1 < path.poses.size()) out.push_back(p1);
+    }
+    for (const Pose& T : out) {
+      if (!rests_alone(T)) return std::nullopt;
+    }
+    return out;
+  }
+
+  // Rest placements for a lift that `T_rest` does not allow: the object slid horizontally (same
+  // orientation, same support plane) along a grasp site's outward direction until that site's
+  // fingers are clear of the supports, the object rests there alone (Eq. 2, gravity) without
+  // entering a structure, and the grasp alone holds it there (and at *T_other, when given, with
+  // its fingers clear there too). The nearest slide per site, nearest first, at most `count`
+  // (distinct by 1 cm).
+  std::vector<Pose> overhang_placements(const Pose& T_rest, const Pose* T_other, int count) {
+    struct Found {
+      double distance_m;
+      Pose T;
+    };
+    std::vector<Found> found;
+    const Eigen::Vector3d down = gravity_world_.normalized();
+    const auto fingers_clear = [&](const GraspSite& g, const Pose& T) {
+      return !shapes_penetrate_environment(gripper_shapes(ctx_.gripper, g.opening_m),
+                                           T * g.T_object_gripper, ctx_.environment, 1e-6);
+    };
+    for (std::size_t i = 0; i < ctx_.sites.grasp.size(); ++i) {
+      const GraspSite& g = ctx_.sites.grasp[i];
+      if (T_other && !fingers_clear(g, *T_other)) continue;
+      // Outward: against the approach (gripper z), projected on the support plane.
+      Eigen::Vector3d out = -(T_rest.linear() * g.T_object_gripper.linear().col(2));
+      out -= out.dot(down) * down;
+      if (out.norm() < 0.5) continue;  // a site approached from above or below: no overhang
+      out.normalize();
+      const RobotContact contact = grasp_contact(g, static_cast<int>(i), Arm::left, ctx_.object, ctx_.gripper);
+      for (double d = s_.overhang_step_m; d <= s_.overhang_max_m + 1e-9; d += s_.overhang_step_m) {
+        Pose T = T_rest;
+        T.translation() += d * out;
+        if (!rests_alone(T)) break;  // slid off or into a structure: farther is worse
+        if (!fingers_clear(g, T)) continue;
+        if (stable({}, {&contact}, T) && (!T_other || stable({}, {&contact}, *T_other)))
+          found.push_back({d, T});
+        break;
+      }
+    }
+    std::stable_sort(found.begin(), found.end(),
+                     [](const Found& a, const Found& b) { return a.distance_m < b.distance_m; });
+    std::vector<Pose> out;
+    for (const Found& f : found) {
+      if (static_cast<int>(out.size()) >= count) break;
+      bool distinct = true;
+      for (const Pose& T : out) distinct = distinct && (T.translation() - f.T.translation()).norm() > 0.01;
+      if (distinct) out.push_back(f.T);
+    }
+    return out;
   }
 
   std::vector<const RobotContact*> held(const State& st, std::optional<Arm> except = {}) const {
@@ -544,7 +662,46 @@ class Planner {
   }
 
   // Case 1: same placement, contacts (and free arms' joints) change to `target`.
+  // An arm that keeps its contact but must end at other joints moves along its self-motion
+  // (a 7-joint arm has a one-dimensional family of joints for one tip pose): joints
+  // interpolated towards q_goal, each projected back onto the fixed tip pose by a tight IK
+  // seeded there. false (nothing changed) when a projection fails, jumps, or does not end at
+  // q_goal, or the motion collides; a release and a new contact are then needed.
+  bool hold_reconfigure(Arm arm, const ArmVector& q_goal, const std::string& phase) {
+    const auto ai = static_cast<std::size_t>(arm);
+    const ArmVector q_start = state_.q[ai];
+    const Pose T_tip = arm_tip_pose(chain(arm), q_start);
+    const int steps = std::max(1, static_cast<int>(std::ceil((q_goal - q_start).cwiseAbs().maxCoeff() / 0.05)));
+    std::vector<ArmVector> path{q_start};
+    for (int k = 1; k <= steps; ++k) {
+      const ArmVector seed = q_start + (static_cast<double>(k) / steps) * (q_goal - q_start);
+      const std::optional<ArmVector> q = ik_tight(arm, T_tip, seed, false);
+      if (!q || (*q - path.back()).cwiseAbs().maxCoeff() > 0.15) return false;
+      path.push_back(*q);
+    }
+    if ((path.back() - q_goal).cwiseAbs().maxCoeff() > 1e-6) return false;
+    path.back() = q_goal;
+    const std::size_t steps_before = result_.steps.size();
+    begin_step(StepKind::transfer, arm, held_values());
+    if (!straight_move(arm, path, !state_.environment.empty(), arm, std::nullopt,
+                       phase + ": " + to_string(arm) + " arm's self-motion holding its contact")) {
+      failure_.reset();
+      result_.steps.resize(steps_before);
+      state_.q[ai] = q_start;
+      return false;
+    }
+    end_step();
+    return true;
+  }
+
   bool change_contacts(const std::array<ArmTarget, 2>& target, const std::string& phase) {
+    for (int a = 0; a < 2; ++a) {
+      const auto ai = static_cast<std::size_t>(a);
+      if (state_.contact[ai] && same_contact(state_.contact[ai], target[ai].contact) &&
+          (state_.q[ai] - target[ai].q).cwiseAbs().maxCoeff() > kSameJointsRad) {
+        hold_reconfigure(static_cast<Arm>(a), target[ai].q, phase);
+      }
+    }
     // Per arm: its events, R (release) and/or M (make / reach the target).
     std::array<std::vector<char>, 2> events;
     for (int a = 0; a < 2; ++a) {
@@ -914,7 +1071,7 @@ class Planner {
       const int pieces = std::max(1, static_cast<int>(std::ceil(distance_m / 0.05 + angle_rad / (10.0 * kDeg)))) *
                          (v.direct ? 1 : 2);
       auto path = tip_path(arm, state_.q[ai], [&](double s) { return T_object(s) * T_object_tip; },
-                           pieces, 0.1 * s_.straight_tolerance_m);
+                           pieces, 0.025 * s_.straight_tolerance_m);  // within plan_check's 1e-4 m hold
       if (!path) {
         note(ConfigChangeStatus::ik_failed, label + ": no continuous IK along the slide");
         continue;
@@ -1486,6 +1643,14 @@ class Planner {
   std::optional<Failure> failure_;
   int object_body_ = -1;
   std::vector<AllowedPair> resting_;
+  // Workspaces of rests_alone (made on first use).
+  struct RestCheck {
+    explicit RestCheck(const ManipulationContext& c) : kinematics(c.robot), collision(c.collision) {}
+    KinematicsWorkspace kinematics;
+    CollisionWorkspace collision;
+    std::vector<Pose> poses;
+  };
+  std::optional<RestCheck> rest_check_;
   std::array<std::vector<int>, 2> hands_;
   Eigen::Vector3d gravity_world_ = Eigen::Vector3d(0.0, 0.0, -9.81);
   ArmMotionSettings straight_;
@@ -1567,6 +1732,110 @@ CollisionModel make_manipulation_collision_model(const RobotModel& robot,
   return CollisionModel(std::move(bodies), allowed, model.settings());
 }
 
+namespace {
+
+// The configuration resting at T_world_object on the supports alone, the arms at the joints
+// they have free in `to` or else in `from` (else parked), jaws closed.
+Candidate resting_at(const Pose& T_world_object, const Candidate& from, const Candidate& to,
+                     const ManipulationSettings& settings) {
+  Candidate c;
+  c.T_world_object = T_world_object;
+  c.profile.gravity_dir_object = from.profile.gravity_dir_object;
+  for (int a = 0; a < 2; ++a) {
+    const Arm arm = static_cast<Arm>(a);
+    const ArmVector park = a == 0 ? settings.park_left : settings.park_right;
+    const ArmVector q_to = a == 0 ? to.q_left : to.q_right;
+    const ArmVector q_from = a == 0 ? from.q_left : from.q_right;
+    const ArmVector q = robot_contact(to.profile, arm) == nullptr     ? q_to
+                        : robot_contact(from.profile, arm) == nullptr ? q_from
+                                                                      : park;
+    (a == 0 ? c.q_left : c.q_right) = q;
+  }
+  return c;
+}
+
+// A change the direct transfer cannot make, through rest placements of the object alone on its
+// supports: a long slide in 2 or 3 legs (Planner::slide_waypoints: the arms can change on the
+// way), or via placements where a grasp lifts the object (Planner::overhang_placements): slide
+// to an overhang near `from` and lift from there, lift to an overhang near `to` and slide into
+// place, or both. Each leg is a change of its own (without this fallback); the first route whose
+// legs all plan is returned, its steps in order.
+std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationContext& context,
+                                                           const Candidate& from, const Candidate& to,
+                                                           const ManipulationSettings& settings,
+                                                           Planner& planner, std::string& why) {
+  ManipulationSettings leg_settings = settings;
+  leg_settings.overhang_tries = 0;
+  leg_settings.slide_waypoints = 0;
+  const Pose& T_a = from.T_world_object;
+  const Pose& T_b = to.T_world_object;
+  std::vector<std::vector<Candidate>> routes;  // the intermediate configurations of a route
+  const auto add_route = [&](const std::vector<Pose>& poses) {
+    if (poses.empty() || static_cast<int>(poses.size()) > settings.slide_waypoints) return;
+    std::vector<Candidate> mids;
+    for (const Pose& T : poses) mids.push_back(resting_at(T, from, to, settings));
+    routes.push_back(std::move(mids));
+  };
+  // A long slide in short legs (and in one leg more); then through the scene's initial
+  // placement, where both arms work, for slides across the workspace.
+  // A long slide in legs along a planned object path (and with one more waypoint per segment);
+  // then through the scene's initial placement, where both arms work.
+  for (int extra = 0; extra <= 1; ++extra) {
+    if (const auto w = planner.slide_waypoints(T_a, T_b, extra)) add_route(*w);
+  }
+  if (context.T_world_object_home && planner.rests_alone(*context.T_world_object_home)) {
+    const Pose& T_h = *context.T_world_object_home;
+    const auto w1 = planner.slide_waypoints(T_a, T_h, 0);
+    const auto w2 = planner.slide_waypoints(T_h, T_b, 0);
+    if (w1 && w2 && !same_pose(T_a, T_h) && !same_pose(T_h, T_b)) {
+      std::vector<Pose> poses = *w1;
+      poses.push_back(T_h);
+      poses.insert(poses.end(), w2->begin(), w2->end());
+      add_route(poses);
+    }
+  }
+  for (const Pose& T : planner.overhang_placements(T_a, &T_b, settings.overhang_tries))
+    routes.push_back({resting_at(T, from, to, settings)});
+  for (const Pose& T : planner.overhang_placements(T_b, &T_a, settings.overhang_tries))
+    routes.push_back({resting_at(T, from, to, settings)});
+  const std::vector<Pose> near_a = planner.overhang_placements(T_a, nullptr, settings.overhang_tries);
+  const std::vector<Pose> near_b = planner.overhang_placements(T_b, nullptr, settings.overhang_tries);
+  for (const Pose& Ta : near_a)
+    for (const Pose& Tb : near_b)
+      routes.push_back({resting_at(Ta, from, to, settings), resting_at(Tb, from, to, settings)});
+  for (std::vector<Candidate>& mids : routes) {
+    for (Candidate& m : mids) {
+      m.profile.gravity_dir_object = m.T_world_object.linear().transpose() *
+                                     context.environment.gravity_world_m_s2().normalized();
+    }
+    ConfigChangeResult out;
+    out.status = ConfigChangeStatus::planned;
+    std::string first_failure;
+    const Candidate* leg_from = &from;
+    bool ok = true;
+    for (std::size_t k = 0; k <= mids.size() && ok; ++k) {
+      const Candidate& leg_to = k < mids.size() ? mids[k] : to;
+      const ConfigChangeResult leg = plan_configuration_change(context, *leg_from, leg_to, leg_settings);
+      out.stability_solves += leg.stability_solves;
+      ok = leg.ok();
+      if (!ok) {
+        first_failure = "leg " + std::to_string(k + 1) + " of " + std::to_string(mids.size() + 1) + ": " +
+                        to_string(leg.status) + ": " + leg.message;
+      }
+      out.steps.insert(out.steps.end(), leg.steps.begin(), leg.steps.end());
+      out.motions += leg.motions;
+      leg_from = &leg_to;
+    }
+    if (ok) return out;
+    if (why.empty()) why = "route 1 of " + std::to_string(routes.size()) + " (" + std::to_string(mids.size()) +
+                           " rest placement" + (mids.size() == 1 ? "" : "s") + "): " + first_failure;
+  }
+  if (why.empty()) why = "no rest placement found";
+  return std::nullopt;
+}
+
+}  // namespace
+
 ConfigChangeResult plan_configuration_change(const ManipulationContext& context,
                                              const Candidate& from, const Candidate& to,
                                              const ManipulationSettings& settings) {
@@ -1598,7 +1867,20 @@ ConfigChangeResult plan_configuration_change(const ManipulationContext& context,
     return finish(ConfigChangeStatus::planned, {});
   }
   if (!planner.transfer(from, to, target)) {
-    return finish(planner.failure()->status, planner.failure()->message);
+    const Failure direct = *planner.failure();
+    if ((settings.overhang_tries > 0 || settings.slide_waypoints > 0) &&
+        direct.status != ConfigChangeStatus::no_stable_order) {
+      std::string why;
+      std::optional<ConfigChangeResult> via =
+          plan_via_rest_placements(context, from, to, settings, planner, why);
+      if (via) {
+        via->planning_s = std::chrono::duration<double>(Clock::now() - start).count();
+        via->stability_solves += result.stability_solves;
+        return *via;
+      }
+      return finish(direct.status, direct.message + "; via rest placements: " + why);
+    }
+    return finish(direct.status, direct.message);
   }
   return finish(ConfigChangeStatus::planned, {});
 }

@@ -75,6 +75,7 @@ ojson robot_contact_json(const RobotContact& c) {
     ojson pj;
     pj["position"] = vec3_json(p.position_m);
     pj["normal"] = vec3_json(p.normal);
+    if (p.limit_group >= 0) pj["limit_group"] = p.limit_group;
     points.push_back(std::move(pj));
   }
   o["points"] = std::move(points);
@@ -415,12 +416,14 @@ class Reader : public detail::JsonInput {
     if (points.empty()) fail(pkey, "expected at least one point contact, got []");
     for (std::size_t i = 0; i < points.size(); ++i) {
       const std::string where = index_key(pkey, i);
-      object(points[i], where, {"position", "normal"});
+      object(points[i], where, {"position", "normal", "limit_group"});
       PointContact p;
       p.position_m = vector<3>(field(points[i], where, "position"), where + ".position");
       p.normal = unit_vector(field(points[i], where, "normal"), where + ".normal");
       p.mu = c.mu;
       p.max_normal_force_N = c.max_normal_force_N;
+      if (auto it = points[i].find("limit_group"); it != points[i].end())
+        p.limit_group = int_value(*it, where + ".limit_group", 0, 1000000);
       c.points_object.push_back(p);
     }
     return c;

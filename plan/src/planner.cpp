@@ -438,8 +438,10 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
   // The sampler's collision rule, so that the candidates pass here as they passed there.
   const CollisionModel collision =
       make_manipulation_collision_model(robot, scene.object, scene.environment);
-  const ManipulationContext context{
-      robot, collision, scene.object, scene.environment, sampled.sites, sampled.settings.gripper};
+  const ManipulationContext context{robot,         collision,
+                                    scene.object,  scene.environment,
+                                    sampled.sites, sampled.settings.gripper,
+                                    &q0.T_world_object};
   const MotionStageInputs motion_inputs{
       context, sampled.candidates, q0, options.manipulation, options.threads, motion_clock};
   std::map<std::pair<int, int>, ChangeRecord> memo;

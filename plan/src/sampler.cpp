@@ -339,7 +339,6 @@ struct Worker {
   std::unique_ptr<CollisionWorkspace> cws;
   std::vector<Pose> body_poses;
   std::vector<AllowedPair> extra;
-  std::vector<Eigen::Matrix<double, 6, 1>> vertices;
   std::vector<AccessObstacle> obstacles;
   ContactProfile profile;      // scratch profile of the item being evaluated
   int profile_placement = -1;  // whose environmental contacts `profile` holds
@@ -368,39 +367,44 @@ void set_robot_configuration(const Context& ctx, const ArmVector& q_left, const 
   apply_mimic_joints(robot, q);
 }
 
-// The wrench vertices (at the tip origin, world frame) the gripper may have to apply to the
-// object: vertices of each point's force set {0} U {F (n + mu (cos t1 + sin t2))} and their sums.
-void polytope_vertices(const RobotContact& contact, const Pose& T_world_object,
-                       const Eigen::Vector3d& tip_world, int edges,
-                       std::vector<Eigen::Matrix<double, 6, 1>>& out) {
-  out.clear();
-  std::vector<std::vector<Eigen::Matrix<double, 6, 1>>> per_point;
-  for (const PointContact& p : contact.points_object) {
-    const Eigen::Vector3d n = T_world_object.linear() * p.normal;
-    const Eigen::Vector3d pos = T_world_object * p.position_m;
-    Eigen::Vector3d t1 = n.unitOrthogonal();
-    Eigen::Vector3d t2 = n.cross(t1);
-    std::vector<Eigen::Matrix<double, 6, 1>> v;
-    v.push_back(Eigen::Matrix<double, 6, 1>::Zero());
-    for (int k = 0; k < edges; ++k) {
-      const double th = 2.0 * kPi * k / edges;
-      const Eigen::Vector3d f =
-          contact.max_normal_force_N * (n + contact.mu * (std::cos(th) * t1 + std::sin(th) * t2));
-      Eigen::Matrix<double, 6, 1> w;
-      w.head<3>() = f;
-      w.tail<3>() = (pos - tip_world).cross(f);
-      v.push_back(w);
+// The range of joint torques J^T w over the wrenches w (at the tip origin, world frame) the
+// gripper may have to apply to the object. The contact's force set is the Minkowski sum, over
+// its limit groups (an ungrouped point is a group of its own), of conv({0} U {F g_j at each
+// member point}) with g_j the pyramid edges; the torque is linear in w, so each joint's extreme
+// over the sum is the sum of the groups' extremes over their vertices.
+void contact_torque_range(const RobotContact& contact, const Pose& T_world_object,
+                          const Eigen::Vector3d& tip_world, int edges, const ArmJacobian& J,
+                          ArmVector& tau_min, ArmVector& tau_max) {
+  tau_min.setZero();
+  tau_max.setZero();
+  const auto& pts = contact.points_object;
+  for (std::size_t first = 0; first < pts.size(); ++first) {
+    const int group = pts[first].limit_group;
+    bool seen = false;
+    for (std::size_t j = 0; j < first && group >= 0; ++j) seen = seen || pts[j].limit_group == group;
+    if (seen) continue;
+    ArmVector g_min = ArmVector::Zero(), g_max = ArmVector::Zero();  // the vertex 0
+    for (std::size_t i = first; i < pts.size(); ++i) {
+      if (i != first && (group < 0 || pts[i].limit_group != group)) continue;
+      const Eigen::Vector3d n = T_world_object.linear() * pts[i].normal;
+      const Eigen::Vector3d pos = T_world_object * pts[i].position_m;
+      const Eigen::Vector3d t1 = n.unitOrthogonal();
+      const Eigen::Vector3d t2 = n.cross(t1);
+      for (int k = 0; k < edges; ++k) {
+        const double th = 2.0 * kPi * k / edges;
+        const Eigen::Vector3d f =
+            contact.max_normal_force_N * (n + contact.mu * (std::cos(th) * t1 + std::sin(th) * t2));
+        Eigen::Matrix<double, 6, 1> w;
+        w.head<3>() = f;
+        w.tail<3>() = (pos - tip_world).cross(f);
+        const ArmVector tau = J.transpose() * w;
+        g_min = g_min.cwiseMin(tau);
+        g_max = g_max.cwiseMax(tau);
+      }
+      if (group < 0) break;
     }
-    per_point.push_back(std::move(v));
-  }
-  out.push_back(Eigen::Matrix<double, 6, 1>::Zero());
-  for (const auto& v : per_point) {
-    std::vector<Eigen::Matrix<double, 6, 1>> next;
-    next.reserve(out.size() * v.size());
-    for (const auto& a : out) {
-      for (const auto& b : v) next.push_back(a + b);
-    }
-    out.swap(next);
+    tau_min += g_min;
+    tau_max += g_max;
   }
 }
 
@@ -504,16 +508,16 @@ ArmOutcome arm_check_uncached(const Context& ctx, Worker& w, const Pose& T_wo, i
   Pose T_tip;
   ArmJacobian J;
   arm_tip_pose_and_jacobian(arm, out.q, T_tip, J);
-  polytope_vertices(contact, T_wo, T_tip.translation(), ctx.settings.friction_edges, w.vertices);
-  for (const auto& v : w.vertices) {
-    const ArmVector tau_c = J.transpose() * v;
-    for (int j = 0; j < ArmChain::kDof; ++j) {
-      const int qi = arm.q_indices[static_cast<std::size_t>(j)];
-      if (std::abs(tau_g[qi] + tau_c[j]) > ctx.effort[static_cast<std::size_t>(a)][j]) {
-        out.verdict = Verdict::torque;
-        w.times.torque += seconds_since(t_tq);
-        return out;
-      }
+  ArmVector tau_min, tau_max;
+  contact_torque_range(contact, T_wo, T_tip.translation(), ctx.settings.friction_edges, J, tau_min,
+                       tau_max);
+  for (int j = 0; j < ArmChain::kDof; ++j) {
+    const int qi = arm.q_indices[static_cast<std::size_t>(j)];
+    const double effort = ctx.effort[static_cast<std::size_t>(a)][j];
+    if (tau_g[qi] + tau_max[j] > effort || tau_g[qi] + tau_min[j] < -effort) {
+      out.verdict = Verdict::torque;
+      w.times.torque += seconds_since(t_tq);
+      return out;
     }
   }
   w.times.torque += seconds_since(t_tq);

@@ -37,7 +37,9 @@ struct StabilityBuffers {
   // Per contact: first column, number of generators, bound row (-1 if none), tangents.
   std::vector<int> first_col;
   std::vector<int> n_gen;
-  std::vector<int> bound_row;
+  std::vector<int> bound_row;   // shared by the members of a limit group
+  std::vector<double> bound_N;  // per bound row (row 6 + r): the bound's value
+  std::vector<int> first_var;   // min-norm: first variable of each contact
   std::vector<Eigen::Vector3d> normal;
   std::vector<Eigen::Vector3d> tangent_u;
   std::vector<Eigen::Vector3d> tangent_v;
@@ -72,6 +74,8 @@ struct StabilityBuffers {
     first_col.assign(contacts, 0);
     n_gen.assign(contacts, 0);
     bound_row.assign(contacts, -1);
+    bound_N.assign(contacts, 0.0);
+    first_var.assign(contacts, 0);
     normal.assign(contacts, Eigen::Vector3d::Zero());
     tangent_u.assign(contacts, Eigen::Vector3d::Zero());
     tangent_v.assign(contacts, Eigen::Vector3d::Zero());
@@ -193,6 +197,23 @@ void validate(const StabilityProblem& p, const StabilitySettings& s) {
                                   std::to_string(*c.max_normal_force_N));
     if (!(c.normal.stableNorm() > 0.0))
       throw std::invalid_argument(where() + ".normal: expected a non-zero vector");
+    if (c.limit_group < -1)
+      throw std::invalid_argument(where() + ".limit_group: expected >= -1, got " +
+                                  std::to_string(c.limit_group));
+    if (c.limit_group >= 0) {
+      if (!c.max_normal_force_N)
+        throw std::invalid_argument(where() + ".limit_group: a member of limit group " +
+                                    std::to_string(c.limit_group) +
+                                    " needs a max_normal_force_N");
+      for (size_t j = 0; j < i; ++j) {
+        const PointContact& o = p.contacts[j];
+        if (o.limit_group == c.limit_group && o.max_normal_force_N != c.max_normal_force_N)
+          throw std::invalid_argument(
+              where() + ".max_normal_force_N: limit group " + std::to_string(c.limit_group) +
+              " members differ (" + std::to_string(*c.max_normal_force_N) + " vs contacts[" +
+              std::to_string(j) + "])");
+      }
+    }
   }
 }
 
@@ -220,15 +241,30 @@ Built build_system(const StabilityProblem& p, int k, detail::StabilityBuffers& b
   out.length_m = length;
   const double inv_l = 1.0 / length;
 
+  // One bound row per ungrouped bounded contact and per limit group (the first member's row).
   int n_bounded = 0;
-  for (const PointContact& c : p.contacts)
-    if (c.max_normal_force_N) ++n_bounded;
+  for (int i = 0; i < n; ++i) {
+    const PointContact& c = p.contacts[i];
+    buf.bound_row[i] = -1;
+    if (!c.max_normal_force_N) continue;
+    if (c.limit_group >= 0) {
+      for (int j = 0; j < i; ++j) {
+        if (p.contacts[j].limit_group == c.limit_group) {
+          buf.bound_row[i] = buf.bound_row[j];
+          break;
+        }
+      }
+    }
+    if (buf.bound_row[i] < 0) {
+      buf.bound_N[n_bounded] = *c.max_normal_force_N;
+      buf.bound_row[i] = 6 + n_bounded++;
+    }
+  }
   out.rows = 6 + n_bounded;
   const int lda = buf.lda;
   double* a = buf.a.data();
 
   int col = 0;
-  int brow = 6;
   for (int i = 0; i < n; ++i) {
     const PointContact& c = p.contacts[i];
     const Eigen::Vector3d nrm = c.normal.stableNormalized();
@@ -244,7 +280,6 @@ Built build_system(const StabilityProblem& p, int k, detail::StabilityBuffers& b
     buf.first_col[i] = col;
     const int gens = mu > 0.0 ? k : 1;
     buf.n_gen[i] = gens;
-    buf.bound_row[i] = c.max_normal_force_N ? brow++ : -1;
     for (int j = 0; j < gens; ++j) {
       const Eigen::Vector3d g =
           mu > 0.0 ? Eigen::Vector3d(nrm + mu * (buf.cos_t[j] * tu + buf.sin_t[j] * tv)) : nrm;
@@ -262,12 +297,11 @@ Built build_system(const StabilityProblem& p, int k, detail::StabilityBuffers& b
     }
   }
   // Slack columns of the bound rows.
-  for (int i = 0; i < n; ++i) {
-    if (buf.bound_row[i] < 0) continue;
+  for (int r = 0; r < n_bounded; ++r) {
     double* column = a + static_cast<long>(col) * lda;
     for (int q = 0; q < out.rows; ++q) column[q] = 0.0;
-    column[buf.bound_row[i]] = 1.0;
-    buf.b[buf.bound_row[i]] = *p.contacts[i].max_normal_force_N;
+    column[6 + r] = 1.0;
+    buf.b[6 + r] = buf.bound_N[r];
     ++col;
   }
   out.cols = col;
@@ -295,7 +329,7 @@ double inf_norm(const double* v, int n) {
 }
 
 // Largest s >= 0 with A x + s [w_op; 0] = [-w_gravity; F], x >= 0 (LP, own simplex).
-double stability_margin(const StabilityProblem& p, const Built& sys,
+double stability_margin(const Built& sys,
                         const StabilitySettings& settings, detail::StabilityBuffers& buf,
                         bool& failed) {
   failed = false;
@@ -303,8 +337,7 @@ double stability_margin(const StabilityProblem& p, const Built& sys,
   const int cols = sys.cols;
   double* a = buf.a.data();
   for (int q = 0; q < 6; ++q) buf.b[q] = -sys.w_gravity[q];
-  for (std::size_t i = 0; i < p.contacts.size(); ++i)
-    if (buf.bound_row[i] >= 0) buf.b[buf.bound_row[i]] = *p.contacts[i].max_normal_force_N;
+  for (int q = 6; q < rows; ++q) buf.b[q] = buf.bound_N[q - 6];
   // Right-hand side scaled to unit size (x scales with it; s' below too), so that huge loads
   // (1e160 N and up) do not overflow the simplex's products.
   double rhs_scale = inf_norm(buf.b.data(), rows);
@@ -402,22 +435,29 @@ bool min_norm_forces(const StabilityProblem& p, const Built& sys, int k,
         for (int q = 0; q < 3; ++q) row[var + q] = face[q];
         hin[mi++] = 0.0;
       }
-      if (c.max_normal_force_N) {
-        double* row = new_row();
-        for (int q = 0; q < 3; ++q) row[var + q] = -nrm[q];
-        hin[mi++] = -*c.max_normal_force_N / fscale;
-      }
     } else {
       double* row = new_row();
       row[var] = 1.0;
       hin[mi++] = 0.0;
-      if (c.max_normal_force_N) {
-        row = new_row();
-        row[var] = -1.0;
-        hin[mi++] = -*c.max_normal_force_N / fscale;
+    }
+    buf.first_var[i] = var;
+    var += d;
+  }
+  // Normal-force bounds, one row per bound row of the verdict system: -sum n_i . f_i >= -F over
+  // the contacts sharing it (a limit group) or the contact alone.
+  for (int r = 6; r < sys.rows; ++r) {
+    double* row = gin + static_cast<long>(mi) * dim;
+    for (int j = 0; j < dim; ++j) row[j] = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (buf.bound_row[i] != r) continue;
+      const int v0 = buf.first_var[i];
+      if (pyramid_mu(p.contacts[i].mu) > 0.0) {
+        for (int q = 0; q < 3; ++q) row[v0 + q] = -buf.normal[i][q];
+      } else {
+        row[v0] = -1.0;
       }
     }
-    var += d;
+    hin[mi++] = -buf.bound_N[r - 6] / fscale;
   }
 
   // Householder QR with column pivoting of E^T (dim x 6).
@@ -613,7 +653,7 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
 
   if (query.want_margin) {
     bool failed = false;
-    result.margin = stability_margin(problem, sys, settings, buf, failed);
+    result.margin = stability_margin(sys, settings, buf, failed);
     if (failed) {
       result.status = StabilityStatus::numerical_failure;
       return result;

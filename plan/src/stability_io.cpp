@@ -83,7 +83,7 @@ StabilityProblemFile parse_stability_problem(const std::string& text, const std:
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const std::string where = "contacts[" + std::to_string(i) + "]";
     const json& c = r.require_object(contacts[i], where);
-    r.only_keys(c, where, {"position", "normal", "mu", "max_normal_force_N"});
+    r.only_keys(c, where, {"position", "normal", "mu", "max_normal_force_N", "limit_group"});
     PointContact pc;
     pc.position_m = r.vec3(r.require(c, where, "position"), where + ".position");
     pc.normal = r.vec3(r.require(c, where, "normal"), where + ".normal");
@@ -98,6 +98,22 @@ StabilityProblemFile parse_stability_problem(const std::string& text, const std:
     pc.mu = r.non_negative(r.require(c, where, "mu"), where + ".mu");
     if (auto it = c.find("max_normal_force_N"); it != c.end() && !it->is_null())
       pc.max_normal_force_N = r.non_negative(*it, where + ".max_normal_force_N");
+    if (auto it = c.find("limit_group"); it != c.end() && !it->is_null()) {
+      if (!it->is_number_integer() || it->get<long long>() < 0 || it->get<long long>() > 1000000)
+        r.fail(where + ".limit_group", "expected an integer in [0, 1000000], got " + Reader::show(*it));
+      pc.limit_group = static_cast<int>(it->get<long long>());
+      if (!pc.max_normal_force_N)
+        r.fail(where + ".limit_group", "a limit group shares a max_normal_force_N: set one");
+      for (std::size_t j = 0; j < p.contacts.size(); ++j) {
+        const PointContact& o = p.contacts[j];
+        if (o.limit_group == pc.limit_group && o.max_normal_force_N != pc.max_normal_force_N)
+          r.fail(where + ".max_normal_force_N",
+                 "members of limit group " + std::to_string(pc.limit_group) +
+                     " must carry the same bound; contacts[" + std::to_string(j) + "] has " +
+                     Reader::show(contacts[j].at("max_normal_force_N")) + ", this one " +
+                     Reader::show(c.at("max_normal_force_N")));
+      }
+    }
     p.contacts.push_back(pc);
   }
 

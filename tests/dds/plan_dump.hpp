@@ -48,6 +48,7 @@ class PlanDumper {
         const std::string g = f + "points[" + std::to_string(k) + "].";
         vec(g + "position_m", p.position_m);
         vec(g + "normal", p.normal);
+        value(g + "limit_group", p.limit_group);
         if (point_limits_) {  // plan.json takes them from the contact (its mu and force limit)
           value(g + "mu", p.mu);
           value(g + "max_normal_force_given", p.max_normal_force_N.has_value() ? 1 : 0);

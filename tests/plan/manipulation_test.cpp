@@ -571,6 +571,8 @@ TwoArmCase plan_two_arm_case(const SceneData& stool) {
   const ManipulationContext context = context_of(stand_data());
   ManipulationSettings settings = test_settings();
   settings.transfer_site_tries = 0;  // no single-arm site-table choices: the two-arm carry
+  settings.dual_options = 16;        // (pads hold: many pairs qualify, some pre-grasps collide)
+  settings.dual_site_tries = 96;
   const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> moves = {
       {{0.65, 0.0, 0.0}, {0.69, 0.02, 0.15}}, {{0.65, 0.0, 0.0}, {0.68, 0.0, 0.0}}};
   TwoArmCase out;

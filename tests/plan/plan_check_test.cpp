@@ -357,8 +357,7 @@ TEST_F(PlanCheck, StructuralPairsAgreeWithThePlannersCollisionRule) {
 // after a trip through plan.json: the stool task on a narrow stand (examples/scenes/
 // stool_on_stand.yaml: presses, grasps, slides), and, once it plans (issue 6), the paper's first
 // task (skipped until then, saying why).
-void expect_planned_plan_passes(const std::string& scene_name, std::size_t candidates,
-                                bool may_skip) {
+void expect_planned_plan_passes(const std::string& scene_name, std::size_t candidates) {
   const Scene scene =
       load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" + scene_name + ".yaml");
   const RobotModel robot = load_urdf_file(scene.urdf_path.string());
@@ -367,9 +366,6 @@ void expect_planned_plan_passes(const std::string& scene_name, std::size_t candi
   options.target_count = candidates;
   options.run_baseline = false;
   const PlanResult result = plan_task(scene, robot, options);
-  if (!result.ok() && may_skip)
-    GTEST_SKIP() << "the planner gives no plan yet: " << to_string(result.status) << ": "
-                 << result.message;
   ASSERT_TRUE(result.ok()) << to_string(result.status) << ": " << result.message;
   ASSERT_GE(result.plan.trajectories.size(), 1u);
   const Plan plan = parse_plan(plan_to_json(result.plan), "planned.json");
@@ -384,11 +380,11 @@ void expect_planned_plan_passes(const std::string& scene_name, std::size_t candi
 }
 
 TEST(PlanCheckPlanner, APlannedStoolOnAStandPasses) {
-  expect_planned_plan_passes("stool_on_stand", 200, false);
+  expect_planned_plan_passes("stool_on_stand", 200);
 }
 
 TEST(PlanCheckPlanner, APlannedRectangleCutPasses) {
-  expect_planned_plan_passes("rectangle_cut", 0, true);  // the scene's medium size
+  expect_planned_plan_passes("rectangle_cut", 1172);  // the fine size (Table I)
 }
 
 TEST_F(PlanCheck, RejectsBadSettings) {

@@ -307,17 +307,29 @@ TEST(PlanTask, AWalledInTaskFailsWithTheChangesThatCouldNotBePlanned) {
   EXPECT_TRUE(result.plan.trajectories.empty());
 }
 
+// The paper's first task plans at the fine size (Table I: it needs the fine set): long slides
+// go through rest placements in legs, the arms taking turns.
+TEST(PlanTask, RectangleCutPlansAndEveryTrajectoryPassesTheIndependentCheck) {
+  const Scene& scene = example_scene("rectangle_cut");
+  PlannerOptions options = small(0);
+  options.resolution = SamplerResolution::fine;
+  const PlanResult result = plan_task(scene, baxter(), options);
+  ASSERT_EQ(result.status, PlanStatus::planned) << result.message;
+  EXPECT_LE(result.plan.statistics.configuration_changes, result.plan.statistics.baseline_changes);
+  expect_well_formed(result.plan, scene);
+  expect_check_plan_ok(result.plan, scene);
+}
+
 // DISABLED while issue 6 is open: see DISABLED_StoolPlans... above.
 TEST(PlanTask, DISABLED_TheOtherExampleTasksPassTheIndependentCheck) {
-  // The smallest sizes at which each task is possible (Table I: rectangle_cut needs the fine
-  // set; wave_cut about 300 candidates). The stool is checked above at the coarse size.
+  // The smallest sizes at which each task is possible (Table I: wave_cut about 300
+  // candidates). The stool is checked above at the coarse size.
   struct Case {
     const char* name;
     SamplerResolution resolution;
     std::size_t candidates;
   };
-  const Case cases[] = {{"rectangle_cut", SamplerResolution::fine, 0},
-                        {"chair_assembly", SamplerResolution::coarse, 60},
+  const Case cases[] = {{"chair_assembly", SamplerResolution::coarse, 60},
                         {"wave_cut", SamplerResolution::coarse, 300}};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);

@@ -4,11 +4,12 @@
 // operation (scaled by a factor) through check_operation (settle, ramp, hold, ramp down, drift).
 //
 // How a robot contact is modelled (no Baxter arm: the pads stand in for the fingers):
-//  - Every point contact of a RobotContact becomes one small square pad (a box, contact face
-//    pad_face_m x pad_face_m) on a slider along the point's inward normal, fixed laterally to
-//    the ground (the arm taken as rigid), so its friction is that of a fixed fingertip. The QP
-//    models a robot contact as POINT contacts; the pad is small so that its patch adds little
-//    moment or torsional friction the QP does not have.
+//  - Every pad of a RobotContact becomes one pad box on a slider along its inward normal, fixed
+//    laterally to the ground (the arm taken as rigid), so its friction is that of a fixed
+//    fingertip. A pad is a limit group of the contact's points (a grasp pad: its patch's four
+//    corners; the box's contact face is that patch, so the simulated pressure has the moment and
+//    torsional capacity of the QP's corners under their shared bound) or an ungrouped point (a
+//    press: a small square face pad_face_m x pad_face_m, close to the QP's point).
 //  - Both kinds push with the commanded force F = force_fraction * max_normal_force_N along the
 //    slider (the pads start at the equilibrium penetration F / (k A), so there is no impact).
 //  - press (one pad): force-controlled, kp = 0: it pushes with its commanded force whatever the
@@ -78,12 +79,25 @@ struct CandidatePadSettings {
   bool cap_grasp_at_limit = true;
 };
 
+/// One simulated pad of a robot contact (object frame): a limit group of its points (centre of
+/// the group, contact face spanning them, x along the first two members) or an ungrouped point
+/// (square face of `pad_face_m`). In the order of each pad's first point.
+struct PadFootprint {
+  Eigen::Vector3d centre_object_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal_object = Eigen::Vector3d::UnitZ();  ///< unit, into the object
+  Eigen::Vector3d axis_x_object = Eigen::Vector3d::UnitX();  ///< unit, perpendicular to normal
+  double size_x_m = 0.0;
+  double size_y_m = 0.0;
+};
+[[nodiscard]] std::vector<PadFootprint> pad_footprints(const RobotContact& contact,
+                                                       double pad_face_m);
+
 /// Throws std::invalid_argument naming the field and value (sizes, mass <= 0, force_fraction
 /// outside (0, 1], gains < 0, dynamic_over_static outside (0, 1]).
 void validate_candidate_pad_settings(const CandidatePadSettings& settings);
 
 /// The PhysicsScene of `candidate`: object at candidate.T_world_object, every structure box a
-/// support, each robot point contact a pad as described above (named "<arm>_<kind>_<i>").
+/// support, each pad_footprints() entry a pad as described above (named "<arm>_<kind>_<i>").
 /// No loads. `robot_force_N` (empty, or one entry per profile.robot contact; an empty function
 /// keeps the default) overrides the commanded push of that contact's pads as a function of time;
 /// the default is the constant force_fraction * max_normal_force_N. Pads start at the

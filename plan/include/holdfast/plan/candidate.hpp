@@ -45,9 +45,12 @@ struct RobotContact {
   int site = -1;  ///< index into the object's site table of this kind (grasp or press sites)
   /// The contact's point contacts in the OBJECT frame (normals into the object). Their own
   /// max_normal_force_N / mu fields are overridden by the two members below when the stability
-  /// problem is built.
+  /// problem is built; their limit_group (0, 1, ... within this contact) is kept. A grasp is
+  /// two pads of four patch corners each, one limit group per pad; a press is one point.
   std::vector<PointContact> points_object;
-  double max_normal_force_N = 0.0;  ///< per point: gripping or pressing force limit
+  /// Gripping or pressing force limit: per limit group (a grasp pad's total), or per point for
+  /// ungrouped points.
+  double max_normal_force_N = 0.0;
   double mu = 0.0;                  ///< finger pad friction
 };
 
@@ -84,7 +87,8 @@ struct ObjectMass {
 ///  - each environmental region vertex (u, v) becomes the point faces[object_face].centre +
 ///    u axis_u + v axis_v with normal -faces[object_face].normal (into the object), mu of the
 ///    contact pair, no force limit;
-///  - each robot contact's points as given, with the contact's mu and max_normal_force_N;
+///  - each robot contact's points as given, with the contact's mu and max_normal_force_N, its
+///    limit groups renumbered to be distinct between contacts;
 ///  - gravity = gravity_mps2 * gravity_dir_object at the COM;
 ///  - the operation: `wrench_tool` (what the tool applies to the object, tool frame, about the
 ///    tool origin) rotated into the object frame, applied at T_object_tool's origin (Eq. 1).

@@ -40,19 +40,31 @@
 //      then translate; during a slide the object pose is kept on the support plane);
 //    then the contacts are changed to `to`'s at the new placement. Up to transfer_options
 //    carrying choices are tried until one succeeds.
-//    With the project's two-point grasp model (two pads, 1 cm apart on a board) no grasp alone
-//    holds a board lying flat (the pads resist almost no torque), so lifts happen only for
-//    grasps above the COM; placements with another resting face need a lift: no_transfer_grasp.
+//    A grasp is two finger pads, each its patch's four corners under the gripper's force limit
+//    (candidate.hpp): a grasp near a board's edge holds the board alone (about 0.7 N m against
+//    tipping for 20 N on Baxter's 16 x 36 mm fingertips), so a board lifts by one grasp once
+//    that grasp's fingers are clear of the supports (an overhang).
 //    When no single-arm choice works, the two-arm carry below is tried; its failure is added
-//    to the message ("...; two-arm carry: ..."). Measured (duallift): on the four example
-//    scenes no sampled placement pair admits one (the board rests with its COM over the
-//    support, and the grasp sites off the support lie on one side of it), so it changes none
-//    of their results; it works where the object overhangs on two opposite sides (test scene
-//    tests/data/duallift/stand.yaml).
-//  - Two-arm carry (when no single-arm transfer works, e.g. a board no one point-contact grasp
-//    can lift): a left and a right grasp site that TOGETHER hold the object alone (Eq. 2, both
-//    grasps, zero wrench; checked at every sample of the path) are chosen (sites of `from` and
-//    `to` first, then the site table in a seeded order, dual_site_tries IK tries), both grasps
+//    to the message ("...; two-arm carry: ..."); it works where the object overhangs on two
+//    opposite sides (test scene tests/data/duallift/stand.yaml).
+//  - When the direct change fails (not for want of a stable contact order), it is tried
+//    through rest placements of the object alone on its supports (plan_via_rest_placements),
+//    each leg a change of its own: (a) a slide cut into legs of at most slide_leg_max_m /
+//    slide_leg_max_rad along an object path planned on the support plane (plan_slide_path:
+//    RRTConnect in (u, v, yaw), clear of the structures and of the robot with its arms parked,
+//    resting alone except near the ends), so that the arms take turns on a slide no one arm
+//    reaches; the same through the scene's initial placement (ManipulationContext::
+//    T_world_object_home); (b) a slide to a placement where a grasp site overhangs (its fingers
+//    clear of the supports) and a lift from there, the same at the goal end, or both
+//    (overhang_tries placements per end). The first route whose legs all plan is taken.
+//  - An arm that keeps its contact but must end at other joints (after a slide, its IK-tracked
+//    joints differ from the target configuration's) first tries its self-motion: the tip fixed,
+//    the joints moved along the arm's null space (tight IK projections, one transfer step with
+//    the object at rest); only if that fails is the contact released and made again.
+//  - Two-arm carry (when no single-arm transfer works): a left and a right grasp site that
+//    TOGETHER hold the object alone (Eq. 2, both grasps, zero wrench; checked at every sample
+//    of the path) are chosen (sites of `from` and `to` first, then the site table in a seeded
+//    order, dual_site_tries IK tries), both grasps
 //    are made at the start placement (case 1), then the object follows a Cartesian path: lift
 //    straight off the supports by lift_height_m, a straight line (lerp + slerp) to above the
 //    target, straight down; both arms' IK at every 1 cm / 1 degree of the object (seeded by the
@@ -84,6 +96,7 @@
 #include "holdfast/plan/arm_motion.hpp"
 #include "holdfast/plan/candidate.hpp"
 #include "holdfast/plan/plan.hpp"
+#include "holdfast/plan/slide_path.hpp"
 #include "holdfast/plan/sampler.hpp"
 
 namespace holdfast {
@@ -127,6 +140,23 @@ struct ManipulationSettings {
   /// Two-arm carry: the largest joint change (rad) of either arm between two consecutive
   /// IK samples of the object path (1 cm / 1 degree of the object apart); larger = IK jump.
   double dual_max_joint_step_rad = 0.15;
+  /// A slide the direct transfer cannot make is tried in legs of at most slide_leg_max_m and
+  /// slide_leg_max_rad (then one leg more), through rest placements on the way (the object alone
+  /// on its supports), with at most slide_waypoints of them (0: off).
+  int slide_waypoints = 8;
+  double slide_leg_max_m = 0.25;
+  double slide_leg_max_rad = 0.8;
+  /// The object's path for such a slide (searched on the support plane, plan_slide_path)...
+  SlidePathSettings slide_path;
+  /// ...where the object must rest alone except within this (scaled) distance of either end.
+  double slide_end_zone_m = 0.1;
+  /// A change the direct transfer cannot make is tried through rest placements where a grasp
+  /// lifts the object: the object slid along the support until a grasp site overhangs (fingers
+  /// clear of the supports), up to overhang_tries such placements near each end (0: off).
+  int overhang_tries = 2;
+  /// Slide distances tried for those placements: every overhang_step_m up to overhang_max_m.
+  double overhang_step_m = 0.01;
+  double overhang_max_m = 0.25;
   /// Where an arm goes when it lets go of the object before a transfer (s0..w2).
   ArmVector park_left = CandidateSamplerSettings{}.park_left;
   ArmVector park_right = CandidateSamplerSettings{}.park_right;
@@ -145,6 +175,9 @@ struct ManipulationContext {
   const EnvironmentModel& environment;
   const SiteTable& sites;  ///< the sampler's site table (RobotContact::site indexes it)
   const GripperGeometry& gripper;
+  /// The scene's initial object pose (q0's), or nullptr: slides across the workspace may pass
+  /// through it (both arms reach it).
+  const Pose* T_world_object_home = nullptr;
 };
 
 enum class ConfigChangeStatus {

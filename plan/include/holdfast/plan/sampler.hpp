@@ -78,9 +78,14 @@ struct GripperGeometry {
   double endpoint_behind_tip_m = 0.0052;  ///< to the finger blades' ends (0.1379 m above gripper_base)
   /// Depth of the pad centre from the grasped edge (m).
   double pad_depth_m = 0.02;
+  /// The finger pad's contact patch: width along gripper x, length along gripper z (the
+  /// approach). Baxter's basic soft fingertip is 0.016 x 0.008 x 0.036 m (baxter_facts.md §7).
+  /// A grasp pad is this rectangle's four corners sharing the grip force limit (limit group).
+  double pad_width_m = 0.016;
+  double pad_length_m = 0.036;
   Eigen::Vector3d body_size_m{0.058, 0.10, 0.058};  ///< block around gripper_base
   double body_centre_z_m = -0.1177;  ///< gripper_base below the pad centre
-  /// Grip force limit per pad (N): the finger joints' effort in the URDF is 20 N; no published
+  /// Grip force limit per pad (N, the total over the pad's patch): the finger joints' effort in the URDF is 20 N; no published
   /// grip force was found (baxter_facts.md §8), so 20 N rather than the unsourced ~35 N.
   double grip_force_limit_N = 20.0;
   /// Press force limit (N): Baxter's rated payload 2.2 kg incl. end effector -> ~21.6 N; 20 N.

@@ -34,6 +34,12 @@ struct PointContact {
   /// Upper bound on the normal force (robot contacts: gripper / pressing force); none for
   /// environmental contacts.
   std::optional<double> max_normal_force_N;
+  /// Contacts with the same limit_group >= 0 share ONE bound: the SUM of their normal forces is
+  /// at most max_normal_force_N (every member carries the same value). This is how a finger pad
+  /// is modelled: its patch's corner points pushing together with the finger's force limit (the
+  /// wrench set of a convex patch under a total force bound is that of its corners under the
+  /// same bound). -1: the bound, if any, is this point's own.
+  int limit_group = -1;
 };
 
 /// Everything the check needs, in one frame.
