@@ -567,6 +567,38 @@ class Planner {
     return std::min(ctx_.gripper.max_opening_m, opening_m + 2.0 * s_.grasp_clearance_m);
   }
 
+  // IK for a contact's tip pose whose joints and pre-contact pose (backed off along the
+  // approach, full or half distance) are collision-free with the object at T_world_object and
+  // the other arm where it is: the solution from seed_q first, then from up to ik_attempts - 1
+  // seeds scattered around it (a 7-joint arm has many solutions; the nearest one may put the
+  // forearm into the torso).
+  std::optional<ArmVector> contact_ik(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
+                                      const Pose& T_world_object, double opening_m) {
+    const Pose saved = state_.T_world_object;
+    state_.T_world_object = T_world_object;
+    std::mt19937_64 rng(mix_seed(s_.motion.seed ^ 0xC0117AC7ULL, ik_calls_));
+    std::normal_distribution<double> noise(0.0, 0.6);
+    const ArmChain& ch = chain(arm);
+    std::optional<ArmVector> found;
+    for (int attempt = 0; attempt < s_.ik_attempts && !found; ++attempt) {
+      ArmVector seed = seed_q;
+      if (attempt > 0) {
+        for (int j = 0; j < ArmChain::kDof; ++j) seed[j] = std::clamp(seed[j] + noise(rng), ch.lower[j], ch.upper[j]);
+      }
+      const std::optional<ArmVector> q = ik(arm, T_world_tip, seed, attempt == 0);
+      if (!q || !path_free(arm, {*q}, opening_m, arm)) continue;
+      for (const double d : {s_.approach_distance_m, 0.5 * s_.approach_distance_m}) {
+        const auto back = backed_off_path(arm, *q, d);
+        if (back && path_free(arm, *back, opening_m, arm)) {
+          found = q;
+          break;
+        }
+      }
+    }
+    state_.T_world_object = saved;
+    return found;
+  }
+
   // The straight path from q (a contact) to the tip backed off by distance_m along -z.
   std::optional<std::vector<ArmVector>> backed_off_path(Arm arm, const ArmVector& q, double distance_m) {
     const Pose T_tip = arm_tip_pose(chain(arm), q);
@@ -832,6 +864,7 @@ class Planner {
 
   std::vector<TransferOption> transfer_options(const Candidate& from, const Candidate& to) {
     std::vector<TransferOption> options;
+    site_scan_ = SiteScan{};
     const Pose& T_a = from.T_world_object;
     const Pose& T_b = to.T_world_object;
     // Lift and carry when the grasp alone holds the object at both placements; else slide
@@ -899,7 +932,8 @@ class Planner {
           o.origin = "held in both";
           if (grasp_matches(arm, q_of(to, a), o.T_tip_object, T_b)) {
             o.q_goal = q_of(to, a);
-          } else if (const auto q = ik(arm, T_b * o.T_tip_object.inverse(), q_of(to, a), true)) {
+          } else if (const auto q = contact_ik(arm, T_b * o.T_tip_object.inverse(), q_of(to, a), T_b,
+                                               open_for(o.opening_m))) {
             o.q_goal = *q;
           } else {
             continue;
@@ -910,7 +944,7 @@ class Planner {
           o.T_tip_object = arm_tip_pose(chain(arm), o.q_start).inverse() * T_a;
           o.opening_m = grip_of(from, a);
           o.origin = "held in from";
-          const auto q = ik(arm, T_b * o.T_tip_object.inverse(), o.q_start, true);
+          const auto q = contact_ik(arm, T_b * o.T_tip_object.inverse(), o.q_start, T_b, open_for(o.opening_m));
           if (!q) continue;
           o.q_goal = *q;
         } else if (pass == 2 && t_grasp) {
@@ -919,7 +953,7 @@ class Planner {
           o.T_tip_object = arm_tip_pose(chain(arm), o.q_goal).inverse() * T_b;
           o.opening_m = grip_of(to, a);
           o.origin = "grasp of to";
-          const auto q = ik(arm, T_a * o.T_tip_object.inverse(), o.q_goal, true);
+          const auto q = contact_ik(arm, T_a * o.T_tip_object.inverse(), o.q_goal, T_a, open_for(o.opening_m));
           if (!q) continue;
           o.q_start = *q;
         } else {
@@ -969,15 +1003,27 @@ class Planner {
         return shapes_penetrate_environment(gripper_shapes(ctx_.gripper, opening_m),
                                             T * T_object_gripper, ctx_.environment, 1e-6);
       };
-      if (blocked_at(T_a) || blocked_at(T_b)) continue;
+      ++site_scan_.scanned;
+      if (blocked_at(T_a) || blocked_at(T_b)) {
+        ++site_scan_.blocked;
+        continue;
+      }
       bool slide = false;
-      if (!usable(contact, slide)) continue;
+      if (!usable(contact, slide)) {
+        ++site_scan_.unstable;
+        continue;
+      }
       if (slide) {
         bool blocked = false;
         for (int k = 1; k < 10 && !blocked; ++k) blocked = blocked_at(interpolate(T_a, T_b, 0.1 * k));
-        if (blocked) continue;
+        if (blocked) {
+          ++site_scan_.blocked;
+          continue;
+        }
       }
       ++tries;
+      ++site_scan_.ik_tries;
+      const std::size_t options_before = options.size();
       Pose T_site_tip = Pose::Identity();
       T_site_tip.translation().z() =
           grasp ? ctx_.gripper.endpoint_beyond_pad_m : -ctx_.gripper.endpoint_behind_tip_m;
@@ -986,9 +1032,10 @@ class Planner {
         Pose R = Pose::Identity();
         R.linear() = Eigen::AngleAxisd(2.0 * kPi * turn / turns, Eigen::Vector3d::UnitZ()).toRotationMatrix();
         const Pose T_object_tip = T_object_gripper * R * T_site_tip;
-        const auto q_a = ik(arm, T_a * T_object_tip, chain(arm).neutral, true);
+        const double open_m = grasp ? open_for(opening_m) : 0.0;
+        const auto q_a = contact_ik(arm, T_a * T_object_tip, chain(arm).neutral, T_a, open_m);
         if (!q_a) continue;
-        const auto q_b = ik(arm, T_b * T_object_tip, *q_a, true);
+        const auto q_b = contact_ik(arm, T_b * T_object_tip, *q_a, T_b, open_m);
         if (!q_b) continue;
         TransferOption o;
         o.arm = arm;
@@ -1002,8 +1049,23 @@ class Planner {
         add(std::move(o));
         break;
       }
+      if (options.size() == options_before) ++site_scan_.ik_failed;
     }
     return options;
+  }
+
+  // Counts of the last transfer_options() site-table scan, for the failure message.
+  struct SiteScan {
+    int scanned = 0, blocked = 0, unstable = 0, ik_tries = 0, ik_failed = 0;
+  };
+  SiteScan site_scan_;
+
+  std::string site_scan_text() const {
+    return "site table: of " + std::to_string(site_scan_.scanned) + " (arm, site) choices, " +
+           std::to_string(site_scan_.blocked) + " had fingers in a support, " +
+           std::to_string(site_scan_.unstable) + " did not hold it, " +
+           std::to_string(site_scan_.ik_failed) + " of " + std::to_string(site_scan_.ik_tries) +
+           " had no collision-free IK (or pre-contact pose) at both placements";
   }
 
   // Same support plane and the same orientation w.r.t. gravity: the object can slide from one
@@ -1562,7 +1624,7 @@ class Planner {
                       "the supports at both ends, fingers clear of them)"
                     : "; the placements differ in support plane or orientation, so it cannot "
                       "slide") +
-               "; " + dual.message);
+               " (" + site_scan_text() + "); " + dual.message);
       failure_->status = dual.status;
       return false;
     }
@@ -1764,20 +1826,26 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
                                                            const Candidate& from, const Candidate& to,
                                                            const ManipulationSettings& settings,
                                                            Planner& planner, std::string& why) {
-  ManipulationSettings leg_settings = settings;
-  leg_settings.overhang_tries = 0;
-  leg_settings.slide_waypoints = 0;
+  // Legs of a slide route are single changes; the slide to (or from) an overhang may itself
+  // go in legs.
+  ManipulationSettings slide_leg = settings;
+  slide_leg.overhang_tries = 0;
+  slide_leg.slide_waypoints = 0;
+  ManipulationSettings overhang_leg = settings;
+  overhang_leg.overhang_tries = 0;
   const Pose& T_a = from.T_world_object;
   const Pose& T_b = to.T_world_object;
-  std::vector<std::vector<Candidate>> routes;  // the intermediate configurations of a route
+  struct Route {
+    std::vector<Candidate> mids;  // the intermediate configurations, in order
+    const ManipulationSettings* legs;
+  };
+  std::vector<Route> routes;
   const auto add_route = [&](const std::vector<Pose>& poses) {
     if (poses.empty() || static_cast<int>(poses.size()) > settings.slide_waypoints) return;
     std::vector<Candidate> mids;
     for (const Pose& T : poses) mids.push_back(resting_at(T, from, to, settings));
-    routes.push_back(std::move(mids));
+    routes.push_back({std::move(mids), &slide_leg});
   };
-  // A long slide in short legs (and in one leg more); then through the scene's initial
-  // placement, where both arms work, for slides across the workspace.
   // A long slide in legs along a planned object path (and with one more waypoint per segment);
   // then through the scene's initial placement, where both arms work.
   for (int extra = 0; extra <= 1; ++extra) {
@@ -1795,15 +1863,16 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
     }
   }
   for (const Pose& T : planner.overhang_placements(T_a, &T_b, settings.overhang_tries))
-    routes.push_back({resting_at(T, from, to, settings)});
+    routes.push_back({{resting_at(T, from, to, settings)}, &overhang_leg});
   for (const Pose& T : planner.overhang_placements(T_b, &T_a, settings.overhang_tries))
-    routes.push_back({resting_at(T, from, to, settings)});
+    routes.push_back({{resting_at(T, from, to, settings)}, &overhang_leg});
   const std::vector<Pose> near_a = planner.overhang_placements(T_a, nullptr, settings.overhang_tries);
   const std::vector<Pose> near_b = planner.overhang_placements(T_b, nullptr, settings.overhang_tries);
   for (const Pose& Ta : near_a)
     for (const Pose& Tb : near_b)
-      routes.push_back({resting_at(Ta, from, to, settings), resting_at(Tb, from, to, settings)});
-  for (std::vector<Candidate>& mids : routes) {
+      routes.push_back({{resting_at(Ta, from, to, settings), resting_at(Tb, from, to, settings)}, &overhang_leg});
+  for (Route& route : routes) {
+    std::vector<Candidate>& mids = route.mids;
     for (Candidate& m : mids) {
       m.profile.gravity_dir_object = m.T_world_object.linear().transpose() *
                                      context.environment.gravity_world_m_s2().normalized();
@@ -1815,7 +1884,7 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
     bool ok = true;
     for (std::size_t k = 0; k <= mids.size() && ok; ++k) {
       const Candidate& leg_to = k < mids.size() ? mids[k] : to;
-      const ConfigChangeResult leg = plan_configuration_change(context, *leg_from, leg_to, leg_settings);
+      const ConfigChangeResult leg = plan_configuration_change(context, *leg_from, leg_to, *route.legs);
       out.stability_solves += leg.stability_solves;
       ok = leg.ok();
       if (!ok) {

@@ -156,7 +156,7 @@ struct ManipulationSettings {
   int overhang_tries = 2;
   /// Slide distances tried for those placements: every overhang_step_m up to overhang_max_m.
   double overhang_step_m = 0.01;
-  double overhang_max_m = 0.25;
+  double overhang_max_m = 0.6;
   /// Where an arm goes when it lets go of the object before a transfer (s0..w2).
   ArmVector park_left = CandidateSamplerSettings{}.park_left;
   ArmVector park_right = CandidateSamplerSettings{}.park_right;
