@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job on a fresh Debian 12 machine: installs what is missing, builds holdfast, and runs
-# it on the paper's stool task (examples/scenes/stool.yaml): validates the scene, then plans the
+# it on the paper's rectangular-cut task (examples/scenes/rectangle_cut.yaml): validates the scene, then plans the
 # whole task with `holdfast plan` (Alg. 1: samples the candidate configurations Q_s, builds and
 # searches the operation graph, plans every configuration change as arm motions) and writes
 # plan.json with its pictures and 3-D viewer; verifies the plan in simulation (`holdfast verify`:
@@ -13,7 +13,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${HOLDFAST_BUILD_DIR:-$root/build}
-scene=$(realpath "${1:-$root/examples/scenes/stool.yaml}")
+scene=$(realpath "${1:-$root/examples/scenes/rectangle_cut.yaml}")
 out=$root/out
 task=$(basename "$scene" .yaml)
 
@@ -52,8 +52,8 @@ plan_and_verify() {
   echo
 }
 plan_and_verify "$scene" "$task"
-# The same task on a narrow stand, which holdfast plans end to end today (the paper's stool
-# scene does not plan yet: README, "Status").
+# The stool's 28 operations with the board on a narrow stand (the paper's stool scene does not
+# plan yet: README, "Status").
 plan_and_verify "$root/examples/scenes/stool_on_stand.yaml" stool_on_stand
 
 echo

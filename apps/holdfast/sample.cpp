@@ -112,7 +112,9 @@ json candidates_json(const Scene& scene, const SampledCandidates& out) {
     for (const RobotContact& r : c.profile.robot) {
       json points = json::array();
       for (const PointContact& p : r.points_object) {
-        points.push_back({{"position_m", vec(p.position_m)}, {"normal", vec(p.normal)}});
+        json point = {{"position_m", vec(p.position_m)}, {"normal", vec(p.normal)}};
+        if (p.limit_group >= 0) point["limit_group"] = p.limit_group;
+        points.push_back(point);
       }
       robot.push_back({{"arm", to_string(r.arm)}, {"kind", to_string(r.kind)}, {"site", r.site},
                        {"max_normal_force_N", r.max_normal_force_N}, {"mu", r.mu},

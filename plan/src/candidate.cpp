@@ -12,6 +12,22 @@ const char* to_string(RobotContactKind kind) {
   return kind == RobotContactKind::grasp ? "grasp" : "press";
 }
 
+std::vector<std::vector<std::size_t>> contact_pads(const RobotContact& contact) {
+  std::vector<std::vector<std::size_t>> pads;
+  std::vector<int> groups;  // limit group of each pad, -1 for an ungrouped point
+  for (std::size_t i = 0; i < contact.points_object.size(); ++i) {
+    const int g = contact.points_object[i].limit_group;
+    const auto it = g < 0 ? groups.end() : std::find(groups.begin(), groups.end(), g);
+    if (it == groups.end()) {
+      groups.push_back(g);
+      pads.push_back({i});
+    } else {
+      pads[static_cast<std::size_t>(it - groups.begin())].push_back(i);
+    }
+  }
+  return pads;
+}
+
 const RobotContact* robot_contact(const ContactProfile& profile, Arm arm) {
   for (const RobotContact& contact : profile.robot) {
     if (contact.arm == arm) return &contact;

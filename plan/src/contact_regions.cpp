@@ -357,7 +357,10 @@ RobotContact grasp_contact(const GraspSite& site, int site_index, Arm arm,
   const bool along_u = site.edge < 2;
   const double half_across = along_u ? face_a.half_extents_m.x() : face_a.half_extents_m.y();
   const double half_along = along_u ? face_a.half_extents_m.y() : face_a.half_extents_m.x();
-  const double hw = std::min(0.5 * gripper.pad_width_m, half_along);
+  // Along the edge: no farther than the face's side edges from the pad centre.
+  const Eigen::Vector3d along_dir = along_u ? face_a.axis_v : face_a.axis_u;
+  const double s_along = (site.pad_a_object_m - face_a.centre_m).dot(along_dir);
+  const double hw = std::max(0.0, std::min(0.5 * gripper.pad_width_m, half_along - std::abs(s_along)));
   const double hl = std::max(0.0, std::min({0.5 * gripper.pad_length_m, gripper.pad_depth_m,
                                             2.0 * half_across - gripper.pad_depth_m}));
   const Eigen::Vector3d x_edge = site.T_object_gripper.linear().col(0);

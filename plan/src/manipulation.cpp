@@ -572,8 +572,10 @@ class Planner {
   // the other arm where it is: the solution from seed_q first, then from up to ik_attempts - 1
   // seeds scattered around it (a 7-joint arm has many solutions; the nearest one may put the
   // forearm into the torso).
+  // `accept` (optional) must also hold for the joints (e.g. a slide's tip path tracks from them).
   std::optional<ArmVector> contact_ik(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
-                                      const Pose& T_world_object, double opening_m) {
+                                      const Pose& T_world_object, double opening_m,
+                                      const std::function<bool(const ArmVector&)>& accept = {}) {
     const Pose saved = state_.T_world_object;
     state_.T_world_object = T_world_object;
     std::mt19937_64 rng(mix_seed(s_.motion.seed ^ 0xC0117AC7ULL, ik_calls_));
@@ -586,7 +588,7 @@ class Planner {
         for (int j = 0; j < ArmChain::kDof; ++j) seed[j] = std::clamp(seed[j] + noise(rng), ch.lower[j], ch.upper[j]);
       }
       const std::optional<ArmVector> q = ik(arm, T_world_tip, seed, attempt == 0);
-      if (!q || !path_free(arm, {*q}, opening_m, arm)) continue;
+      if (!q || !path_free(arm, {*q}, opening_m, arm) || (accept && !accept(*q))) continue;
       for (const double d : {s_.approach_distance_m, 0.5 * s_.approach_distance_m}) {
         const auto back = backed_off_path(arm, *q, d);
         if (back && path_free(arm, *back, opening_m, arm)) {
@@ -1033,9 +1035,21 @@ class Planner {
         R.linear() = Eigen::AngleAxisd(2.0 * kPi * turn / turns, Eigen::Vector3d::UnitZ()).toRotationMatrix();
         const Pose T_object_tip = T_object_gripper * R * T_site_tip;
         const double open_m = grasp ? open_for(opening_m) : 0.0;
-        const auto q_a = contact_ik(arm, T_a * T_object_tip, chain(arm).neutral, T_a, open_m);
+        // A slide: start joints from which the tip path (turning while translating) tracks;
+        // its end is the goal joints.
+        std::optional<std::vector<ArmVector>> slide_path;
+        const auto tracks = [&](const ArmVector& q) {
+          if (!slide) return true;
+          slide_path = tip_path(
+              arm, q, [&](double s) { return interpolate(T_a, T_b, s) * T_object_tip; },
+              slide_pieces((T_b.translation() - T_a.translation()).norm(), rotation_angle(T_a.linear(), T_b.linear())),
+              0.025 * s_.straight_tolerance_m);
+          return slide_path.has_value();
+        };
+        const auto q_a = contact_ik(arm, T_a * T_object_tip, chain(arm).neutral, T_a, open_m, tracks);
         if (!q_a) continue;
-        const auto q_b = contact_ik(arm, T_b * T_object_tip, *q_a, T_b, open_m);
+        const auto q_b = slide ? std::optional<ArmVector>(slide_path->back())
+                               : contact_ik(arm, T_b * T_object_tip, *q_a, T_b, open_m);
         if (!q_b) continue;
         TransferOption o;
         o.arm = arm;
@@ -1066,6 +1080,11 @@ class Planner {
            std::to_string(site_scan_.unstable) + " did not hold it, " +
            std::to_string(site_scan_.ik_failed) + " of " + std::to_string(site_scan_.ik_tries) +
            " had no collision-free IK (or pre-contact pose) at both placements";
+  }
+
+  // IK pieces of a slide's tip path: one per 5 cm and per 10 degrees.
+  static int slide_pieces(double distance_m, double angle_rad) {
+    return std::max(1, static_cast<int>(std::ceil(distance_m / 0.05 + angle_rad / (10.0 * kDeg))));
   }
 
   // Same support plane and the same orientation w.r.t. gravity: the object can slide from one
@@ -1130,8 +1149,7 @@ class Planner {
         }
       }
       if (!stable_all) continue;
-      const int pieces = std::max(1, static_cast<int>(std::ceil(distance_m / 0.05 + angle_rad / (10.0 * kDeg)))) *
-                         (v.direct ? 1 : 2);
+      const int pieces = slide_pieces(distance_m, angle_rad) * (v.direct ? 1 : 2);
       auto path = tip_path(arm, state_.q[ai], [&](double s) { return T_object(s) * T_object_tip; },
                            pieces, 0.025 * s_.straight_tolerance_m);  // within plan_check's 1e-4 m hold
       if (!path) {

@@ -377,17 +377,12 @@ void contact_torque_range(const RobotContact& contact, const Pose& T_world_objec
                           ArmVector& tau_min, ArmVector& tau_max) {
   tau_min.setZero();
   tau_max.setZero();
-  const auto& pts = contact.points_object;
-  for (std::size_t first = 0; first < pts.size(); ++first) {
-    const int group = pts[first].limit_group;
-    bool seen = false;
-    for (std::size_t j = 0; j < first && group >= 0; ++j) seen = seen || pts[j].limit_group == group;
-    if (seen) continue;
+  for (const std::vector<std::size_t>& pad : contact_pads(contact)) {
     ArmVector g_min = ArmVector::Zero(), g_max = ArmVector::Zero();  // the vertex 0
-    for (std::size_t i = first; i < pts.size(); ++i) {
-      if (i != first && (group < 0 || pts[i].limit_group != group)) continue;
-      const Eigen::Vector3d n = T_world_object.linear() * pts[i].normal;
-      const Eigen::Vector3d pos = T_world_object * pts[i].position_m;
+    for (const std::size_t i : pad) {
+      const PointContact& p = contact.points_object[i];
+      const Eigen::Vector3d n = T_world_object.linear() * p.normal;
+      const Eigen::Vector3d pos = T_world_object * p.position_m;
       const Eigen::Vector3d t1 = n.unitOrthogonal();
       const Eigen::Vector3d t2 = n.cross(t1);
       for (int k = 0; k < edges; ++k) {
@@ -401,7 +396,6 @@ void contact_torque_range(const RobotContact& contact, const Pose& T_world_objec
         g_min = g_min.cwiseMin(tau);
         g_max = g_max.cwiseMax(tau);
       }
-      if (group < 0) break;
     }
     tau_min += g_min;
     tau_max += g_max;

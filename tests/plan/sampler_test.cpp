@@ -273,6 +273,206 @@ TEST(Sites, PadInsideSupportIsRejected) {
   EXPECT_TRUE(shapes_penetrate_environment(shapes, little * site->T_object_gripper, env, 1e-6));
 }
 
+// ---- Grasp pads as patches (grasp_contact): two pads x four corners, one limit group each.
+
+// The 0.50 x 0.40 x 0.01 m, 0.25 kg board and its grasp site nearest the middle of the +x edge.
+struct PatchBoard {
+  ObjectModel board = ObjectModel::from_mass(
+      "board", {box("board", {0.50, 0.40, 0.01}, Eigen::Vector3d::Zero())}, 0.25,
+      Material{"foam_board", 0.5});
+  GripperGeometry gripper;
+  // Step 0.06 m: 7 sites along the 0.40 m edges (margin 0.02), the middle one at y = 0.
+  SiteTable sites = make_sites(board, gripper, 0.06, 0.02);
+
+  int site_at(const Eigen::Vector3d& outward) const {
+    int best = -1;
+    double best_along = 1e9;
+    for (std::size_t i = 0; i < sites.grasp.size(); ++i) {
+      const GraspSite& s = sites.grasp[i];
+      if (s.approach_object.dot(outward) > -0.999) continue;  // approach = -outward
+      const double along = (s.pad_a_object_m - s.pad_a_object_m.dot(outward) * outward).norm();
+      if (along < best_along) {
+        best_along = along;
+        best = static_cast<int>(i);
+      }
+    }
+    return best;
+  }
+};
+
+TEST(GraspPads, AGraspIsEightCornersInTwoLimitGroups) {
+  const PatchBoard b;
+  const int i = b.site_at(Eigen::Vector3d::UnitX());
+  ASSERT_GE(i, 0);
+  const GraspSite& site = b.sites.grasp[static_cast<std::size_t>(i)];
+  EXPECT_NEAR(site.pad_a_object_m.x(), 0.25 - 0.02, 1e-12);
+  const RobotContact c = grasp_contact(site, i, Arm::left, b.board, b.gripper);
+  EXPECT_EQ(c.kind, RobotContactKind::grasp);
+  EXPECT_DOUBLE_EQ(c.max_normal_force_N, 20.0);
+  ASSERT_EQ(c.points_object.size(), 8u);
+  const Eigen::Vector3d n_a = b.board.faces()[static_cast<std::size_t>(site.face_a)].normal;
+  EXPECT_NEAR(std::abs(n_a.z()), 1.0, 1e-12);  // the grasp pinches the 1 cm thickness
+  for (int pad = 0; pad < 2; ++pad) {
+    const Eigen::Vector3d centre = pad == 0 ? site.pad_a_object_m : site.pad_b_object_m;
+    std::set<std::pair<long, long>> corners;  // (offset along the edge, depth from the edge) in 0.1 mm
+    for (int k = 0; k < 4; ++k) {
+      const PointContact& p = c.points_object[static_cast<std::size_t>(4 * pad + k)];
+      EXPECT_EQ(p.limit_group, pad);
+      ASSERT_TRUE(p.max_normal_force_N.has_value());
+      EXPECT_DOUBLE_EQ(*p.max_normal_force_N, 20.0);
+      EXPECT_DOUBLE_EQ(p.mu, 0.5);
+      // Pad a pushes into the object against face a's outward normal, pad b along it.
+      EXPECT_TRUE(p.normal.isApprox(pad == 0 ? Eigen::Vector3d(-n_a) : n_a, 1e-12));
+      // On its face (the board's top or bottom, z = +-0.005), inside the board.
+      EXPECT_NEAR((p.position_m - centre).dot(n_a), 0.0, 1e-12);
+      EXPECT_NEAR(std::abs(p.position_m.z()), 0.005, 1e-12);
+      EXPECT_LE(p.position_m.x(), 0.25 + 1e-12);
+      // The 16 x 36 mm patch: 8 mm either side along the edge (y), 2 mm and 38 mm from the
+      // edge (the pad centre 20 mm in, half the 36 mm length either way).
+      const double along_mm = (p.position_m.y() - centre.y()) * 1e3;
+      const double depth_mm = (0.25 - p.position_m.x()) * 1e3;
+      corners.insert({std::lround(along_mm * 10.0), std::lround(depth_mm * 10.0)});
+    }
+    const std::set<std::pair<long, long>> expected{{-80, 20}, {-80, 380}, {80, 20}, {80, 380}};
+    EXPECT_EQ(corners, expected) << "pad " << pad;
+  }
+}
+
+TEST(GraspPads, ClippedToTheFaceNearAShortDepth) {
+  // A 30 mm wide strip: the pad (20 mm deep, +-18 mm long) would reach 38 mm in, beyond the
+  // far edge at 30 mm; the patch is clipped to min(18, 20, 30 - 20) = 10 mm either side.
+  const ObjectModel strip = ObjectModel::from_mass(
+      "strip", {box("strip", {0.30, 0.03, 0.01}, Eigen::Vector3d::Zero())}, 0.05,
+      Material{"foam_board", 0.5});
+  GripperGeometry g;
+  const SiteTable sites = make_sites(strip, g, 0.05, 0.02);
+  const GraspSite* site = nullptr;
+  for (const GraspSite& s : sites.grasp)
+    if (s.approach_object.y() < -0.999) site = &s;  // on the +y edge (the long one)
+  ASSERT_NE(site, nullptr);
+  const RobotContact c = grasp_contact(*site, 0, Arm::right, strip, g);
+  ASSERT_EQ(c.points_object.size(), 8u);
+  double lo = 1e9, hi = -1e9;
+  for (const PointContact& p : c.points_object) {
+    lo = std::min(lo, p.position_m.y());
+    hi = std::max(hi, p.position_m.y());
+    EXPECT_LE(std::abs(p.position_m.y()), 0.015 + 1e-12);
+  }
+  EXPECT_NEAR(hi, 0.015 - 0.01, 1e-12);  // 10 mm from the grasped edge
+  EXPECT_NEAR(lo, 0.015 - 0.03, 1e-12);  // at the far edge
+}
+
+TEST(GraspPads, PatchStaysOnTheFaceAtASiteNearTheFaceCorner) {
+  // Sites 5 mm from the face corners (margin 0.005, step 0.039: the +x edge's sites at
+  // y = -0.195 ... 0.195). The 16 mm wide patch must be clipped to the face (|y| <= 0.2), as
+  // it is along the approach; found: hw = min(8 mm, half the edge) ignores the pad centre's
+  // distance to the face's side edge, so two corners sit at |y| = 0.203, off the board.
+  const PatchBoard b;
+  const SiteTable sites = make_sites(b.board, b.gripper, 0.039, 0.005);
+  int checked = 0, off_face = 0;
+  double worst_y = 0.0;
+  for (std::size_t i = 0; i < sites.grasp.size(); ++i) {
+    const GraspSite& site = sites.grasp[i];
+    if (site.approach_object.x() > -0.999) continue;  // the +x edge
+    const RobotContact c = grasp_contact(site, static_cast<int>(i), Arm::left, b.board, b.gripper);
+    for (const PointContact& p : c.points_object) {
+      worst_y = std::max(worst_y, std::abs(p.position_m.y()));
+      off_face += std::abs(p.position_m.y()) > 0.2 + 1e-12 ? 1 : 0;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 11);
+  EXPECT_EQ(off_face, 0) << "corners off the face; the farthest at |y| = " << worst_y;
+}
+
+TEST(GraspPads, OneEdgeGraspHoldsTheBoardOnlyAsPatches) {
+  // The board hangs from one grasp at its +x edge (no environment). Gravity's moment about the
+  // grasp, 0.25 x 9.81 x 0.23 = 0.564 N m, needs a couple: two points at the pad centres only
+  // offer their friction across the 1 cm thickness (<= 0.5 x 20 N x 0.01 m = 0.1 N m); the
+  // patches' corners 36 mm apart offer up to (20 + 20) N x 0.018 m = 0.72 N m (Eq. 2 with the
+  // pads' shared 20 N bounds: B - T = 2.45 N, 0.018 (B + T) = 0.564 -> B = 16.9, T = 14.4 N).
+  const PatchBoard b;
+  const int i = b.site_at(Eigen::Vector3d::UnitX());
+  ASSERT_GE(i, 0);
+  const GraspSite& site = b.sites.grasp[static_cast<std::size_t>(i)];
+  ASSERT_LT(std::abs(site.pad_a_object_m.y()), 1e-9);  // in line with the COM
+  ContactProfile patches;
+  patches.robot = {grasp_contact(site, i, Arm::left, b.board, b.gripper)};
+  const StabilityProblem p = build_stability_problem(patches, b.board, 9.81, Operation{});
+  ASSERT_EQ(p.contacts.size(), 8u);
+  const StabilityResult held = check_stability(p, {}, {true, false});
+  ASSERT_TRUE(held.stable());
+  double bottom_N = 0.0, top_N = 0.0;
+  for (std::size_t k = 0; k < 8; ++k) {
+    const double fn = held.forces[k].dot(p.contacts[k].normal);
+    (p.contacts[k].normal.z() > 0.0 ? bottom_N : top_N) += fn;
+  }
+  EXPECT_LE(bottom_N, 20.0 + 1e-9);
+  EXPECT_LE(top_N, 20.0 + 1e-9);
+  EXPECT_GT(bottom_N - top_N, 0.0);  // the net lift
+
+  ContactProfile points = patches;
+  RobotContact& rc = points.robot[0];
+  rc.points_object.clear();
+  for (int pad = 0; pad < 2; ++pad) {
+    PointContact pc;
+    pc.position_m = pad == 0 ? site.pad_a_object_m : site.pad_b_object_m;
+    pc.normal = patches.robot[0].points_object[static_cast<std::size_t>(4 * pad)].normal;
+    rc.points_object.push_back(pc);  // ungrouped: each its own 20 N
+  }
+  EXPECT_EQ(check_stability(build_stability_problem(points, b.board, 9.81, Operation{})).status,
+            StabilityStatus::unstable);
+  // The patches resist a heavier board up to about the 0.72 N m couple (plus friction): twice
+  // the weight is not held.
+  const StabilityProblem heavy = [&] {
+    StabilityProblem q = p;
+    q.mass_kg *= 2.0;
+    return q;
+  }();
+  EXPECT_EQ(check_stability(heavy).status, StabilityStatus::unstable);
+}
+
+TEST(GraspPads, TwoGraspsGetDistinctLimitGroups) {
+  const PatchBoard b;
+  const int right_edge = b.site_at(Eigen::Vector3d::UnitX());
+  const int left_edge = b.site_at(-Eigen::Vector3d::UnitX());
+  ASSERT_GE(right_edge, 0);
+  ASSERT_GE(left_edge, 0);
+  // On a table: the environmental points stay ungrouped.
+  const EnvironmentModel env = flat_table();
+  const Pose T = rest_pose(b.board.face(0, BoxSide::neg_z), first_upward(env).T_world_face,
+                           0.0, 0.0, 0.0);
+  ContactProfile profile;
+  profile.environment = environment_contacts_at(b.board, env, T);
+  ASSERT_EQ(profile.environment.size(), 1u);
+  profile.robot = {grasp_contact(b.sites.grasp[static_cast<std::size_t>(right_edge)], right_edge,
+                                 Arm::right, b.board, b.gripper),
+                   grasp_contact(b.sites.grasp[static_cast<std::size_t>(left_edge)], left_edge,
+                                 Arm::left, b.board, b.gripper)};
+  const StabilityProblem p = build_stability_problem(profile, b.board, 9.81, Operation{});
+  const std::size_t env_points = profile.environment[0].region_face_m.size();
+  ASSERT_EQ(p.contacts.size(), env_points + 16u);
+  for (std::size_t k = 0; k < env_points; ++k) {
+    EXPECT_EQ(p.contacts[k].limit_group, -1) << k;
+    EXPECT_FALSE(p.contacts[k].max_normal_force_N.has_value()) << k;
+  }
+  const int expected[16] = {0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3};
+  for (std::size_t k = 0; k < 16; ++k)
+    EXPECT_EQ(p.contacts[env_points + k].limit_group, expected[k]) << k;
+  // The input contacts keep their own numbering (0, 1 each).
+  EXPECT_EQ(profile.robot[1].points_object[0].limit_group, 0);
+  // A press in between is ungrouped and does not take a group number.
+  PressSite press = b.sites.press.front();
+  profile.robot = {grasp_contact(b.sites.grasp[static_cast<std::size_t>(right_edge)], right_edge,
+                                 Arm::right, b.board, b.gripper),
+                   press_contact(press, 0, Arm::left, b.board, b.gripper)};
+  const StabilityProblem q = build_stability_problem(profile, b.board, 9.81, Operation{});
+  ASSERT_EQ(q.contacts.size(), env_points + 9u);
+  EXPECT_EQ(q.contacts.back().limit_group, -1);
+  EXPECT_EQ(q.contacts[env_points + 7].limit_group, 1);
+  EXPECT_TRUE(check_stability(q).stable());
+}
+
 bool same_candidates(const SampledCandidates& a, const SampledCandidates& b) {
   if (a.candidates.size() != b.candidates.size()) return false;
   for (std::size_t i = 0; i < a.candidates.size(); ++i) {

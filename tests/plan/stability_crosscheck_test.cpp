@@ -4,8 +4,10 @@
 // Clp gets a formulation written independently of plan/src/stability.cpp: the point forces
 // themselves are the variables (free, 3 per contact), the pyramids enter as face inequalities
 // (H-representation, not the generator weights the project's solver uses), a frictionless
-// contact as "f parallel to n", torques about the frame origin without scaling.
+// contact as "f parallel to n", torques about the frame origin without scaling; a limit group
+// (contacts sharing one bound) is one row: the sum of its members' normal forces within it.
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
@@ -104,7 +106,24 @@ int clp_solve(const StabilityProblem& p, int k, bool fix_s, bool use_dual, doubl
     }
     std::vector<double> row(cols, 0.0);
     for (int b = 0; b < 3; ++b) row[3 * i + b] = nrm[b];
-    add_row(row, 0.0, c.max_normal_force_N ? *c.max_normal_force_N : COIN_DBL_MAX);
+    const bool own_bound = c.max_normal_force_N && c.limit_group < 0;
+    add_row(row, 0.0, own_bound ? *c.max_normal_force_N : COIN_DBL_MAX);
+  }
+  // One row per limit group: sum over its members of n_i . f_i <= the members' common bound.
+  std::vector<int> groups_done;
+  for (int i = 0; i < n; ++i) {
+    const int group = p.contacts[i].limit_group;
+    if (group < 0 ||
+        std::find(groups_done.begin(), groups_done.end(), group) != groups_done.end())
+      continue;
+    groups_done.push_back(group);
+    std::vector<double> row(cols, 0.0);
+    for (int j = i; j < n; ++j) {
+      if (p.contacts[j].limit_group != group) continue;
+      const Eigen::Vector3d nj = p.contacts[j].normal.normalized();
+      for (int b = 0; b < 3; ++b) row[3 * j + b] = nj[b];
+    }
+    add_row(row, -COIN_DBL_MAX, *p.contacts[i].max_normal_force_N);
   }
   // Column-major sparse copy.
   const int m = static_cast<int>(rows.size());
@@ -170,7 +189,10 @@ Eigen::Vector3d random_unit(std::mt19937_64& rng) {
 }
 
 // Random object resting on / held by 1-16 point contacts: mostly upward normals (supports),
-// some arbitrary (side walls, pads), some frictionless, ~30% bounded (robot contacts).
+// some arbitrary (side walls, pads), some frictionless, ~30% bounded (robot contacts). About a
+// third of the problems also have 1-3 limit groups (numbers 2, 7, 12: not contiguous), each
+// with one bound (sometimes 0) that its members (about half the contacts, anywhere in the
+// list) carry and share.
 StabilityProblem random_problem(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> g;
@@ -187,6 +209,17 @@ StabilityProblem random_problem(std::mt19937_64& rng) {
     c.mu = u(rng) < 0.1 ? 0.0 : 1.2 * u(rng);
     if (u(rng) < 0.3) c.max_normal_force_N = u(rng) < 0.05 ? 0.0 : 40.0 * u(rng);
     p.contacts.push_back(c);
+  }
+  if (u(rng) < 0.35) {
+    const int groups = 1 + static_cast<int>(u(rng) * 3.0);
+    double bound_N[3] = {0.0, 0.0, 0.0};
+    for (int g = 0; g < groups; ++g) bound_N[g] = u(rng) < 0.05 ? 0.0 : 40.0 * u(rng);
+    for (PointContact& c : p.contacts) {
+      if (u(rng) < 0.5) continue;
+      const int g = std::min(groups - 1, static_cast<int>(u(rng) * groups));
+      c.limit_group = 2 + 5 * g;
+      c.max_normal_force_N = bound_N[g];
+    }
   }
   const double op = u(rng);
   if (op < 0.05) {
@@ -212,13 +245,30 @@ TEST(StabilityCrosscheck, AgreesWithClpOnRandomProblems) {
   int stable = 0, unstable = 0, near_one = 0, unbounded = 0, gravity_fails = 0, bounded = 0;
   int margin_mismatch = 0, verdict_mismatch = 0, finite_margins = 0;
   int boundary_checked = 0, boundary_mismatch = 0;
+  int grouped_problems = 0, group_members = 0, group_changes_margin = 0;
   constexpr int kProblems = 10000;
   for (int trial = 0; trial < kProblems; ++trial) {
     const StabilityProblem p = random_problem(rng);
-    for (const PointContact& c : p.contacts) bounded += c.max_normal_force_N ? 1 : 0;
+    bool grouped = false;
+    for (const PointContact& c : p.contacts) {
+      bounded += c.max_normal_force_N ? 1 : 0;
+      group_members += c.limit_group >= 0 ? 1 : 0;
+      grouped = grouped || c.limit_group >= 0;
+    }
     const bool want_forces = trial % 5 == 0;
     const StabilityResult r = check_stability(p, settings, ws, {want_forces, true});
     ASSERT_NE(r.status, StabilityStatus::numerical_failure) << "trial " << trial;
+    if (grouped) {
+      // The same contacts each under its own bound: the groups must matter on a share.
+      ++grouped_problems;
+      StabilityProblem own = p;
+      for (PointContact& c : own.contacts) c.limit_group = -1;
+      const double own_margin = check_stability(own, settings, ws, {false, true}).margin;
+      // A shared bound only removes distributions: the margin can only shrink.
+      const double tol = std::isfinite(r.margin) ? 1e-6 * std::max(1.0, std::abs(r.margin)) : 0.0;
+      EXPECT_GE(own_margin, r.margin - tol) << "trial " << trial;
+      if (!(own_margin == r.margin || std::abs(own_margin - r.margin) <= tol)) ++group_changes_margin;
+    }
     const ClpAnswer ref = clp_reference(p, settings.friction_edges);
     if (std::isinf(ref.margin)) (ref.margin > 0 ? unbounded : gravity_fails)++;
     else ++finite_margins;
@@ -276,6 +326,7 @@ TEST(StabilityCrosscheck, AgreesWithClpOnRandomProblems) {
                                p.wrench_at_point.torque_Nm +
                                p.point_m.cross(p.wrench_at_point.force_N);
       double mine = 0.0, theirs = 0.0;
+      double group_sum_N[3] = {0.0, 0.0, 0.0}, group_bound_N[3] = {kInf, kInf, kInf};
       for (size_t i = 0; i < p.contacts.size(); ++i) {
         const PointContact& c = p.contacts[i];
         const Eigen::Vector3d& f = r.forces[i];
@@ -287,6 +338,10 @@ TEST(StabilityCrosscheck, AgreesWithClpOnRandomProblems) {
         const double fn = f.dot(c.normal);
         EXPECT_GE(fn, -1e-9 * scale);
         if (c.max_normal_force_N) EXPECT_LE(fn, *c.max_normal_force_N + 1e-9 * scale);
+        if (c.limit_group >= 0) {
+          group_sum_N[(c.limit_group - 2) / 5] += fn;
+          group_bound_N[(c.limit_group - 2) / 5] = *c.max_normal_force_N;
+        }
         if (c.mu == 0.0) {
           EXPECT_LE((f - fn * c.normal).norm(), 1e-9 * scale);
         } else {
@@ -298,6 +353,8 @@ TEST(StabilityCrosscheck, AgreesWithClpOnRandomProblems) {
           }
         }
       }
+      for (int g = 0; g < 3; ++g)
+        EXPECT_LE(group_sum_N[g], group_bound_N[g] + 1e-9 * scale) << "trial " << trial;
       EXPECT_LT(force.norm(), 1e-9 * scale) << "trial " << trial;
       EXPECT_LT(torque.norm(), 1e-9 * scale) << "trial " << trial;
       EXPECT_LE(mine, theirs * (1.0 + 1e-9) + 1e-12) << "trial " << trial;
@@ -310,12 +367,17 @@ TEST(StabilityCrosscheck, AgreesWithClpOnRandomProblems) {
               bounded);
   std::printf("crosscheck: verdicts at 1 -+ 1e-5 times the margin checked %d, wrong %d\n",
               boundary_checked, boundary_mismatch);
+  std::printf("crosscheck: %d problems with limit groups (%d members), margin changed by the "
+              "groups in %d\n",
+              grouped_problems, group_members, group_changes_margin);
   EXPECT_EQ(margin_mismatch, 0);
   EXPECT_EQ(verdict_mismatch, 0);
   EXPECT_EQ(boundary_mismatch, 0);
   EXPECT_GT(boundary_checked, 1000);
   EXPECT_GT(stable, kProblems / 5);
   EXPECT_GT(unstable, kProblems / 5);
+  EXPECT_GT(grouped_problems, kProblems / 4);
+  EXPECT_GT(group_changes_margin, grouped_problems / 10);
 }
 
 TEST(StabilityAllocation, HotCallsDoNotAllocateAfterSizing) {

@@ -132,5 +132,68 @@ TEST(StabilityIo, MalformedFilesNameTheKey) {
   expect_error("not_object", "[1, 2, 3]", "(document)", "object");
 }
 
+// A document whose two contacts carry the given bounds and limit_group values (JSON text;
+// "" leaves the key out).
+std::string grouped_text(const std::string& bound0, const std::string& group0,
+                         const std::string& bound1, const std::string& group1) {
+  const auto keys = [](const std::string& bound, const std::string& group) {
+    std::string out;
+    if (!bound.empty()) out += ", \"max_normal_force_N\": " + bound;
+    if (!group.empty()) out += ", \"limit_group\": " + group;
+    return out;
+  };
+  return R"({"mass_kg": 1.0, "com": [0.0, 0.0, 0.05], "gravity": [0.0, 0.0, -9.81],
+  "contacts": [
+    {"position": [0.0, 0.0, 0.0], "normal": [0, 0, 1], "mu": 0.5)" + keys(bound0, group0) + R"(},
+    {"position": [0.1, 0.0, 0.0], "normal": [0, 0, 1], "mu": 0.5)" + keys(bound1, group1) + R"(},
+    {"position": [-0.1, 0.0, 0.0], "normal": [0, 0, 1], "mu": 0.5}
+  ],
+  "wrench": {"force": [0, 0, 0], "torque": [0, 0, 0], "point": [0, 0, 0]}
+})";
+}
+
+TEST(StabilityIo, ReadsLimitGroups) {
+  StabilityProblemFile f =
+      read_stability_problem(write_temp("groups", grouped_text("4", "3", "4", "3")));
+  ASSERT_EQ(f.problem.contacts.size(), 3u);
+  EXPECT_EQ(f.problem.contacts[0].limit_group, 3);
+  EXPECT_EQ(f.problem.contacts[1].limit_group, 3);
+  EXPECT_EQ(f.problem.contacts[2].limit_group, -1);  // absent: ungrouped
+  // The group is honoured. 9.81 N at x = 0 on points at x = 0 (g0), 0.1 (g1), -0.1 (e): the
+  // moment needs e = g1, so g0 + 2 g1 = 9.81. Each point under 4 N: g1 = 3, g0 = 3.81, held.
+  // Sharing 4 N: g0 + g1 <= 4 needs g1 >= 5.81 > 9.81 / 2: not held.
+  EXPECT_EQ(check_stability(f.problem, f.settings).status, StabilityStatus::unstable);
+  const StabilityProblemFile ungrouped =
+      read_stability_problem(write_temp("groups_none", grouped_text("4", "", "4", "")));
+  EXPECT_TRUE(check_stability(ungrouped.problem, ungrouped.settings).stable());
+  // null is absent; the extremes of the range are accepted; distinct groups are separate.
+  f = read_stability_problem(write_temp("groups_null", grouped_text("4", "null", "4", "1000000")));
+  EXPECT_EQ(f.problem.contacts[0].limit_group, -1);
+  EXPECT_EQ(f.problem.contacts[1].limit_group, 1000000);
+  f = read_stability_problem(write_temp("groups_zero", grouped_text("4", "0", "7", "1")));
+  EXPECT_EQ(f.problem.contacts[0].limit_group, 0);
+  EXPECT_EQ(f.problem.contacts[1].limit_group, 1);
+}
+
+TEST(StabilityIo, MalformedLimitGroupsNameTheKeyAndValue) {
+  expect_error("group_real", grouped_text("4", "1.5", "4", "1"), "contacts[0].limit_group", "1.5");
+  expect_error("group_string", grouped_text("4", "0", "4", "\"pad\""), "contacts[1].limit_group",
+               "\"pad\"");
+  expect_error("group_negative", grouped_text("4", "-1", "4", "1"), "contacts[0].limit_group", "-1");
+  expect_error("group_huge", grouped_text("4", "0", "4", "1000001"), "contacts[1].limit_group",
+               "1000001");
+  expect_error("group_bool", grouped_text("4", "true", "4", "1"), "contacts[0].limit_group", "true");
+  // A member needs a bound: absent or null.
+  expect_error("group_no_bound", grouped_text("", "2", "4", "2"), "contacts[0].limit_group",
+               "max_normal_force_N");
+  expect_error("group_null_bound", grouped_text("4", "2", "null", "2"), "contacts[1].limit_group",
+               "max_normal_force_N");
+  // Members with different bounds: the second member's bound is named, with both values.
+  expect_error("group_mismatch", grouped_text("4", "2", "6.5", "2"), "contacts[1].max_normal_force_N",
+               "6.5");
+  expect_error("group_mismatch_other", grouped_text("4", "2", "6.5", "2"), "contacts[1].max_normal_force_N",
+               "contacts[0] has 4");
+}
+
 }  // namespace
 }  // namespace holdfast

@@ -72,6 +72,11 @@ struct Candidate {
   double gripper_right_m = 0.0;
 };
 
+/// A robot contact's pads: the indices of its points grouped by limit_group (an ungrouped point
+/// is a pad of its own), in the order of each pad's first point. A grasp: two pads of four
+/// corners; a press: one pad of one point.
+[[nodiscard]] std::vector<std::vector<std::size_t>> contact_pads(const RobotContact& contact);
+
 /// The robot contact of `arm` in `profile`, or nullptr when that arm does not touch the object.
 [[nodiscard]] const RobotContact* robot_contact(const ContactProfile& profile, Arm arm);
 
