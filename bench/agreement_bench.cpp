@@ -4,9 +4,13 @@
 // kinematic filter). Pairs (candidate, accessible operation) with a finite positive QP margin m
 // at scale 1 are drawn seeded, stratified by the margin at the applied scale: for a target t
 // drawn uniformly in a stratum the operation is scaled by m / t, so its margin there is t.
-// Plain program: agreement_bench [pairs_per_scene_and_stratum=10] [seed=7] [limit|planned] [pad_face_m]
-// [capped|uncapped]
-// (press force mode, see candidate_check.hpp); agreement_bench debug SCENE CAND OP SCALE.
+// Plain program: agreement_bench [pairs_per_scene_and_stratum=10] [seed=7]
+// [robust|limit|planned|compare] [pad_face_m] [capped|uncapped]
+// (press force mode, see candidate_check.hpp; compare: every pair simulated with the limit AND
+// the robust press force, both tables printed from the same run);
+// agreement_bench debug SCENE CAND OP SCALE;
+// agreement_bench verify PLAN.json SCENE.yaml: verify_plan's operations with the limit and the
+// robust press force (motions not replayed).
 
 #include <chrono>
 #include <cmath>
@@ -18,6 +22,8 @@
 #include <vector>
 
 #include "holdfast/execute/candidate_check.hpp"
+#include "holdfast/execute/plan_verify.hpp"
+#include "holdfast/plan/plan_io.hpp"
 #include "holdfast/model/robot_model.hpp"
 #include "holdfast/model/scene_loader.hpp"
 #include "holdfast/plan/candidate.hpp"
@@ -149,6 +155,22 @@ int debug_pair(int si, std::size_t c, std::size_t k, double scale) {
     std::printf("limit, tool force component %d only: stable %d drift %.3f mm rot %.3f deg\n", comp,
                 r.stable, 1e3 * r.drift_m, r.rotation_rad * 180 / M_PI);
   }
+  const RobustPressForces rf = robust_press_forces(scene.object, scene.environment, cand, op, scale,
+                                                   scene.settings.stability);
+  std::printf("robust: ok %d margin %.3f ref_scale %.3f slack0 %.3f N\n", rf.ok, rf.qp_margin,
+              rf.reference_scale, rf.gravity_slack_N);
+  for (std::size_t i = 0; i < rf.gravity_only_N.size(); ++i)
+    std::printf("  robot %zu P0 %.3f Pref %.3f P(scale) %.3f\n", i, rf.gravity_only_N[i],
+                rf.reference_N[i], rf.ok ? rf.press_force_N(i, scale) : -1.0);
+  for (double fraction : {0.05, 0.25, 0.5, 0.75, 1.0}) {  // the press (and grasps) at a share of F
+    CandidatePadSettings pads;
+    pads.press_force = PressForce::limit;
+    pads.force_fraction = fraction;
+    const OperationCheckResult r =
+        check_candidate_operation(scene.object, scene.environment, cand, op, scale, pads);
+    std::printf("limit x %.2f: stable %d drift %.3f mm rot %.3f deg\n", fraction, r.stable,
+                1e3 * r.drift_m, r.rotation_rad * 180 / M_PI);
+  }
   CandidatePadSettings none;
   none.include_robot_contacts = false;
   const OperationCheckResult r0 =
@@ -157,20 +179,103 @@ int debug_pair(int si, std::size_t c, std::size_t k, double scale) {
   return 0;
 }
 
+const char* mode_name(PressForce mode) {
+  switch (mode) {
+    case PressForce::robust: return "robust";
+    case PressForce::planned: return "planned";
+    case PressForce::limit: return "limit";
+  }
+  return "?";
+}
+
+// agreement_bench verify PLAN SCENE: operations of a plan, limit vs robust press force.
+int verify_modes(const std::string& plan_path, const std::string& scene_path) {
+  const Plan plan = read_plan_file(plan_path);
+  const Scene scene = load_scene(scene_path);
+  const RobotModel robot = load_urdf_file(scene.urdf_path.string());
+  for (const PlanSegment& seg : plan.segments) {
+    const Candidate& cand = plan.configurations.at(static_cast<std::size_t>(seg.configuration)).q;
+    for (int k = seg.first_operation; k <= seg.last_operation; ++k) {
+      const RobustPressForces f = robust_press_forces(
+          scene.object, scene.environment, cand, plan.operations.at(static_cast<std::size_t>(k)),
+          1.0, scene.settings.stability);
+      std::printf("config %d op %2d %s: ok %d margin %.3f ref_scale %.3f slack0 %.3f N", seg.configuration, k,
+                  robot_summary(cand).c_str(), f.ok, f.qp_margin, f.reference_scale, f.gravity_slack_N);
+      for (std::size_t c = 0; c < f.gravity_only_N.size(); ++c)
+        std::printf("  [%zu] P0 %.3f Pref %.3f P(1) %.3f", c, f.gravity_only_N[c], f.reference_N[c],
+                    f.ok ? f.press_force_N(c, 1.0) : -1.0);
+      std::printf("\n");
+    }
+  }
+  if (const char* only = std::getenv("HOLDFAST_BENCH_GEOMETRY")) {  // configuration index
+    const Candidate& cand = plan.configurations.at(std::strtoul(only, nullptr, 10)).q;
+    for (const EnvironmentContact& e : cand.profile.environment) {
+      const BoxFace& f = scene.object.faces().at(e.object_face);
+      for (const auto& uv : e.region_face_m) {
+        const Eigen::Vector3d pw = cand.T_world_object * f.point_m(uv);
+        std::printf("env vertex world %.3f %.3f %.3f\n", pw.x(), pw.y(), pw.z());
+      }
+    }
+    for (const RobotContact& rc : cand.profile.robot)
+      for (const PointContact& pc : rc.points_object) {
+        const Eigen::Vector3d pw = cand.T_world_object * pc.position_m;
+        std::printf("robot point world %.3f %.3f %.3f\n", pw.x(), pw.y(), pw.z());
+      }
+    for (const Operation& op : plan.operations) {
+      const Eigen::Vector3d tp = cand.T_world_object * op.T_object_tool.translation();
+      const Eigen::Vector3d fw =
+          cand.T_world_object.linear() * op.T_object_tool.linear() * op.wrench_tool.force_N;
+      std::printf("%s at world %.3f %.3f %.3f force world %.2f %.2f %.2f\n", op.label.c_str(),
+                  tp.x(), tp.y(), tp.z(), fw.x(), fw.y(), fw.z());
+    }
+  }
+  if (std::getenv("HOLDFAST_BENCH_FORCES_ONLY") != nullptr) return 0;
+  // Optional knobs for investigating one configuration: HOLDFAST_BENCH_CONFIG (keep only its
+  // segments), HOLDFAST_BENCH_SCALE (force_scale), HOLDFAST_BENCH_FRACTION (force_fraction).
+  Plan subset = plan;
+  if (const char* only = std::getenv("HOLDFAST_BENCH_CONFIG")) {
+    subset.segments.clear();
+    for (const PlanSegment& seg : plan.segments)
+      if (seg.configuration == std::atoi(only)) subset.segments.push_back(seg);
+  }
+  for (PressForce mode : {PressForce::limit, PressForce::robust}) {
+    PlanVerifySettings settings;
+    settings.replay_trajectories = false;
+    settings.pads.press_force = mode;
+    if (const char* v = std::getenv("HOLDFAST_BENCH_SCALE")) settings.force_scale = std::atof(v);
+    if (const char* v = std::getenv("HOLDFAST_BENCH_FRACTION")) settings.pads.force_fraction = std::atof(v);
+    const PlanVerifyReport report = verify_plan(subset, scene, robot, settings);
+    int unstable = 0;
+    for (const OperationVerdict& v : report.operations) unstable += !v.stable;
+    std::printf("# press force %s: %d of %zu operations unstable (wall %.1f s)\n", mode_name(mode),
+                unstable, report.operations.size(), report.wall_s);
+    for (const OperationVerdict& v : report.operations)
+      std::printf("  config %d op %2d margin %6.3f drift %8.3f mm rot %7.3f deg %s\n",
+                  v.configuration, v.operation, v.planned_margin, 1e3 * v.drift_m,
+                  v.rotation_rad * 180.0 / M_PI, v.stable ? "stable" : "UNSTABLE");
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc > 3 && std::string(argv[1]) == "verify") return verify_modes(argv[2], argv[3]);
   if (argc > 5 && std::string(argv[1]) == "debug")
     return debug_pair(std::atoi(argv[2]), std::strtoul(argv[3], nullptr, 10),
                       std::strtoul(argv[4], nullptr, 10), std::atof(argv[5]));
   const int per_cell = argc > 1 ? std::atoi(argv[1]) : 10;
   const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 7;
   CandidatePadSettings pads;
-  pads.press_force =
-      argc > 3 && std::string(argv[3]) == "planned" ? PressForce::planned : PressForce::limit;
+  const std::string mode_arg = argc > 3 ? argv[3] : "robust";
+  std::vector<PressForce> modes;
+  if (mode_arg == "compare") modes = {PressForce::limit, PressForce::robust};
+  else if (mode_arg == "planned") modes = {PressForce::planned};
+  else if (mode_arg == "limit") modes = {PressForce::limit};
+  else modes = {PressForce::robust};
   if (argc > 4) pads.pad_face_m = std::atof(argv[4]);
   // "uncapped": the grasp model before the cap (candidate_check.hpp, cap_grasp_at_limit).
   if (argc > 5 && std::string(argv[5]) == "uncapped") pads.cap_grasp_at_limit = false;
   std::mt19937_64 rng(seed);
-  std::vector<PairResult> results;
+  std::vector<std::vector<PairResult>> results_by_mode(modes.size());
   long infinite_margin = 0, nonpositive_margin = 0, pool_total = 0;
 
   for (int si = 0; si < 4; ++si) {
@@ -240,20 +345,26 @@ int main(int argc, char** argv) {
           r.qp_status_stable = q.stable();
         }
         r.robot = robot_summary(cand);
-        const auto w0 = std::chrono::steady_clock::now();
-        r.sim = check_candidate_operation(scene.object, scene.environment, cand, op, r.scale, pads,
-                                          {}, {}, scene.settings.stability);
-        r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-        r.sim_stable = r.sim.stable;
-        results.push_back(r);
+        for (std::size_t m = 0; m < modes.size(); ++m) {
+          pads.press_force = modes[m];
+          const auto w0 = std::chrono::steady_clock::now();
+          r.sim = check_candidate_operation(scene.object, scene.environment, cand, op, r.scale,
+                                            pads, {}, {}, scene.settings.stability);
+          r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+          r.sim_stable = r.sim.stable;
+          results_by_mode[m].push_back(r);
+        }
       }
     }
   }
 
+  for (std::size_t m = 0; m < modes.size(); ++m) {
+  const std::vector<PairResult>& results = results_by_mode[m];
+  pads.press_force = modes[m];
   std::printf("\n# grasp pads %s at the force limit\n", pads.cap_grasp_at_limit ? "capped" : "NOT capped");
   std::printf("\n# %zu pairs (pad face %.3f m, press force: %s; seed %llu; pool %ld finite-margin pairs, %ld with infinite margin and "
               "%ld with no positive scale left out)\n",
-              results.size(), pads.pad_face_m, pads.press_force == PressForce::limit ? "limit" : "planned",
+              results.size(), pads.pad_face_m, mode_name(pads.press_force),
               static_cast<unsigned long long>(seed), pool_total, infinite_margin,
               nonpositive_margin);
   std::printf("%-22s %5s %7s %7s %7s %7s %11s %10s\n", "group", "pairs", "QP-st", "sim-st",
@@ -302,5 +413,6 @@ int main(int argc, char** argv) {
                 1e3 * r.sim.drift_m, r.sim.rotation_rad * 180.0 / M_PI, r.sim.final_speed_mps,
                 r.sim.status == SimulationStatus::Completed ? "completed" : r.sim.message.c_str());
   }
+  }  // modes
   return 0;
 }

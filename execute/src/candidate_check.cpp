@@ -189,6 +189,83 @@ PlannedPressForces planned_press_forces(const ObjectModel& object,
   return out;
 }
 
+double RobustPressForces::press_force_N(std::size_t contact, double sigma) const {
+  const double p0 = gravity_only_N.at(contact);
+  if (!(reference_scale > 0.0)) return p0;
+  // Convex combination of two feasible points: feasible for sigma x the operation (see header).
+  const double w = std::clamp(sigma / reference_scale, 0.0, 1.0);
+  return p0 + w * (reference_N.at(contact) - p0);
+}
+
+RobustPressForces robust_press_forces(const ObjectModel& object,
+                                      const EnvironmentModel& environment,
+                                      const Candidate& candidate, const Operation& operation,
+                                      double max_scale, const StabilitySettings& stability) {
+  RobustPressForces out;
+  const std::size_t n_robot = candidate.profile.robot.size();
+  out.gravity_only_N.assign(n_robot, 0.0);
+  out.reference_N.assign(n_robot, 0.0);
+  const double g = environment.gravity_world_m_s2().norm();
+  StabilityWorkspace ws;
+  std::size_t first_robot_point = 0;
+  for (const EnvironmentContact& e : candidate.profile.environment)
+    first_robot_point += e.region_face_m.size();
+  // Normal force of each press's first point in a distribution (grasps: 0, they squeeze).
+  auto press_normals = [&](const std::vector<Eigen::Vector3d>& forces, std::vector<double>& out_N) {
+    std::size_t index = first_robot_point;
+    for (std::size_t c = 0; c < n_robot; ++c) {
+      const RobotContact& rc = candidate.profile.robot[c];
+      if (rc.kind == RobotContactKind::press && !rc.points_object.empty()) {
+        const double fn = forces.at(index).dot(rc.points_object[0].normal.normalized());
+        out_N[c] = std::clamp(fn, 0.0, rc.max_normal_force_N);
+      }
+      index += rc.points_object.size();
+    }
+  };
+  // h0: the most-interior distribution under gravity alone (max of the smallest generator
+  // weight / bound slack). Why this one: it is the same for every operation of a configuration
+  // (verify_plan runs them in one simulation, so the press force is continuous between them),
+  // and it keeps the largest distance to EVERY face of the gravity-only feasible set at once -
+  // the tipping faces (an edge's support weights -> 0) and the press's own bound - where the
+  // min-norm distribution (Eq. 2a) sits on the tipping face and the limit beyond it.
+  Operation none = operation;
+  none.wrench_tool.force_N.setZero();
+  none.wrench_tool.torque_Nm.setZero();
+  StabilityQuery interior;
+  interior.want_interior_forces = true;
+  const StabilityResult r0 = check_stability(
+      build_stability_problem(candidate.profile, object, g, none), stability, ws, interior);
+  if (!r0.stable() || r0.interior_forces.empty()) return out;  // gravity alone not held
+  out.gravity_held = true;
+  out.gravity_slack_N = r0.interior_slack_N;
+  press_normals(r0.interior_forces, out.gravity_only_N);
+  // h*: the margin LP's optimum (holds margin x the operation).
+  StabilityQuery margin_query;
+  margin_query.want_margin_forces = true;
+  const StabilityProblem unit = build_stability_problem(candidate.profile, object, g, operation);
+  const StabilityResult r1 = check_stability(unit, stability, ws, margin_query);
+  out.qp_margin = r1.margin;
+  if (std::isfinite(r1.margin)) {
+    if (r1.margin < 0.0 || r1.margin_forces.empty()) return out;
+    out.reference_scale = r1.margin;
+    press_normals(r1.margin_forces, out.reference_N);
+  } else if (r1.margin > 0.0) {
+    // Every scale is resisted: the most-interior distribution at the largest scale commanded.
+    Operation scaled = operation;
+    out.reference_scale = std::max(max_scale, 1.0);
+    scaled.wrench_tool.force_N *= out.reference_scale;
+    scaled.wrench_tool.torque_Nm *= out.reference_scale;
+    const StabilityResult r2 = check_stability(
+        build_stability_problem(candidate.profile, object, g, scaled), stability, ws, interior);
+    if (!r2.stable() || r2.interior_forces.empty()) return out;
+    press_normals(r2.interior_forces, out.reference_N);
+  } else {
+    return out;  // NaN / -infinity: no distribution to follow
+  }
+  out.ok = true;
+  return out;
+}
+
 OperationCheckResult check_candidate_operation(const ObjectModel& object,
                                                const EnvironmentModel& environment,
                                                const Candidate& candidate,
@@ -204,6 +281,31 @@ OperationCheckResult check_candidate_operation(const ObjectModel& object,
   std::vector<std::function<double(double)>> robot_force_N;
   bool has_press = false;
   for (const RobotContact& rc : candidate.profile.robot) has_press |= rc.kind == RobotContactKind::press;
+  // The operation's ramp fraction lambda(t), as check_operation applies it.
+  auto ramp_fraction = [check](double t) {
+    const double t_up = check.settle_s;
+    const double t_hold = t_up + check.ramp_up_s;
+    const double t_down = t_hold + check.hold_s;
+    const double t_off = t_down + check.ramp_down_s;
+    if (t >= t_up && t < t_hold) return (t - t_up) / check.ramp_up_s;
+    if (t >= t_hold && t < t_down) return 1.0;
+    if (t >= t_down && t < t_off) return 1.0 - (t - t_down) / check.ramp_down_s;
+    return 0.0;
+  };
+  if (pads.press_force == PressForce::robust && has_press && pads.include_robot_contacts) {
+    const RobustPressForces robust =
+        robust_press_forces(object, environment, candidate, operation, scale, stability);
+    if (robust.ok) {
+      validate_operation_check_settings(check);
+      robot_force_N.resize(candidate.profile.robot.size());
+      for (std::size_t c = 0; c < candidate.profile.robot.size(); ++c) {
+        if (candidate.profile.robot[c].kind != RobotContactKind::press) continue;
+        robot_force_N[c] = [robust, c, scale, ramp_fraction](double t) {
+          return robust.press_force_N(c, ramp_fraction(t) * scale);
+        };
+      }
+    }
+  }
   if (pads.press_force == PressForce::planned && has_press && pads.include_robot_contacts) {
     const PlannedPressForces planned =
         planned_press_forces(object, environment, candidate, operation, scale, stability);

@@ -1,8 +1,10 @@
 #include "holdfast/execute/plan_verify.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -251,7 +253,6 @@ struct Run {
   void verify_segment(const PlanSegment& segment) {
     const PlannedConfiguration& config = plan.configurations[static_cast<std::size_t>(segment.configuration)];
     const Candidate& cand = config.q;
-    PhysicsScene physics = physics_scene_from_candidate(scene.object, scene.environment, cand, settings.pads);
     const OperationCheckSettings& op = settings.operation;
     const double window = op.ramp_up_s + op.hold_s + op.ramp_down_s + op.after_s;
     struct Window {
@@ -260,10 +261,24 @@ struct Run {
     std::vector<Window> windows;
     double t = op.settle_s;
     for (int k = segment.first_operation; k <= segment.last_operation; ++k) {
+      windows.push_back({t, t + op.ramp_up_s, t + op.ramp_up_s + op.hold_s,
+                         t + op.ramp_up_s + op.hold_s + op.ramp_down_s, t + window});
+      t += window;
+    }
+    // Presses: the QP-derived commanded force of PressForce::robust (candidate_check.hpp), per
+    // operation window along its ramp, h0's force between windows (h0 does not depend on the
+    // operation, so the force is continuous); the limit when the QP gives no such force.
+    const std::vector<std::function<double(double)>> press_forces = robust_press_schedule(
+        cand, segment, [&](std::size_t j) {
+          const Window& w = windows[j];
+          return std::array<double, 4>{w.t_up, w.t_hold, w.t_down, w.t_off};
+        });
+    PhysicsScene physics = physics_scene_from_candidate(scene.object, scene.environment, cand,
+                                                        settings.pads, press_forces);
+    t = op.settle_s;
+    for (int k = segment.first_operation; k <= segment.last_operation; ++k) {
       const Operation& operation = plan.operations[static_cast<std::size_t>(k)];
-      Window w{t, t + op.ramp_up_s, t + op.ramp_up_s + op.hold_s,
-               t + op.ramp_up_s + op.hold_s + op.ramp_down_s, t + window};
-      windows.push_back(w);
+      const Window w = windows[static_cast<std::size_t>(k - segment.first_operation)];
       Wrench scaled;
       scaled.force_N = settings.force_scale * operation.wrench_tool.force_N;
       scaled.torque_Nm = settings.force_scale * operation.wrench_tool.torque_Nm;
@@ -307,7 +322,10 @@ struct Run {
       const ObjectSample& last = sample_at(sim, windows[j].t_end);
       const bool reached = last.time_s >= windows[j].t_end - 1e-9;
       v.final_speed_mps = last.linear_velocity_world_mps.norm();
-      v.stable = completed && reached && v.drift_m <= op.drift_tolerance_m &&
+      // An operation whose window the simulation got through is judged on it, even when the
+      // simulation failed later in the segment (measured: a board flipped by operation 7 made
+      // CVODE give up there, which had marked operation 6's 0.02 mm "unstable").
+      v.stable = reached && v.drift_m <= op.drift_tolerance_m &&
                  v.rotation_rad <= op.rotation_tolerance_rad &&
                  v.final_speed_mps <= op.speed_tolerance_mps;
       if (!v.stable) {
@@ -339,6 +357,59 @@ struct Run {
                  });
     finish(sim, duration);
     for (OperationVerdict& v : verdicts) report.operations.push_back(std::move(v));
+  }
+
+  // Press force functions for physics_scene_from_candidate over a segment (empty: the default,
+  // the limit). window_times(j) = {t_up, t_hold, t_down, t_off} of the segment's j-th operation.
+  std::vector<std::function<double(double)>> robust_press_schedule(
+      const Candidate& cand, const PlanSegment& segment,
+      const std::function<std::array<double, 4>(std::size_t)>& window_times) const {
+    std::vector<std::function<double(double)>> out;
+    if (settings.pads.press_force != PressForce::robust || !settings.pads.include_robot_contacts)
+      return out;
+    bool has_press = false;
+    for (const RobotContact& rc : cand.profile.robot) has_press |= rc.kind == RobotContactKind::press;
+    if (!has_press || segment.last_operation < segment.first_operation) return out;
+    struct Entry {
+      std::array<double, 4> times;
+      RobustPressForces forces;
+    };
+    std::vector<Entry> entries;
+    for (int k = segment.first_operation; k <= segment.last_operation; ++k) {
+      const std::size_t j = static_cast<std::size_t>(k - segment.first_operation);
+      entries.push_back({window_times(j),
+                         robust_press_forces(scene.object, scene.environment, cand,
+                                             plan.operations[static_cast<std::size_t>(k)],
+                                             settings.force_scale, scene.settings.stability)});
+    }
+    // h0 (gravity only) is the same for every operation; take it from any that has it.
+    const RobustPressForces* base = nullptr;
+    for (const Entry& e : entries) {
+      if (e.forces.gravity_held) {
+        base = &e.forces;
+        break;
+      }
+    }
+    if (base == nullptr) return out;  // gravity alone is not held: keep the limit
+    const std::vector<double> p0 = base->gravity_only_N;
+    const double scale = settings.force_scale;
+    auto shared = std::make_shared<const std::vector<Entry>>(std::move(entries));
+    out.resize(cand.profile.robot.size());
+    for (std::size_t c = 0; c < out.size(); ++c) {
+      if (cand.profile.robot[c].kind != RobotContactKind::press) continue;
+      out[c] = [shared, p0, c, scale](double time) {
+        for (const Entry& e : *shared) {
+          const auto& w = e.times;
+          if (time < w[0] || time >= w[3]) continue;
+          double lambda = 1.0;  // the ramp / hold / ramp-down profile
+          if (time < w[1]) lambda = (time - w[0]) / (w[1] - w[0]);
+          else if (time >= w[2]) lambda = 1.0 - (time - w[2]) / (w[3] - w[2]);
+          return e.forces.ok ? e.forces.press_force_N(c, lambda * scale) : p0[c];
+        }
+        return p0[c];
+      };
+    }
+    return out;
   }
 
   // A transfer whose object touches a support at every waypoint: a slide, not a lift.

@@ -588,6 +588,70 @@ bool min_norm_forces(const StabilityProblem& p, const Built& sys, int k,
   return true;
 }
 
+// --- Added for issue 10 (commanded press forces) ---
+
+// Per contact force sum_j x_j g_j * scale of the generator weights x (the columns of A).
+void forces_from_weights(int n, const detail::StabilityBuffers& buf, const double* x, double add,
+                         double scale, std::vector<Eigen::Vector3d>& forces) {
+  forces.assign(n, Eigen::Vector3d::Zero());
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < buf.n_gen[i]; ++j) {
+      const int col = buf.first_col[i] + j;
+      const double* g = buf.a.data() + static_cast<long>(col) * buf.lda;
+      forces[i] += (x[col] + add) * scale * Eigen::Vector3d(g[0], g[1], g[2]);
+    }
+  }
+}
+
+// The margin LP's right-hand-side scale (as stability_margin computes it).
+double margin_rhs_scale(const Built& sys, const detail::StabilityBuffers& buf) {
+  double m = 0.0;
+  for (int q = 0; q < 6; ++q) m = std::max(m, std::abs(sys.w_gravity[q]));
+  for (int q = 6; q < sys.rows; ++q) m = std::max(m, std::abs(buf.bound_N[q - 6]));
+  return m > 0.0 ? m : 1.0;
+}
+
+// max t s.t. A (x' + t e) = b, x' >= 0, t <= max|b|, e = 1 on every generator and slack column
+// (the problem at s = 1; allocates: opt-in, off the fast path). Returns false when infeasible.
+bool interior_distribution(const StabilityProblem& p, const Built& sys,
+                           const StabilitySettings& settings, const detail::StabilityBuffers& buf,
+                           std::vector<Eigen::Vector3d>& forces, double& slack_N) {
+  const int rows = sys.rows + 1;  // + the cap row
+  const int cols = sys.cols + 2;  // + t, + the cap's slack
+  std::vector<double> b(rows, 0.0);
+  for (int q = 0; q < 6; ++q) b[q] = -(sys.w_gravity[q] + sys.w_op[q]);
+  for (int q = 6; q < sys.rows; ++q) b[q] = buf.bound_N[q - 6];
+  double scale = inf_norm(b.data(), sys.rows);
+  if (!(scale > 0.0)) scale = 1.0;
+  for (double& v : b) v /= scale;
+  b[rows - 1] = 1.0;  // t <= max|b| (scaled: 1)
+  std::vector<double> m(static_cast<size_t>(rows) * cols, 0.0);
+  for (int j = 0; j < sys.cols; ++j) {
+    const double* src = buf.a.data() + static_cast<long>(j) * buf.lda;
+    for (int q = 0; q < sys.rows; ++q) {
+      m[q + static_cast<size_t>(j) * rows] = src[q];
+      m[q + static_cast<size_t>(sys.cols) * rows] += src[q];  // column of t: A e
+    }
+  }
+  m[(rows - 1) + static_cast<size_t>(sys.cols) * rows] = 1.0;
+  m[(rows - 1) + static_cast<size_t>(sys.cols + 1) * rows] = 1.0;
+  std::vector<double> cost(cols, 0.0), x(cols, 0.0);
+  cost[sys.cols] = -1.0;
+  LpOptions lp_options;
+  lp_options.feasibility_tolerance = settings.feasibility_tolerance;
+  lp_options.max_iterations = settings.max_iterations_factor * (rows + cols + 1) + 50;
+  DenseLp lp(rows, cols);
+  const LpResult r = lp.minimize(m.data(), rows, rows, cols, b.data(), cost.data(), x.data(),
+                                 lp_options);
+  if (r.status != LpStatus::optimal) return false;
+  const double t = std::max(0.0, x[sys.cols]);
+  forces_from_weights(static_cast<int>(p.contacts.size()), buf, x.data(), t, scale, forces);
+  slack_N = t * scale;
+  return true;
+}
+
+// --- end of the issue-10 additions ---
+
 }  // namespace
 
 StabilityResult check_stability(const StabilityProblem& problem, const StabilitySettings& settings,
@@ -651,12 +715,25 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
   }
   if (result.status == StabilityStatus::numerical_failure) return result;
 
-  if (query.want_margin) {
+  if (query.want_margin || query.want_margin_forces) {
     bool failed = false;
     result.margin = stability_margin(sys, settings, buf, failed);
     if (failed) {
       result.status = StabilityStatus::numerical_failure;
       return result;
+    }
+    // Issue-10 addition: the LP's optimum as forces (buf.x holds it until min_norm_forces).
+    if (query.want_margin_forces && std::isfinite(result.margin) &&
+        sys.w_op.stableNorm() > 0.0) {
+      forces_from_weights(n, buf, buf.x.data(), 0.0, margin_rhs_scale(sys, buf),
+                          result.margin_forces);
+    }
+  }
+  // Issue-10 addition: the most-interior distribution at s = 1.
+  if (query.want_interior_forces && result.status == StabilityStatus::stable) {
+    if (!interior_distribution(problem, sys, settings, buf, result.interior_forces,
+                               result.interior_slack_N)) {
+      result.interior_forces.clear();
     }
   }
   if (query.want_forces && result.status == StabilityStatus::stable) {

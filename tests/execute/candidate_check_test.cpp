@@ -159,6 +159,95 @@ TEST(CandidateCheck, AGraspHoldsAPushTheTableAloneCannot) {
   EXPECT_GT(slid.drift_m, 2e-3);
 }
 
+// pad_footprints: one simulated pad per limit group (a grasp pad's 16 x 36 mm patch) or per
+// ungrouped point (a press: a pad_face_m square), in the order of each pad's first point.
+TEST(CandidateCheck, PadFootprintsAreTheGraspPatchesAndASquarePress) {
+  OverhangCase c;
+  const GripperGeometry g;
+  const SiteTable sites = make_sites(c.board, g, 0.06, 0.02);  // 7 per 0.4 m edge, one at y = 0
+  int index = -1;
+  for (std::size_t i = 0; i < sites.grasp.size(); ++i) {
+    const GraspSite& s = sites.grasp[i];
+    if (s.approach_object.x() < -0.999 && std::abs(s.pad_a_object_m.y()) < 1e-9)
+      index = static_cast<int>(i);  // the middle of the +x edge (object x = 0.23)
+  }
+  ASSERT_GE(index, 0);
+  const GraspSite& site = sites.grasp[static_cast<std::size_t>(index)];
+  const RobotContact grasp = grasp_contact(site, index, Arm::right, c.board, g);
+  const Eigen::Vector3d n_a = c.board.faces()[static_cast<std::size_t>(site.face_a)].normal;
+  std::vector<PadFootprint> pads = pad_footprints(grasp, 0.006);
+  ASSERT_EQ(pads.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    const PadFootprint& pad = pads[static_cast<std::size_t>(k)];
+    EXPECT_LT((pad.centre_object_m - (k == 0 ? site.pad_a_object_m : site.pad_b_object_m)).norm(),
+              1e-12) << k;
+    EXPECT_TRUE(pad.normal_object.isApprox(k == 0 ? Eigen::Vector3d(-n_a) : n_a, 1e-12)) << k;
+    // x along the edge (object y), the patch 16 mm along it and 36 mm along the approach.
+    EXPECT_NEAR(std::abs(pad.axis_x_object.y()), 1.0, 1e-12) << k;
+    EXPECT_NEAR(pad.axis_x_object.dot(pad.normal_object), 0.0, 1e-12) << k;
+    EXPECT_NEAR(pad.size_x_m, 0.016, 1e-12) << k;
+    EXPECT_NEAR(pad.size_y_m, 0.036, 1e-12) << k;
+  }
+  // A larger minimum face widens the narrow side only.
+  pads = pad_footprints(grasp, 0.02);
+  ASSERT_EQ(pads.size(), 2u);
+  EXPECT_NEAR(pads[0].size_x_m, 0.02, 1e-12);
+  EXPECT_NEAR(pads[0].size_y_m, 0.036, 1e-12);
+
+  // The press: one square pad of pad_face_m at its point.
+  const RobotContact& press = c.candidate.profile.robot.at(0);
+  pads = pad_footprints(press, 0.006);
+  ASSERT_EQ(pads.size(), 1u);
+  EXPECT_LT((pads[0].centre_object_m - Eigen::Vector3d(-0.20, 0.0, 0.005)).norm(), 1e-12);
+  EXPECT_TRUE(pads[0].normal_object.isApprox(-Eigen::Vector3d::UnitZ(), 1e-12));
+  EXPECT_DOUBLE_EQ(pads[0].size_x_m, 0.006);
+  EXPECT_DOUBLE_EQ(pads[0].size_y_m, 0.006);
+
+  // Mixed: ungrouped A, group {B, D}, ungrouped C -> pads A, BD, C.
+  RobotContact mixed = press;
+  mixed.points_object.clear();
+  const auto point = [](double x, double y, int group) {
+    PointContact p;
+    p.position_m = Eigen::Vector3d(x, y, 0.005);
+    p.normal = -Eigen::Vector3d::UnitZ();
+    p.max_normal_force_N = 20.0;
+    p.limit_group = group;
+    return p;
+  };
+  mixed.points_object = {point(-0.1, 0.0, -1), point(0.0, -0.03, 0), point(0.1, 0.0, -1),
+                         point(0.0, 0.05, 0)};
+  pads = pad_footprints(mixed, 0.006);
+  ASSERT_EQ(pads.size(), 3u);
+  EXPECT_NEAR(pads[0].centre_object_m.x(), -0.1, 1e-12);
+  EXPECT_LT((pads[1].centre_object_m - Eigen::Vector3d(0.0, 0.01, 0.005)).norm(), 1e-12);
+  EXPECT_NEAR(std::abs(pads[1].axis_x_object.y()), 1.0, 1e-12);  // along B -> D
+  EXPECT_NEAR(pads[1].size_x_m, 0.08, 1e-12);
+  EXPECT_NEAR(pads[1].size_y_m, 0.006, 1e-12);
+  EXPECT_NEAR(pads[2].centre_object_m.x(), 0.1, 1e-12);
+
+  // The scene's grasp pads are these patches, on the board's faces at the pad centres.
+  c.candidate.profile.robot = {grasp};
+  const PhysicsScene scene = physics_scene_from_candidate(c.board, c.environment, c.candidate);
+  ASSERT_EQ(scene.pads.size(), 2u);
+  const double t = CandidatePadSettings{}.pad_thickness_m;
+  for (int k = 0; k < 2; ++k) {
+    const PhysicsFingerPad& pad = scene.pads[static_cast<std::size_t>(k)];
+    EXPECT_EQ(pad.name, "right_grasp_" + std::to_string(k));
+    EXPECT_NEAR(pad.size_m.x(), 0.016, 1e-12);
+    EXPECT_NEAR(pad.size_m.y(), 0.036, 1e-12);
+    EXPECT_NEAR(pad.size_m.z(), t, 1e-12);
+    const Eigen::Vector3d centre_world =
+        c.candidate.T_world_object * (k == 0 ? site.pad_a_object_m : site.pad_b_object_m);
+    const Eigen::Vector3d face_world = pad.T_world_pad * Eigen::Vector3d(0.0, 0.0, 0.5 * t);
+    // The contact face is centred on the pad centre, a little (the squeeze's penetration) inside.
+    const Eigen::Vector3d offset = face_world - centre_world;
+    EXPECT_LT((offset - offset.dot(pad.press_direction_world) * pad.press_direction_world).norm(), 1e-12);
+    EXPECT_GE(offset.dot(pad.press_direction_world), 0.0);
+    EXPECT_LT(offset.norm(), 1e-3);
+    EXPECT_NEAR(std::abs((pad.T_world_pad.linear().col(0)).y()), 1.0, 1e-12);  // long side across
+  }
+}
+
 TEST(CandidateCheck, PlannedPressForceFollowsTheQp) {
   const OverhangCase c;
   const PlannedPressForces p =
@@ -170,6 +259,69 @@ TEST(CandidateCheck, PlannedPressForceFollowsTheQp) {
   EXPECT_GE(p.loaded_N[0], 8.0);
   EXPECT_LE(p.loaded_N[0], 20.0 + 1e-9);
   EXPECT_LT(p.gravity_only_N[0], p.loaded_N[0]);
+}
+
+// PressForce::robust (the default): h0 -> the margin LP's optimum along the ramp.
+TEST(CandidateCheck, RobustPressForceIsWithinTheLimitAndFollowsTheQp) {
+  const OverhangCase c;
+  EXPECT_EQ(CandidatePadSettings{}.press_force, PressForce::robust);
+  const RobustPressForces f = robust_press_forces(c.board, c.environment, c.candidate, c.push, 1.0);
+  ASSERT_TRUE(f.ok);
+  ASSERT_TRUE(f.gravity_held);
+  ASSERT_EQ(f.gravity_only_N.size(), 1u);
+  EXPECT_NEAR(f.qp_margin, c.margin(c.candidate), 1e-9);
+  EXPECT_DOUBLE_EQ(f.reference_scale, f.qp_margin);
+  EXPECT_GT(f.gravity_slack_N, 0.0);
+  // Within [0, limit]; at the margin the press must give what tipping needs at 2.3 x 40 N:
+  // the margin LP's optimum presses with the limit.
+  for (double v : {f.gravity_only_N[0], f.reference_N[0]}) {
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, 20.0 + 1e-9);
+  }
+  EXPECT_NEAR(f.reference_N[0], 20.0, 1e-6);
+  EXPECT_DOUBLE_EQ(f.press_force_N(0, 0.0), f.gravity_only_N[0]);
+  EXPECT_NEAR(f.press_force_N(0, f.qp_margin), f.reference_N[0], 1e-12);
+  EXPECT_NEAR(f.press_force_N(0, 10.0 * f.qp_margin), f.reference_N[0], 1e-12);  // clamped
+  const double mid = f.press_force_N(0, 0.5 * f.qp_margin);
+  EXPECT_NEAR(mid, 0.5 * (f.gravity_only_N[0] + f.reference_N[0]), 1e-12);
+  // At scale 1 the commanded force holds the push with the QP's tipping need to spare:
+  // (40 * 0.08 - 0.25 * 9.81 * 0.15 - 0.5 * P * 0.01) / 0.35 = 8.0 N at least.
+  EXPECT_GT(f.press_force_N(0, 1.0), 8.0 + 1.0);
+  EXPECT_THROW((void)f.press_force_N(3, 1.0), std::out_of_range);
+}
+
+// The failure the robust press fixes: a press beyond the table edge. Under gravity alone the
+// board tips about the edge when P 0.08 > 0.25 * 9.81 * 0.15 (+ the friction couple
+// 0.5 P 0.01), i.e. P > 4.9 N: the limit (20 N) tips it; the QP lets the press push less.
+TEST(CandidateCheck, RobustPressOnTheOverhangDoesNotTipTheBoardWhereTheLimitDoes) {
+  OverhangCase c;
+  int top = -1;
+  for (std::size_t f = 0; f < c.board.faces().size(); ++f) {
+    if (c.board.faces()[f].side == BoxSide::pos_z) top = static_cast<int>(f);
+  }
+  PressSite site;
+  site.face = top;
+  site.point_object_m = Eigen::Vector3d(0.23, 0.0, 0.005);  // world x = 1.28, 0.08 beyond the edge
+  c.candidate.profile.robot = {press_contact(site, 0, Arm::left, c.board, GripperGeometry{})};
+  // Nothing but gravity is applied (scale 0): the operation only names the point.
+  const RobustPressForces f = robust_press_forces(c.board, c.environment, c.candidate, c.push, 0.0);
+  ASSERT_TRUE(f.gravity_held);
+  const double tip_N = 0.25 * 9.81 * 0.15 / (0.08 - 0.5 * 0.01);
+  EXPECT_GT(f.gravity_only_N[0], 0.0);
+  EXPECT_LT(f.gravity_only_N[0], 0.8 * tip_N) << "tipping at " << tip_N << " N";
+
+  const OperationCheckResult robust =
+      check_candidate_operation(c.board, c.environment, c.candidate, c.push, 0.0);
+  EXPECT_EQ(robust.status, SimulationStatus::Completed) << robust.message;
+  EXPECT_TRUE(robust.stable) << "drift " << robust.drift_m << " m, rotation " << robust.rotation_rad;
+  EXPECT_LT(robust.rotation_rad, 0.2 * M_PI / 180.0);
+
+  CandidatePadSettings limit;
+  limit.press_force = PressForce::limit;
+  const OperationCheckResult tipped =
+      check_candidate_operation(c.board, c.environment, c.candidate, c.push, 0.0, limit);
+  EXPECT_FALSE(tipped.stable);
+  EXPECT_GT(tipped.rotation_rad, 5.0 * M_PI / 180.0);
 }
 
 TEST(CandidateCheck, RejectsBadSettingsNamingTheField) {

@@ -134,6 +134,34 @@ TEST(PlanVerify, MarginAbove1_3IsStableAndTwiceTheMarginIsNot) {
   EXPECT_FALSE(tipped.operations[0].message.empty());
 }
 
+// verify_plan's presses push with the robust force of candidate_check.hpp by default: a press
+// beyond the table edge (world x = 1.28) holding a light push down inside the edge holds; the
+// limit (20 N) tips the board about the edge.
+TEST(PlanVerify, RobustPressBeyondTheEdgeHoldsWhereTheLimitTips) {
+  OverhangPlan c;
+  PressSite site;
+  site.face = face_of(c.scene.object, BoxSide::pos_z);
+  site.point_object_m = Eigen::Vector3d(0.23, 0.0, 0.005);
+  c.plan.configurations[1].q.profile.robot = {
+      press_contact(site, 0, Arm::left, c.scene.object, GripperGeometry{})};
+  Operation light = c.plan.operations[0];
+  light.T_object_tool.translation() = Eigen::Vector3d(0.0, 0.0, 0.005);  // at the COM, 1 N down
+  light.wrench_tool.force_N = Eigen::Vector3d(0.0, 0.0, 1.0);
+  c.plan.operations = {light};
+  c.scene.task.operations = {light};
+  c.plan.segments[0].margins = {c.margin(c.plan.configurations[1].q)};
+  ASSERT_GT(c.plan.segments[0].margins[0], 1.3);
+  PlanVerifySettings settings;
+  settings.replay_trajectories = false;
+  const PlanVerifyReport robust = verify_plan(c.plan, c.scene, c.robot, settings);
+  ASSERT_EQ(robust.operations.size(), 1u);
+  EXPECT_TRUE(robust.operations[0].stable) << robust.operations[0].message;
+  settings.pads.press_force = PressForce::limit;
+  const PlanVerifyReport limit = verify_plan(c.plan, c.scene, c.robot, settings);
+  EXPECT_FALSE(limit.operations[0].stable);
+  EXPECT_GT(limit.operations[0].rotation_rad, 5.0 * M_PI / 180.0);
+}
+
 TEST(PlanVerify, RemovingTheNeededPressMakesItUnstable) {
   OverhangPlan c;
   c.plan.configurations[1].q.profile.robot.clear();

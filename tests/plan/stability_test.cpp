@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -316,6 +318,193 @@ TEST(Stability, VerdictAndMarginDoNotDependOnUnits) {
   }
 }
 
+// ---- Limit groups: contacts sharing ONE normal-force bound (the sum of their normal forces).
+
+// A box held up from below by two points at x = -0.1 and x = 0.1 (normal +z), each bounded by
+// F (or sharing F when grouped), its COM at x = 0; the operation pushes down by push_N at
+// (push_x_m, 0, 0.05). Vertical forces only carry it (friction has no moment to offer), so the
+// capacity is 2F ungrouped and F grouped.
+StabilityProblem lift(double mass_kg, double F, int group_a, int group_b, double mu, double push_N,
+                      double push_x_m = 0.0) {
+  StabilityProblem p;
+  p.mass_kg = mass_kg;
+  p.com_m = {0.0, 0.0, 0.05};
+  p.contacts.push_back(contact({-0.1, 0.0, 0.0}, {0, 0, 1}, mu, F));
+  p.contacts.push_back(contact({0.1, 0.0, 0.0}, {0, 0, 1}, mu, F));
+  p.contacts[0].limit_group = group_a;
+  p.contacts[1].limit_group = group_b;
+  p.point_m = {push_x_m, 0.0, 0.05};
+  p.wrench_at_point.force_N = {0.0, 0.0, -push_N};
+  return p;
+}
+
+TEST(StabilityLimitGroup, TwoGroupedPointsCarryAtMostTheSharedBound) {
+  const double F = 6.0;
+  StabilityWorkspace ws(16, 8);
+  for (double mu : {0.0, 0.5}) {
+    // 0.5 kg (4.905 N) and a 1 N push: ungrouped margin (12 - 4.905) / 1, grouped (6 - 4.905).
+    StabilityResult u = check_stability(lift(0.5, F, -1, -1, mu, 1.0), {}, ws, {true, true});
+    StabilityResult g = check_stability(lift(0.5, F, 0, 0, mu, 1.0), {}, ws, {true, true});
+    EXPECT_TRUE(u.stable()) << mu;
+    EXPECT_TRUE(g.stable()) << mu;
+    EXPECT_NEAR(u.margin, 2.0 * F - 0.5 * kG, 1e-6) << mu;
+    EXPECT_NEAR(g.margin, F - 0.5 * kG, 1e-6) << mu;
+    expect_valid_distribution(lift(0.5, F, 0, 0, mu, 1.0), g, 8);
+    ASSERT_EQ(g.forces.size(), 2u);
+    EXPECT_LE(g.forces[0].z() + g.forces[1].z(), F + 1e-9);
+    // A 2 N push: 6.905 N needed, within 2F = 12 but beyond the shared F = 6.
+    u = check_stability(lift(0.5, F, -1, -1, mu, 2.0), {}, ws, {false, true});
+    g = check_stability(lift(0.5, F, 0, 0, mu, 2.0), {}, ws, {true, true});
+    EXPECT_TRUE(u.stable()) << mu;
+    EXPECT_EQ(g.status, StabilityStatus::unstable) << mu;
+    EXPECT_TRUE(g.forces.empty());
+    EXPECT_NEAR(u.margin, (2.0 * F - 0.5 * kG) / 2.0, 1e-6) << mu;
+    EXPECT_NEAR(g.margin, (F - 0.5 * kG) / 2.0, 1e-6) << mu;
+    // 1 kg under gravity alone: 4.905 N per point is within F, 9.81 N in total is not.
+    u = check_stability(lift(1.0, F, -1, -1, mu, 0.0), {}, ws, {false, true});
+    g = check_stability(lift(1.0, F, 0, 0, mu, 0.0), {}, ws, {false, true});
+    EXPECT_TRUE(u.stable()) << mu;
+    EXPECT_TRUE(std::isinf(u.margin) && u.margin > 0.0);
+    EXPECT_EQ(g.status, StabilityStatus::unstable) << mu;
+    EXPECT_TRUE(std::isinf(g.margin) && g.margin < 0.0);
+    // Two different groups (any numbers) are two separate bounds: as ungrouped.
+    const StabilityResult two = check_stability(lift(0.5, F, 7, 1000000, mu, 2.0), {}, ws, {false, true});
+    EXPECT_TRUE(two.stable());
+    EXPECT_NEAR(two.margin, (2.0 * F - 0.5 * kG) / 2.0, 1e-6);
+  }
+}
+
+TEST(StabilityLimitGroup, TheSharedBoundIsOnTheSumNotOnEachPoint) {
+  // No gravity, a push P at x = 0.05: the point at x = 0.1 carries 0.75 P, the other 0.25 P.
+  // Grouped under F = 6: P <= 6. Each point bounded by F / 2 = 3: 0.75 P <= 3, P <= 4. Each
+  // bounded by F: P <= 8.
+  StabilityWorkspace ws;
+  for (double mu : {0.0, 0.8}) {
+    const double grouped = check_stability(lift(0.0, 6.0, 2, 2, mu, 1.0, 0.05), {}, ws, {false, true}).margin;
+    const double halves = check_stability(lift(0.0, 3.0, -1, -1, mu, 1.0, 0.05), {}, ws, {false, true}).margin;
+    const double each = check_stability(lift(0.0, 6.0, -1, -1, mu, 1.0, 0.05), {}, ws, {false, true}).margin;
+    EXPECT_NEAR(grouped, 6.0, 1e-6) << mu;
+    EXPECT_NEAR(halves, 4.0, 1e-6) << mu;
+    EXPECT_NEAR(each, 8.0, 1e-6) << mu;
+    // The verdict follows: a 5 N push is held grouped, not by the halves.
+    EXPECT_TRUE(check_stability(lift(0.0, 6.0, 2, 2, mu, 5.0, 0.05), {}, ws).stable());
+    EXPECT_FALSE(check_stability(lift(0.0, 3.0, -1, -1, mu, 5.0, 0.05), {}, ws).stable());
+    EXPECT_FALSE(check_stability(lift(0.0, 6.0, 2, 2, mu, 6.1, 0.05), {}, ws).stable());
+  }
+}
+
+TEST(StabilityLimitGroup, MinNormForcesRespectTheGroupSum) {
+  // A beam on an unbounded support E at x = -0.1 and two points G1 (x = 0.05), G2 (x = 0.1)
+  // grouped under F = 5.5; 10 N of weight at x = 0. With t = g2 the equilibrium leaves
+  // g1 = 20/3 - 4t/3, e = 10/3 + t/3, g1 + g2 = 20/3 - t/3. Unconstrained min-norm: t = 35/13
+  // (e, g1, g2) = (55, 40, 35) / 13, g1 + g2 = 75/13 = 5.77 > 5.5; so the bound is active:
+  // g1 + g2 = 5.5 -> t = 3.5, (e, g1, g2) = (4.5, 2.0, 3.5).
+  for (double mu : {0.0, 0.5}) {
+    for (bool grouped : {false, true}) {
+      StabilityProblem p;
+      p.mass_kg = 1.0;
+      p.gravity_mps2 = {0.0, 0.0, -10.0};
+      p.com_m = {0.0, 0.0, 0.05};
+      p.contacts.push_back(contact({0.05, 0.0, 0.0}, {0, 0, 1}, mu, 5.5));
+      p.contacts.push_back(contact({-0.1, 0.0, 0.0}, {0, 0, 1}, mu));  // between the members
+      p.contacts.push_back(contact({0.1, 0.0, 0.0}, {0, 0, 1}, mu, 5.5));
+      if (grouped) p.contacts[0].limit_group = p.contacts[2].limit_group = 4;
+      const StabilityResult r = check_stability(p, {}, {true, true});
+      ASSERT_TRUE(r.stable()) << mu << grouped;
+      expect_valid_distribution(p, r, 8);
+      const Eigen::Vector3d e = grouped ? Eigen::Vector3d(0, 0, 4.5) : Eigen::Vector3d(0, 0, 55.0 / 13.0);
+      const Eigen::Vector3d g1 = grouped ? Eigen::Vector3d(0, 0, 2.0) : Eigen::Vector3d(0, 0, 40.0 / 13.0);
+      const Eigen::Vector3d g2 = grouped ? Eigen::Vector3d(0, 0, 3.5) : Eigen::Vector3d(0, 0, 35.0 / 13.0);
+      EXPECT_LT((r.forces[1] - e).norm(), 1e-7) << mu << grouped << " " << r.forces[1].transpose();
+      EXPECT_LT((r.forces[0] - g1).norm(), 1e-7) << mu << grouped << " " << r.forces[0].transpose();
+      EXPECT_LT((r.forces[2] - g2).norm(), 1e-7) << mu << grouped << " " << r.forces[2].transpose();
+      if (grouped) EXPECT_LE(r.forces[0].z() + r.forces[2].z(), 5.5 + 1e-9);
+      // Margin: the weight is all there is (no operation wrench): any scale.
+      EXPECT_TRUE(std::isinf(r.margin) && r.margin > 0.0);
+    }
+  }
+}
+
+TEST(StabilityLimitGroup, CollocatedGroupEqualsOnePoint) {
+  // A box on the table with a bounded side pad (8 N) vs the same pad as four collocated points
+  // sharing the 8 N (members not adjacent in the list): same verdict and margin on random
+  // loads. Four ungrouped copies (32 N in all) differ on some of them.
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  StabilityWorkspace ws;
+  int differ_ungrouped = 0, stable = 0, unstable = 0;
+  const PointContact pad = contact({0.1, 0.0, 0.05}, {-1, 0, 0}, 0.4, 8.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    StabilityProblem one = box_on_table(1.0 + 0.5 * u(rng), 0.5 + 0.3 * u(rng));
+    one.point_m = {0.2 * u(rng), 0.1 * u(rng), 0.05};
+    one.wrench_at_point.force_N = {10.0 * u(rng), 6.0 * u(rng), 8.0 * u(rng)};
+    one.wrench_at_point.torque_Nm = {0.3 * u(rng), 0.3 * u(rng), 0.3 * u(rng)};
+    StabilityProblem four = one;
+    PointContact member = pad;
+    member.limit_group = 3;
+    four.contacts.insert(four.contacts.begin(), member);
+    four.contacts.insert(four.contacts.begin() + 2, member);
+    four.contacts.push_back(member);
+    four.contacts.push_back(member);
+    StabilityProblem copies = four;
+    for (PointContact& c : copies.contacts) c.limit_group = -1;
+    one.contacts.push_back(pad);
+    const StabilityResult a = check_stability(one, {}, ws, {true, true});
+    const StabilityResult b = check_stability(four, {}, ws, {true, true});
+    const StabilityResult c = check_stability(copies, {}, ws, {false, true});
+    ASSERT_EQ(a.status, b.status) << trial;
+    ASSERT_NE(a.status, StabilityStatus::numerical_failure) << trial;
+    (a.stable() ? stable : unstable)++;
+    if (std::isfinite(a.margin)) EXPECT_NEAR(a.margin, b.margin, 1e-7 * std::max(1.0, std::abs(a.margin))) << trial;
+    else EXPECT_EQ(a.margin, b.margin) << trial;
+    if (!(std::abs(a.margin - c.margin) <= 1e-6 * std::max(1.0, std::abs(a.margin)))) ++differ_ungrouped;
+    if (b.stable()) {
+      expect_valid_distribution(four, b, 8);
+      double group_N = 0.0;
+      for (std::size_t i = 0; i < four.contacts.size(); ++i)
+        if (four.contacts[i].limit_group == 3) group_N += b.forces[i].dot(four.contacts[i].normal);
+      EXPECT_LE(group_N, 8.0 + 1e-9) << trial;
+    }
+  }
+  EXPECT_GT(stable, 30);
+  EXPECT_GT(unstable, 30);
+  EXPECT_GT(differ_ungrouped, 30);  // the group is what makes the copies one pad
+}
+
+TEST(StabilityLimitGroup, InvalidGroupsThrowNamingTheContact) {
+  const auto expect_throw = [](const StabilityProblem& p, const std::string& key,
+                               const std::string& also) {
+    try {
+      (void)check_stability(p);
+      ADD_FAILURE() << key << ": expected std::invalid_argument";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(key), std::string::npos) << what;
+      EXPECT_NE(what.find(also), std::string::npos) << what;
+    }
+  };
+  StabilityProblem p = box_on_table(1.0, 0.5);
+  p.contacts.push_back(contact({0.1, 0.0, 0.05}, {-1, 0, 0}, 0.4, 8.0));
+  p.contacts.push_back(contact({0.1, 0.01, 0.05}, {-1, 0, 0}, 0.4, 8.0));
+  p.contacts[4].limit_group = p.contacts[5].limit_group = 2;
+  EXPECT_TRUE(check_stability(p).stable());  // the valid reference
+  // A member without a bound (an environment contact put into the group).
+  StabilityProblem q = p;
+  q.contacts[1].limit_group = 2;
+  expect_throw(q, "contacts[1].limit_group", "group 2");
+  // Members carrying different bounds.
+  q = p;
+  q.contacts[5].max_normal_force_N = 9.0;
+  expect_throw(q, "contacts[5].max_normal_force_N", "9");
+  q = p;
+  q.contacts[5].max_normal_force_N.reset();
+  expect_throw(q, "contacts[5].limit_group", "needs a max_normal_force_N");
+  // Below -1.
+  q = p;
+  q.contacts[3].limit_group = -2;
+  expect_throw(q, "contacts[3].limit_group", "got -2");
+}
+
 TEST(Stability, WorkspaceGrowsForLargerProblems) {
   StabilityWorkspace ws(2, 4);
   const StabilityProblem p = box_on_table(1.0, 0.5);
@@ -324,6 +513,132 @@ TEST(Stability, WorkspaceGrowsForLargerProblems) {
   EXPECT_GE(ws.max_contacts(), 4);
   EXPECT_GE(ws.max_friction_edges(), 8);
   expect_valid_distribution(p, r, 8);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Issue 10 additions (commanded press forces): want_margin_forces / want_interior_forces.
+// ---------------------------------------------------------------------------------------------
+
+// Equilibrium of `forces` with gravity and `scale` x the operation, pyramids (cone) and bounds
+// (ungrouped) of every contact.
+void expect_distribution_at_scale(const StabilityProblem& p,
+                                  const std::vector<Eigen::Vector3d>& forces, double scale) {
+  ASSERT_EQ(forces.size(), p.contacts.size());
+  Eigen::Vector3d force = p.mass_kg * p.gravity_mps2 + scale * p.wrench_at_point.force_N;
+  Eigen::Vector3d torque = scale * (p.wrench_at_point.torque_Nm +
+                                    (p.point_m - p.com_m).cross(p.wrench_at_point.force_N));
+  const double size = (p.mass_kg * p.gravity_mps2).norm() + scale * p.wrench_at_point.force_N.norm() + 1.0;
+  for (std::size_t i = 0; i < forces.size(); ++i) {
+    const PointContact& c = p.contacts[i];
+    force += forces[i];
+    torque += (c.position_m - p.com_m).cross(forces[i]);
+    const double fn = forces[i].dot(c.normal);
+    EXPECT_GE(fn, -1e-9 * size) << "contact " << i;
+    EXPECT_LE((forces[i] - fn * c.normal).norm(), c.mu * fn + 1e-9 * size) << "contact " << i;
+    if (c.max_normal_force_N) EXPECT_LE(fn, *c.max_normal_force_N + 1e-9 * size) << "contact " << i;
+  }
+  EXPECT_LT(force.norm(), 1e-8 * size);
+  EXPECT_LT(torque.norm(), 1e-8 * size);
+}
+
+// The overhang of DownwardForceOnOverhangTipsAtLeverArmRatio plus a bounded press on top at
+// x = -0.05, 0.02 m up (limit 10 N): tipping about x = 0.1 needs F 0.2 <= m g 0.1 + P 0.15
+// + the press friction's couple mu P 0.02.
+StabilityProblem overhang_with_press() {
+  StabilityProblem p;
+  p.mass_kg = 1.0;
+  p.com_m = {0.0, 0.0, 0.01};
+  for (double x : {-0.1, 0.1})
+    for (double y : {-0.05, 0.05}) p.contacts.push_back(contact({x, y, 0.0}, {0, 0, 1}, 0.8));
+  p.contacts.push_back(contact({-0.05, 0.0, 0.02}, {0, 0, -1}, 0.5, 10.0));
+  p.point_m = {0.3, 0.0, 0.02};
+  p.wrench_at_point.force_N = {0.0, 0.0, -8.0};
+  return p;
+}
+
+TEST(StabilityMarginForces, HoldMarginTimesTheOperationAndAreOptIn) {
+  const StabilityProblem p = overhang_with_press();
+  StabilityWorkspace ws;
+  StabilityQuery q;
+  q.want_margin_forces = true;  // implies the margin
+  const StabilityResult r = check_stability(p, {}, ws, q);
+  // (+ the couple of the press's friction, 0.5 x 10 N, against the table's across 0.02 m)
+  const double expected = (kG * 0.1 + 10.0 * 0.15 + 0.5 * 10.0 * 0.02) / (0.2 * 8.0);
+  EXPECT_NEAR(r.margin, expected, 1e-6 * expected);
+  expect_distribution_at_scale(p, r.margin_forces, r.margin);
+  // At the margin the press pushes with its limit (the only way to resist that much).
+  EXPECT_NEAR(r.margin_forces[4].dot(p.contacts[4].normal), 10.0, 1e-6);
+  EXPECT_TRUE(r.forces.empty());
+  EXPECT_TRUE(r.interior_forces.empty());
+  EXPECT_TRUE(std::isnan(r.interior_slack_N));
+  // Not requested: not filled; the verdict and margin unchanged.
+  const StabilityResult plain = check_stability(p, {}, ws, {false, true});
+  EXPECT_TRUE(plain.margin_forces.empty());
+  EXPECT_DOUBLE_EQ(plain.margin, r.margin);
+  EXPECT_EQ(plain.status, r.status);
+  // Infinite margin (a push into the support at the COM): no finite optimum, nothing filled.
+  StabilityProblem into = p;
+  into.point_m = {0.0, 0.0, 0.02};
+  const StabilityResult inf = check_stability(into, {}, ws, q);
+  EXPECT_TRUE(std::isinf(inf.margin) && inf.margin > 0.0);
+  EXPECT_TRUE(inf.margin_forces.empty());
+}
+
+TEST(StabilityMarginForces, WorkWithALimitGroup) {
+  StabilityProblem p = overhang_with_press();
+  // The press as a pad of two grouped points sharing the 10 N bound.
+  p.contacts.pop_back();
+  for (double y : {-0.01, 0.01}) {
+    PointContact c = contact({-0.05, y, 0.02}, {0, 0, -1}, 0.5, 10.0);
+    c.limit_group = 0;
+    p.contacts.push_back(c);
+  }
+  StabilityQuery q;
+  q.want_margin_forces = true;
+  q.want_interior_forces = true;
+  const StabilityResult r = check_stability(p, {}, q);
+  // (+ the couple of the press's friction, 0.5 x 10 N, against the table's across 0.02 m)
+  const double expected = (kG * 0.1 + 10.0 * 0.15 + 0.5 * 10.0 * 0.02) / (0.2 * 8.0);
+  EXPECT_NEAR(r.margin, expected, 1e-6 * expected);
+  expect_distribution_at_scale(p, r.margin_forces, r.margin);
+  const double pad_N = r.margin_forces[4].z() + r.margin_forces[5].z();
+  EXPECT_NEAR(pad_N, -10.0, 1e-6);  // the SUM reaches the shared bound
+  ASSERT_EQ(r.interior_forces.size(), 6u);
+  expect_distribution_at_scale(p, r.interior_forces, 1.0);
+  EXPECT_LE(-(r.interior_forces[4].z() + r.interior_forces[5].z()), 10.0 - r.interior_slack_N + 1e-9);
+}
+
+TEST(StabilityInteriorForces, KeepSlackToEveryFace) {
+  // Gravity alone: the press may push with anything in [0, 10] N here (no tipping that way).
+  StabilityProblem p = overhang_with_press();
+  p.wrench_at_point = Wrench{};
+  StabilityQuery q;
+  q.want_interior_forces = true;
+  const StabilityResult r = check_stability(p, {}, q);
+  ASSERT_TRUE(r.stable());
+  expect_distribution_at_scale(p, r.interior_forces, 1.0);
+  ASSERT_GT(r.interior_slack_N, 0.1);
+  // Every normal force at least k t* (8 edges with weight >= t*), the press t* below its limit.
+  for (std::size_t i = 0; i < p.contacts.size(); ++i)
+    EXPECT_GE(r.interior_forces[i].dot(p.contacts[i].normal), 8.0 * r.interior_slack_N - 1e-9) << i;
+  EXPECT_LE(r.interior_forces[4].dot(p.contacts[4].normal), 10.0 - r.interior_slack_N + 1e-9);
+  // Unstable at s = 1: nothing filled.
+  StabilityProblem heavy = overhang_with_press();
+  heavy.wrench_at_point.force_N = {0.0, 0.0, -40.0};
+  const StabilityResult u = check_stability(heavy, {}, q);
+  EXPECT_EQ(u.status, StabilityStatus::unstable);
+  EXPECT_TRUE(u.interior_forces.empty());
+  EXPECT_TRUE(std::isnan(u.interior_slack_N));
+  // Two opposed unbounded walls squeezing a block could push without bound: the cap keeps the
+  // slack at most the load's size (here m g).
+  StabilityProblem walls;
+  walls.mass_kg = 1.0;
+  walls.contacts = {contact({-0.05, 0, 0}, {1, 0, 0}, 0.5), contact({0.05, 0, 0}, {-1, 0, 0}, 0.5)};
+  const StabilityResult w = check_stability(walls, {}, q);
+  ASSERT_TRUE(w.stable());
+  expect_distribution_at_scale(walls, w.interior_forces, 1.0);
+  EXPECT_LE(w.interior_slack_N, kG + 1e-9);
+  EXPECT_GT(w.interior_slack_N, 0.0);
 }
 
 }  // namespace

@@ -14,14 +14,32 @@
 //    slider (the pads start at the equilibrium penetration F / (k A), so there is no impact).
 //  - press (one pad): force-controlled, kp = 0: it pushes with its commanded force whatever the
 //    object does (a retreating object is followed, a pushing object pushes the pad back). In
-//    check_candidate_operation the commanded press force is by default the LIMIT F
-//    (PressForce::limit). PressForce::planned uses instead the press point's normal force in the QP's min-norm distribution
+//    check_candidate_operation the commanded press force is by default QP-derived
+//    (PressForce::robust, see below; PressForce::limit pushes with F throughout, the default
+//    before).
+//    PressForce::planned uses instead the press point's normal force in the QP's min-norm distribution
 //    (Eq. 2a) under gravity alone (f0) and under the applied operation (f1; when the QP is
 //    unstable there, at 0.999 x its margin instead), interpolated f0 + lambda (f1 - f0) with the
 //    operation's ramp fraction lambda(t). The feasible (scale, forces) set is convex, so every
 //    intermediate commanded force is feasible for the intermediate load (falls back to F when
 //    the QP has no distribution). Measured: the min-norm press sits ON the tipping boundary
 //    (no robustness), so it agrees worse than the limit (bench/agreement_bench.cpp).
+//  - PressForce::robust (the default; robust_press_forces below): a commanded press force
+//    feasible with slack, derived from the QP. The set of feasible (s, h) (scale of the
+//    operation, distribution) is convex. Take h0, feasible under gravity alone (s = 0), and
+//    h*, the margin LP's optimum (s = s*, the margin). Then
+//        h(sigma) = h0 + sigma (h* - h0) / s*   is feasible for sigma x the operation,
+//    sigma in [0, s*]; the press is commanded the normal force of h(sigma(t)), sigma(t) the
+//    ramp fraction times the applied scale (clamped at s*); during settling and after the ramp
+//    down it pushes with h0's force (a plain lever: other contacts only react to it). At the applied scale s < s* the commanded point is
+//    (1 - s/s*) h0 + (s/s*) h*: a convex combination with weight on the interior point h0, so it
+//    keeps slack to every face (tipping, sliding, bound) that grows as s/s* falls, where the
+//    min-norm force sits on a face at any s and the limit force can be beyond one. h0 is the
+//    most-interior gravity-only distribution (StabilityQuery::want_interior_forces: max of the
+//    smallest generator weight and bound slack), the same for every operation of the
+//    configuration. margin = +infinity: h* is replaced by the most-interior distribution at
+//    max(scale, 1) x the operation. Falls back to the limit F when gravity alone is not held or
+//    the margin is negative / NaN.
 //  - grasp (two pads pinching): each pad also has a stiff PD (grasp_kp) holding it where it
 //    started, i.e. a parallel gripper whose coupled fingers squeeze with F and whose body is held
 //    by the arm: the sum of the two normal forces stays 2 F, an axial load shifts F + f/2 and
@@ -37,11 +55,15 @@
 // capped pads hold up to F, as the QP. A press at
 // the limit always pushes with F where the QP may choose less: a press whose full force would
 // tip the object (e.g. on an overhang beyond the edge) is stable in the QP and fails in
-// simulation. Friction: the QP uses an inscribed pyramid of
+// simulation (PressForce::limit); PressForce::robust commands a force the QP holds.
+// Only the press's NORMAL force is commanded: its friction, the grasps and the environment react
+// as the simulation's contact law decides, which need not be the distribution h(sigma) (the
+// QP's environment corner forces are free, the simulated pressure is not). Friction: the QP uses an inscribed pyramid of
 // StabilitySettings::friction_edges edges (cos(pi/k) of the cone), the simulation the full
 // Coulomb cone with mu = min(mu of the two surfaces); pads get the contact's mu.
 
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include <holdfast/execute/operation_check.hpp>
@@ -56,6 +78,7 @@
 namespace holdfast {
 
 enum class PressForce {
+  robust,   ///< h0 -> margin-LP optimum along the ramp (see above): the default
   planned,  ///< the QP's min-norm press force, following the operation's ramp (see above)
   limit,    ///< force_fraction * max_normal_force_N throughout
 };
@@ -73,7 +96,8 @@ struct CandidatePadSettings {
   double dynamic_over_static = 1.0;
   /// false: the candidate's robot contacts are left out (the object on the environment only).
   bool include_robot_contacts = true;
-  PressForce press_force = PressForce::limit;  ///< used by check_candidate_operation
+  /// Used by check_candidate_operation (and by verify_plan for operations).
+  PressForce press_force = PressForce::robust;
   /// true: each grasp pad pushes at most max_normal_force_N however far the object drives it
   /// back (see "grasp" above); false: the earlier model, a PD spring without a cap.
   bool cap_grasp_at_limit = true;
@@ -123,6 +147,31 @@ struct PlannedPressForces {
                                                       const Candidate& candidate,
                                                       const Operation& operation, double scale,
                                                       const StabilitySettings& stability = {});
+
+/// The commanded press forces of PressForce::robust, per profile.robot contact (grasps: 0):
+/// normal force of the contact's first point in h0 (most-interior, gravity only) and in the
+/// reference distribution h_ref (the margin LP's optimum at reference_scale = margin; for an
+/// infinite margin the most-interior one at reference_scale = max(max_scale, 1)). Each value is
+/// within [0, max_normal_force_N]. ok = false when gravity alone is not held or the margin is
+/// negative or NaN (the caller then keeps the limit).
+struct RobustPressForces {
+  bool ok = false;
+  bool gravity_held = false;           ///< h0 exists (gravity_only_N valid even when !ok)
+  std::vector<double> gravity_only_N;  ///< h0's press normal forces
+  std::vector<double> reference_N;     ///< h_ref's press normal forces
+  double reference_scale = 0.0;        ///< the operation scale h_ref holds
+  double qp_margin = std::numeric_limits<double>::quiet_NaN();  ///< at scale 1
+  double gravity_slack_N = 0.0;        ///< h0's smallest weight / bound slack
+  /// Commanded normal force of robot contact `contact` when sigma x the operation is applied
+  /// (sigma >= 0): h0 + min(sigma / reference_scale, 1) (h_ref - h0). Throws std::out_of_range
+  /// for a bad index.
+  [[nodiscard]] double press_force_N(std::size_t contact, double sigma) const;
+};
+[[nodiscard]] RobustPressForces robust_press_forces(const ObjectModel& object,
+                                                    const EnvironmentModel& environment,
+                                                    const Candidate& candidate,
+                                                    const Operation& operation, double max_scale,
+                                                    const StabilitySettings& stability = {});
 
 /// check_operation on physics_scene_from_candidate(...) with the operation's wrench_tool
 /// multiplied by `scale` (>= 0, else std::invalid_argument), at its T_object_tool. Presses push

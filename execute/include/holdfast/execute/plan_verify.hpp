@@ -13,7 +13,11 @@
 // of mismatch into large forces), and the 14 extra joints under stiff PD make every right-hand
 // side several times costlier for the 30 s target. Each planned robot contact becomes finger
 // pads (grasp: coupled pinch held by the arm; press: force-controlled fingertip) that push with
-// the contact's force limit; the arms' joints reported in ExecutionSample are the PLANNED ones
+// the contact's force limit, except presses during operations, which by default
+// (pads.press_force = PressForce::robust) push with the QP-derived force of
+// candidate_check.hpp: h0's (most-interior, gravity only) between operations and during
+// settling, h0 -> the margin LP's optimum along each operation's ramp (force_scale included);
+// PressForce::planned is treated as the limit here. Motions keep the limit; the arms' joints reported in ExecutionSample are the PLANNED ones
 // (configuration joints during operations, the trajectory interpolated during motions).
 //
 // Operations: one simulation per plan segment: settle (operation.settle_s), then for each
