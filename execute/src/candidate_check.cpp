@@ -36,19 +36,11 @@ Eigen::Matrix3d frame_with_z(const Eigen::Vector3d& z) {
 std::vector<PadFootprint> pad_footprints(const RobotContact& contact, double pad_face_m) {
   std::vector<PadFootprint> out;
   const auto& pts = contact.points_object;
-  for (std::size_t first = 0; first < pts.size(); ++first) {
-    const int group = pts[first].limit_group;
-    bool seen = false;
-    for (std::size_t j = 0; j < first && group >= 0; ++j) seen = seen || pts[j].limit_group == group;
-    if (seen) continue;
+  for (const std::vector<std::size_t>& indices : contact_pads(contact)) {
     std::vector<Eigen::Vector3d> members;
-    for (std::size_t i = first; i < pts.size(); ++i) {
-      if (i == first || (group >= 0 && pts[i].limit_group == group))
-        members.push_back(pts[i].position_m);
-      if (group < 0) break;
-    }
+    for (const std::size_t i : indices) members.push_back(pts[i].position_m);
     PadFootprint pad;
-    pad.normal_object = pts[first].normal.normalized();
+    pad.normal_object = pts[indices.front()].normal.normalized();
     const Eigen::Vector3d& n = pad.normal_object;
     for (const Eigen::Vector3d& m : members) pad.centre_object_m += m;
     pad.centre_object_m /= static_cast<double>(members.size());

@@ -127,9 +127,20 @@ TEST(CandidateCheck, AGraspHoldsAPushTheTableAloneCannot) {
   }
   GraspSite site;
   site.face_a = top;
+  const BoxFace& face = c.board.faces()[static_cast<std::size_t>(top)];
+  site.edge = std::abs(face.axis_u.x()) > 0.5 ? (face.axis_u.x() > 0.0 ? 0 : 1)   // the +x edge:
+                                              : (face.axis_v.x() > 0.0 ? 2 : 3);  // +-u, then +-v
   site.pad_a_object_m = Eigen::Vector3d(0.23, 0.0, 0.005);
   site.pad_b_object_m = Eigen::Vector3d(0.23, 0.0, -0.005);
+  // The gripper frame of a site (contact_regions.cpp): y the closing axis (the top face's
+  // normal), z the approach (-x, into the board), x = y cross z.
+  site.T_object_gripper.linear().col(0) = -Eigen::Vector3d::UnitY();
+  site.T_object_gripper.linear().col(1) = Eigen::Vector3d::UnitZ();
+  site.T_object_gripper.linear().col(2) = -Eigen::Vector3d::UnitX();
+  site.T_object_gripper.translation() = Eigen::Vector3d(0.23, 0.0, 0.0);
   c.candidate.profile.robot = {grasp_contact(site, 0, Arm::right, c.board, GripperGeometry{})};
+  for (const PointContact& p : c.candidate.profile.robot[0].points_object)  // corners on the board
+    ASSERT_LE(std::abs(p.position_m.x()), 0.25 + 1e-12) << p.position_m.transpose();
   Operation side_push;
   side_push.T_object_tool.translation() = Eigen::Vector3d(0.23, -0.20, 0.0);
   side_push.T_object_tool.linear() = rotation_from_rpy({-M_PI / 2.0, 0.0, 0.0});  // tool z = +y
