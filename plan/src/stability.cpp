@@ -588,7 +588,7 @@ bool min_norm_forces(const StabilityProblem& p, const Built& sys, int k,
   return true;
 }
 
-// --- Added for issue 10 (commanded press forces) ---
+// Distributions for commanded press forces (execute/candidate_check.hpp, PressForce::robust).
 
 // Per contact force sum_j x_j g_j * scale of the generator weights x (the columns of A).
 void forces_from_weights(int n, const detail::StabilityBuffers& buf, const double* x, double add,
@@ -649,8 +649,6 @@ bool interior_distribution(const StabilityProblem& p, const Built& sys,
   slack_N = t * scale;
   return true;
 }
-
-// --- end of the issue-10 additions ---
 
 }  // namespace
 
@@ -722,14 +720,14 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
       result.status = StabilityStatus::numerical_failure;
       return result;
     }
-    // Issue-10 addition: the LP's optimum as forces (buf.x holds it until min_norm_forces).
+    // The LP's optimum as forces (buf.x holds it until min_norm_forces).
     if (query.want_margin_forces && std::isfinite(result.margin) &&
         sys.w_op.stableNorm() > 0.0) {
       forces_from_weights(n, buf, buf.x.data(), 0.0, margin_rhs_scale(sys, buf),
                           result.margin_forces);
     }
   }
-  // Issue-10 addition: the most-interior distribution at s = 1.
+  // The most-interior distribution at s = 1.
   if (query.want_interior_forces && result.status == StabilityStatus::stable) {
     if (!interior_distribution(problem, sys, settings, buf, result.interior_forces,
                                result.interior_slack_N)) {

@@ -17,8 +17,9 @@
 // (pads.press_force = PressForce::robust) push with the QP-derived force of
 // candidate_check.hpp: h0's (most-interior, gravity only) between operations and during
 // settling, h0 -> the margin LP's optimum along each operation's ramp (force_scale included);
-// PressForce::planned is treated as the limit here. Motions keep the limit; the arms' joints reported in ExecutionSample are the PLANNED ones
-// (configuration joints during operations, the trajectory interpolated during motions).
+// PressForce::planned is treated as the limit here. Motions keep the limit; the arms' joints
+// reported in ExecutionSample are the PLANNED ones (configuration joints during operations, the
+// trajectory interpolated during motions).
 //
 // Operations: one simulation per plan segment: settle (operation.settle_s), then for each
 // operation ramp up / hold / ramp down / after (operation_check.hpp's profile), the wrench

@@ -70,13 +70,12 @@ enum class StabilityStatus {
 struct StabilityQuery {
   bool want_forces = false;  ///< min-norm distribution (Eq. 2a); only filled when stable
   bool want_margin = false;  ///< largest scale of the operation wrench still resisted
-  // --- Added for issue 10 (commanded press forces, execute/candidate_check.hpp) ---
+  // Distributions for commanded press forces (execute/candidate_check.hpp, PressForce::robust):
   /// The margin LP's optimal distribution (StabilityResult::margin_forces); implies want_margin.
   bool want_margin_forces = false;
   /// A most-interior distribution at s = 1 (StabilityResult::interior_forces): the solution of
   /// max t s.t. (2b), every pyramid generator weight >= t and every bound's slack >= t.
   bool want_interior_forces = false;
-  // --- end of the issue-10 additions ---
 };
 
 struct StabilityResult {
@@ -94,7 +93,6 @@ struct StabilityResult {
   /// least sum of squared point forces (Eq. 2a) under the pyramids and limits. Filled only when
   /// requested and stable; empty otherwise.
   std::vector<Eigen::Vector3d> forces;
-  // --- Added for issue 10 (commanded press forces, execute/candidate_check.hpp) ---
   /// Per contact, its force (problem frame, N) in the margin LP's optimum: the distribution
   /// that holds margin x the operation (G h + w_gravity + margin w_op = 0), unscaled. Filled only
   /// when want_margin_forces and the margin is finite (empty for +/-infinity, NaN).
@@ -107,7 +105,6 @@ struct StabilityResult {
   std::vector<Eigen::Vector3d> interior_forces;
   /// The smallest slack t* of interior_forces (N); NaN when not filled.
   double interior_slack_N = std::numeric_limits<double>::quiet_NaN();
-  // --- end of the issue-10 additions ---
   /// Equilibrium residual of the verdict solve (N, torque rows divided by the length scale).
   double residual_N = 0.0;
 
