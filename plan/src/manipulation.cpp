@@ -222,12 +222,25 @@ class Planner {
     return check_stability(problem_, s_.stability, stability_ws_).stable();
   }
 
-  // Does the object rest at T alone on the supports (Eq. 2, gravity) without entering a
-  // structure, clear of the robot with both arms parked (a rest placement to slide through)?
-  bool rests_alone(const Pose& T) {
-    const std::vector<EnvironmentContact> env = environment_contacts_at(ctx_.object, ctx_.environment, T);
+  // Does a gripper at the site frame T_object_gripper, jaws at opening_m, enter a support with
+  // the object at T_world_object?
+  bool fingers_in_support(const Pose& T_world_object, const Pose& T_object_gripper, double opening_m) const {
+    return shapes_penetrate_environment(gripper_shapes(ctx_.gripper, opening_m),
+                                        T_world_object * T_object_gripper, ctx_.environment, 1e-6);
+  }
+
+  // Does the object at T touch a support (its contacts into `env`) without entering a structure,
+  // clear of the robot with both arms parked?
+  bool clear_on_support(const Pose& T, std::vector<EnvironmentContact>& env) {
+    env = environment_contacts_at(ctx_.object, ctx_.environment, T);
     return !env.empty() && !shapes_penetrate_environment(ctx_.object.boxes(), T, ctx_.environment, 1e-6) &&
-           stable(env, {}, T) && clear_of_robot(T);
+           clear_of_robot(T);
+  }
+
+  // ...and does it rest there alone (Eq. 2, gravity): a rest placement to slide through?
+  bool rests_alone(const Pose& T) {
+    std::vector<EnvironmentContact> env;
+    return clear_on_support(T, env) && stable(env, {}, T);
   }
 
   bool clear_of_robot(const Pose& T) {
@@ -255,12 +268,9 @@ class Planner {
       const double dr = w * rotation_angle(x.linear(), y.linear());
       return std::sqrt(dp * dp + dr * dr);
     };
+    std::vector<EnvironmentContact> env;
     const auto valid = [&](const Pose& T) {
-      const std::vector<EnvironmentContact> env = environment_contacts_at(ctx_.object, ctx_.environment, T);
-      if (env.empty() || shapes_penetrate_environment(ctx_.object.boxes(), T, ctx_.environment, 1e-6) ||
-          !clear_of_robot(T)) {
-        return false;
-      }
+      if (!clear_on_support(T, env)) return false;
       return scaled_distance(T, T_a) < s_.slide_end_zone_m || scaled_distance(T, T_b) < s_.slide_end_zone_m ||
              stable(env, {}, T);
     };
@@ -298,8 +308,7 @@ class Planner {
     std::vector<Found> found;
     const Eigen::Vector3d down = gravity_world_.normalized();
     const auto fingers_clear = [&](const GraspSite& g, const Pose& T) {
-      return !shapes_penetrate_environment(gripper_shapes(ctx_.gripper, g.opening_m),
-                                           T * g.T_object_gripper, ctx_.environment, 1e-6);
+      return !fingers_in_support(T, g.T_object_gripper, g.opening_m);
     };
     for (std::size_t i = 0; i < ctx_.sites.grasp.size(); ++i) {
       const GraspSite& g = ctx_.sites.grasp[i];
@@ -1001,10 +1010,7 @@ class Planner {
           grasp ? grasp_contact(ctx_.sites.grasp[si], choice.site, arm, ctx_.object, ctx_.gripper)
                 : press_contact(ctx_.sites.press[si], choice.site, arm, ctx_.object, ctx_.gripper);
       // The fingers stay out of the supports at both placements (and along a slide).
-      const auto blocked_at = [&](const Pose& T) {
-        return shapes_penetrate_environment(gripper_shapes(ctx_.gripper, opening_m),
-                                            T * T_object_gripper, ctx_.environment, 1e-6);
-      };
+      const auto blocked_at = [&](const Pose& T) { return fingers_in_support(T, T_object_gripper, opening_m); };
       ++site_scan_.scanned;
       if (blocked_at(T_a) || blocked_at(T_b)) {
         ++site_scan_.blocked;
@@ -1328,10 +1334,7 @@ class Planner {
       if (const auto it = clear.find(site); it != clear.end()) return it->second;
       const GraspSite& g = ctx_.sites.grasp[static_cast<std::size_t>(site)];
       bool ok = true;
-      for (const Pose* T : {&T_a, &T_b}) {
-        ok = ok && !shapes_penetrate_environment(gripper_shapes(ctx_.gripper, g.opening_m),
-                                                 *T * g.T_object_gripper, ctx_.environment, 1e-6);
-      }
+      for (const Pose* T : {&T_a, &T_b}) ok = ok && !fingers_in_support(*T, g.T_object_gripper, g.opening_m);
       clear.emplace(site, ok);
       return ok;
     };
