@@ -13,6 +13,9 @@
 #  * Simulation.CvodeAgreesWithSimbodyCPodes excluded: Simbody's own CPodes integrator (the
 #    cross-check, not holdfast's) aborts on an assertion inside Debian's libSimTKmath
 #    (nvector_SimTK.h: !treatAsConst) in this build only; the Release suite runs it.
+#  * PlanTask.StoolPlansAtTheFineSize... excluded: a whole fine-size plan of the stool (about
+#    45 s in Release, some 25 min under the sanitizers); the Release suite runs it, and the
+#    rectangle_cut plan covers the same code under the sanitizers.
 #  * one test excluded: package.consumer_builds_against_installed_holdfast installs the
 #    (ASan-instrumented) static libraries and builds a consumer without the sanitizer runtime,
 #    which cannot link; it tests the installed package, not code, and runs in the Release suite.
@@ -38,7 +41,7 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 cd "$build"
 status=0
 ctest --output-on-failure -j"$jobs" --timeout 1800 \
-  -E '^(package\.consumer_builds_against_installed_holdfast|Simulation\.CvodeAgreesWithSimbodyCPodes)$' \
+  -E '^(package\.consumer_builds_against_installed_holdfast|Simulation\.CvodeAgreesWithSimbodyCPodes|PlanTask\.StoolPlansAtTheFineSizeAndEveryTrajectoryPassesTheIndependentCheck)$' \
   || status=$?
 end=$(date +%s)
 echo "test-sanitizers: build $((built - start)) s, tests $((end - built)) s, total $((end - start)) s, ctest exit $status"

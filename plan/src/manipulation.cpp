@@ -417,27 +417,36 @@ class Planner {
 
   // The same for any tip path T_tip(s), s in [0, 1], T_tip(0) = the tip at q_start: IK at
   // `pieces` even steps of s, then bisection where the joint interpolation strays by more than
-  // tolerance_m (or 1 degree) from the path.
+  // tolerance_m (or 1 degree) from the path. `tight`: every waypoint solved to 1e-9 (ik_tight)
+  // and the rotation held as closely as the position (see refine), so that the path's error is
+  // the interpolation's alone (a slide: the object follows the tip within plan_check's 1e-4 m
+  // hold, which the IK tolerance alone would use up).
   std::optional<std::vector<ArmVector>> tip_path(Arm arm, const ArmVector& q_start,
                                                  const std::function<Pose(double)>& T_tip,
-                                                 int pieces, double tolerance_m) {
+                                                 int pieces, double tolerance_m, bool tight = false) {
     std::vector<ArmVector> path{q_start};
     ArmVector q_prev = q_start;
     for (int k = 1; k <= pieces; ++k) {
       const double s_a = static_cast<double>(k - 1) / pieces;
       const double s_b = static_cast<double>(k) / pieces;
-      std::optional<ArmVector> q_b = ik(arm, T_tip(s_b), q_prev, false);
-      if (!q_b) q_b = ik(arm, T_tip(s_b), q_prev, true);
+      std::optional<ArmVector> q_b = path_ik(arm, T_tip(s_b), q_prev, false, tight);
+      if (!q_b) q_b = path_ik(arm, T_tip(s_b), q_prev, true, tight);
       if (!q_b) return std::nullopt;
-      if (!refine(arm, T_tip, s_a, s_b, q_prev, *q_b, 0, tolerance_m, path)) return std::nullopt;
+      if (!refine(arm, T_tip, s_a, s_b, q_prev, *q_b, 0, tolerance_m, tight, path)) return std::nullopt;
       q_prev = *q_b;
     }
     return path;
   }
 
+  std::optional<ArmVector> path_ik(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
+                                   bool allow_restarts, bool tight) {
+    return tight ? ik_tight(arm, T_world_tip, seed_q, allow_restarts)
+                 : ik(arm, T_world_tip, seed_q, allow_restarts);
+  }
+
   // Appends the polyline from q_a (excluded) to q_b (included) for the path piece [s_a, s_b].
   bool refine(Arm arm, const std::function<Pose(double)>& T_tip, double s_a, double s_b,
-              const ArmVector& q_a, const ArmVector& q_b, int depth, double tolerance_m,
+              const ArmVector& q_a, const ArmVector& q_b, int depth, double tolerance_m, bool tight,
               std::vector<ArmVector>& out) {
     // A jump (another IK branch) cannot be a short path piece.
     const double piece_m = (T_tip(s_b).translation() - T_tip(s_a).translation()).norm();
@@ -446,16 +455,20 @@ class Planner {
     const ArmVector q_mid = 0.5 * (q_a + q_b);
     const Pose T_line = T_tip(s_mid);
     const Pose T_mid = arm_tip_pose(chain(arm), q_mid);
+    // Tight (a dragged object): the rotation bound moves a point 1 m from the tip by at most
+    // tolerance_m too, and a piece that does not converge fails instead of being accepted.
+    const double rotation_tolerance_rad = tight ? tolerance_m / 1.0 : kDeg;
     const bool close = (T_mid.translation() - T_line.translation()).norm() <= tolerance_m &&
-                       rotation_angle(T_mid.linear(), T_line.linear()) <= kDeg;
-    if (close || depth >= 6) {
+                       rotation_angle(T_mid.linear(), T_line.linear()) <= rotation_tolerance_rad;
+    if (close || (!tight && depth >= 6)) {
       out.push_back(q_b);
       return true;
     }
-    const std::optional<ArmVector> q_on = ik(arm, T_line, q_mid, false);
+    if (depth >= 8) return false;
+    const std::optional<ArmVector> q_on = path_ik(arm, T_line, q_mid, false, tight);
     if (!q_on) return false;
-    return refine(arm, T_tip, s_a, s_mid, q_a, *q_on, depth + 1, tolerance_m, out) &&
-           refine(arm, T_tip, s_mid, s_b, *q_on, q_b, depth + 1, tolerance_m, out);
+    return refine(arm, T_tip, s_a, s_mid, q_a, *q_on, depth + 1, tolerance_m, tight, out) &&
+           refine(arm, T_tip, s_mid, s_b, *q_on, q_b, depth + 1, tolerance_m, tight, out);
   }
 
   // ---- steps --------------------------------------------------------------------------------
@@ -720,7 +733,12 @@ class Planner {
       const ArmVector seed = q_start + (static_cast<double>(k) / steps) * (q_goal - q_start);
       const std::optional<ArmVector> q = ik_tight(arm, T_tip, seed, false);
       if (!q || (*q - path.back()).cwiseAbs().maxCoeff() > 0.15) return false;
-      path.push_back(*q);
+      // Midpoints where the joint interpolation moves the tip (the self-motion manifold is
+      // curved): the object held stays within plan_check's hold of the tip.
+      const ArmVector q_prev = path.back();
+      if (!refine(arm, [&](double) { return T_tip; }, 0.0, 1.0, q_prev, *q, 0,
+                  0.025 * s_.straight_tolerance_m, true, path))
+        return false;
     }
     if ((path.back() - q_goal).cwiseAbs().maxCoeff() > 1e-6) return false;
     path.back() = q_goal;
@@ -1049,7 +1067,7 @@ class Planner {
           slide_path = tip_path(
               arm, q, [&](double s) { return interpolate(T_a, T_b, s) * T_object_tip; },
               slide_pieces((T_b.translation() - T_a.translation()).norm(), rotation_angle(T_a.linear(), T_b.linear())),
-              0.025 * s_.straight_tolerance_m);
+              0.025 * s_.straight_tolerance_m, true);
           return slide_path.has_value();
         };
         const auto q_a = contact_ik(arm, T_a * T_object_tip, chain(arm).neutral, T_a, open_m, tracks);
@@ -1110,7 +1128,9 @@ class Planner {
                              describe_contact(o.contact);
     const Pose T_a = state_.T_world_object;
     const Pose T_b = to.T_world_object;
-    const Pose T_object_tip = o.T_tip_object.inverse();
+    // The tip as it holds the object now (the contact IK's error included), so the object
+    // follows the tip rigidly from the first waypoint on.
+    const Pose T_object_tip = T_a.inverse() * arm_tip_pose(chain(arm), state_.q[ai]);
     const double distance_m = (T_b.translation() - T_a.translation()).norm();
     const double angle_rad = rotation_angle(T_a.linear(), T_b.linear());
     // Paths of the object: turn and translate together; or translate, then turn; or turn,
@@ -1157,7 +1177,7 @@ class Planner {
       if (!stable_all) continue;
       const int pieces = slide_pieces(distance_m, angle_rad) * (v.direct ? 1 : 2);
       auto path = tip_path(arm, state_.q[ai], [&](double s) { return T_object(s) * T_object_tip; },
-                           pieces, 0.025 * s_.straight_tolerance_m);  // within plan_check's 1e-4 m hold
+                           pieces, 0.025 * s_.straight_tolerance_m, true);  // within plan_check's 1e-4 m hold
       if (!path) {
         note(ConfigChangeStatus::ik_failed, label + ": no continuous IK along the slide");
         continue;
@@ -1168,7 +1188,7 @@ class Planner {
       const std::size_t steps_before = result_.steps.size();
       const State state_before = state_;
       begin_step(StepKind::transfer, arm, {o.contact});
-      if (!straight_move(arm, *path, true, arm, o.T_tip_object, label, T_a)) {
+      if (!straight_move(arm, *path, true, arm, T_object_tip.inverse(), label, T_a)) {
         note(failure_->status, failure_->message);
         failure_.reset();
         result_.steps.resize(steps_before);

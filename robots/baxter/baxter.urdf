@@ -10,10 +10,17 @@
   * Effort limits: section 3/9; s1 uses 50 N·m of the maintained xacro (S2), not 100 (S1), see 3a.
   * Inertials: facts section 5 (S1 = S2) for torso, pedestal, head, screen and every arm link.
   * Arm collision cylinders and the head's two r 0.22 spheres: facts section 6 (S1 = S2).
-  * Torso and pedestal: boxes equal to the axis-aligned bounding boxes of the upstream collision
-    meshes (facts section 6 table and section 12 caveat 3; S3): torso 0.4173 x 0.6707 x 0.9367 m,
-    pedestal 0.9191 x 0.8314 x 0.8627 m (bottom at z = -0.9242: the base frame stands ~0.924 m
-    above the floor, section 7). Note the torso box contains the shoulder links' cylinders.
+  * Torso: a box equal to the axis-aligned bounding box of the upstream collision mesh (facts
+    section 6 table and section 12 caveat 3; S3): 0.4173 x 0.6707 x 0.9367 m. It contains the
+    shoulder links' cylinders.
+  * Pedestal: the upstream collision mesh (S3, pedestal_link_collision, 105 vertices) is a
+    22-sided column of circumradius 0.1622 m from z = -0.6466 to the torso's bottom at
+    z = -0.0615, standing on a wide base from z = -0.6466 down to the floor at z = -0.9242
+    (section 7) whose bounding box is x -0.5020..0.4171, y -0.4157..0.4157 (the dimensions read
+    from the mesh's vertex list). Here: a cylinder of that radius (the column's circumscribed
+    cylinder) and a box of the base's bounding box. The mesh's overall bounding box
+    (0.9191 x 0.8314 x 0.8627 m) would put a solid block 0.25 m in front of the column up to
+    z = -0.0615, where the forearms pass when the grippers work at table height.
   * Gripper: the electric parallel gripper of facts section 8 (S2 macro, checked against S10),
     the same on both arms: extended_narrow fingers (length 0.1127 m, width 0.01725 m) in
     slot 1, basic_hard_tip tips, inner grasp. gripper_base 0.025 m above <side>_hand,
@@ -52,9 +59,13 @@
       <mass value="60.86397744"/>
       <inertia ixx="5.0635929" ixy="0.00103417" ixz="0.80199628" iyy="6.08689388" iyz="0.00105311" izz="4.96191932"/>
     </inertial>
-    <collision>
-      <origin xyz="-0.04245 0 -0.49285" rpy="0 0 0"/>
-      <geometry><box size="0.9191 0.8314 0.8627"/></geometry>
+    <collision name="base">
+      <origin xyz="-0.04245 0 -0.7854" rpy="0 0 0"/>
+      <geometry><box size="0.9191 0.8314 0.2776"/></geometry>
+    </collision>
+    <collision name="column">
+      <origin xyz="0 0 -0.35405" rpy="0 0 0"/>
+      <geometry><cylinder length="0.5851" radius="0.1622"/></geometry>
     </collision>
   </link>
   <joint name="pedestal_fixed" type="fixed">

@@ -255,10 +255,17 @@ HEADER = f"""<?xml version="1.0"?>
   * Effort limits: section 3/9; s1 uses 50 N·m of the maintained xacro (S2), not 100 (S1), see 3a.
   * Inertials: facts section 5 (S1 = S2) for torso, pedestal, head, screen and every arm link.
   * Arm collision cylinders and the head's two r 0.22 spheres: facts section 6 (S1 = S2).
-  * Torso and pedestal: boxes equal to the axis-aligned bounding boxes of the upstream collision
-    meshes (facts section 6 table and section 12 caveat 3; S3): torso 0.4173 x 0.6707 x 0.9367 m,
-    pedestal 0.9191 x 0.8314 x 0.8627 m (bottom at z = -0.9242: the base frame stands ~0.924 m
-    above the floor, section 7). Note the torso box contains the shoulder links' cylinders.
+  * Torso: a box equal to the axis-aligned bounding box of the upstream collision mesh (facts
+    section 6 table and section 12 caveat 3; S3): 0.4173 x 0.6707 x 0.9367 m. It contains the
+    shoulder links' cylinders.
+  * Pedestal: the upstream collision mesh (S3, pedestal_link_collision, 105 vertices) is a
+    22-sided column of circumradius 0.1622 m from z = -0.6466 to the torso's bottom at
+    z = -0.0615, standing on a wide base from z = -0.6466 down to the floor at z = -0.9242
+    (section 7) whose bounding box is x -0.5020..0.4171, y -0.4157..0.4157 (the dimensions read
+    from the mesh's vertex list). Here: a cylinder of that radius (the column's circumscribed
+    cylinder) and a box of the base's bounding box. The mesh's overall bounding box
+    (0.9191 x 0.8314 x 0.8627 m) would put a solid block 0.25 m in front of the column up to
+    z = -0.0615, where the forearms pass when the grippers work at table height.
   * Gripper: the electric parallel gripper of facts section 8 (S2 macro, checked against S10),
     the same on both arms: {FINGER} fingers (length {FINGER_LENGTH} m, width {FINGER_WIDTH} m) in
     slot {SLOT}, {TIP} tips, inner grasp. gripper_base {GRIPPER_BASE_Z} m above <side>_hand,
@@ -286,13 +293,19 @@ def build():
                               "0.802239"))
                     + collision(box(torso_size), " ".join(fmt(v) for v in torso_centre))))
     out.append(fixed_joint("torso_t0", "base", "torso", "0 0 0"))
-    ped_size = (0.4171 + 0.5020, 0.4157 + 0.4157, 0.9242 - 0.0615)
-    ped_centre = ((0.4171 - 0.5020) / 2, 0.0, (-0.9242 - 0.0615) / 2)
+    # Pedestal (S3 mesh dimensions): base box from the floor to z = -0.6466, column above it.
+    base_size = (0.4171 + 0.5020, 0.4157 + 0.4157, 0.9242 - 0.6466)
+    base_centre = ((0.4171 - 0.5020) / 2, 0.0, (-0.9242 - 0.6466) / 2)
+    column_length = 0.6466 - 0.0615
+    column_centre = (0.0, 0.0, (-0.6466 - 0.0615) / 2)
     out.append(link("pedestal",
                     inertial("60.86397744", "0 0 0",
                              ("5.0635929", "0.00103417", "0.80199628", "6.08689388",
                               "0.00105311", "4.96191932"))
-                    + collision(box(ped_size), " ".join(fmt(v) for v in ped_centre))))
+                    + collision(box(base_size), " ".join(fmt(v) for v in base_centre),
+                                name="base")
+                    + collision(cylinder(fmt(column_length), "0.1622"),
+                                " ".join(fmt(v) for v in column_centre), name="column")))
     out.append(fixed_joint("pedestal_fixed", "torso", "pedestal", "0 0 0"))
     # Head: pan joint (limits of S2), head and screen masses (section 5), collision = 2 spheres.
     out.append(link("head", inertial("0.547767", "0 0 0",

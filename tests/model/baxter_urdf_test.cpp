@@ -153,11 +153,21 @@ TEST(BaxterUrdf, BodyGeometryFromTheFacts) {
     return std::get<BoxShape>(l.collision_shapes.at(0).shape).size_m;
   };
   EXPECT_LT((box_of("torso") - Eigen::Vector3d(0.4173, 0.6707, 0.9367)).norm(), 1e-9);
-  EXPECT_LT((box_of("pedestal") - Eigen::Vector3d(0.9191, 0.8314, 0.8627)).norm(), 1e-9);
-  // Pedestal bottom at z = -0.9242 (section 7).
+  // Pedestal (the collision mesh's dimensions, S3): a base box from the floor (z = -0.9242,
+  // section 7) to z = -0.6466, and a column of radius 0.1622 from there to the torso's bottom.
   const Link& pedestal = model.link(model.link_index("pedestal"));
-  EXPECT_NEAR(pedestal.collision_shapes[0].T_parent_shape.translation().z() - 0.8627 / 2, -0.9242,
-              1e-9);
+  ASSERT_EQ(pedestal.collision_shapes.size(), 2u);
+  const PlacedShape& base = pedestal.collision_shapes[0];
+  const Eigen::Vector3d base_size = std::get<BoxShape>(base.shape).size_m;
+  EXPECT_LT((base_size - Eigen::Vector3d(0.9191, 0.8314, 0.2776)).norm(), 1e-9);
+  EXPECT_NEAR(base.T_parent_shape.translation().z() - base_size.z() / 2, -0.9242, 1e-9);
+  EXPECT_NEAR(base.T_parent_shape.translation().x() + base_size.x() / 2, 0.4171, 1e-9);  // front
+  const PlacedShape& column = pedestal.collision_shapes[1];
+  const CylinderShape& cylinder = std::get<CylinderShape>(column.shape);
+  EXPECT_NEAR(cylinder.radius_m, 0.1622, 1e-9);
+  EXPECT_NEAR(column.T_parent_shape.translation().z() + cylinder.length_m / 2, -0.0615, 1e-9);
+  EXPECT_NEAR(column.T_parent_shape.translation().z() - cylinder.length_m / 2, -0.6466, 1e-9);
+  EXPECT_LT(column.T_parent_shape.translation().head<2>().norm(), 1e-12);
   // Head: two r 0.22 spheres centred at (0.04, -+0.04, 0.75) in the base frame.
   KinematicsWorkspace ws(model);
   forward_kinematics(model, ws, Eigen::VectorXd::Zero(model.num_q()));

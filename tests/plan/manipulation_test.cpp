@@ -311,7 +311,8 @@ TEST_P(ManipulationTest, TransferBetweenPlacements) {
     }
     ++planned;
     EXPECT_EQ(recheck(d, from, to, r), "") << i << " -> " << j;
-    EXPECT_EQ(std::count_if(r.steps.begin(), r.steps.end(),
+    // One transfer, or one per leg when the change goes through rest placements.
+    EXPECT_GE(std::count_if(r.steps.begin(), r.steps.end(),
                             [](const TrajectoryStep& s) { return s.kind == StepKind::transfer; }),
               1);
   }
