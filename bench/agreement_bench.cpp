@@ -8,15 +8,21 @@
 // [robust|limit|planned|compare] [pad_face_m] [capped|uncapped]
 // (press force mode, see candidate_check.hpp; compare: every pair simulated with the limit AND
 // the robust press force, both tables printed from the same run);
+// Adding the word `patch` anywhere (issue 10) also computes every pair's QP margin under the
+// opt-in patch friction model (StabilitySettings::friction_model) and prints the tables for it
+// beside the corner model's, from the same pairs and the same simulations (the simulation and
+// the pair draw use the scene's settings, unchanged);
 // agreement_bench debug SCENE CAND OP SCALE;
 // agreement_bench verify PLAN.json SCENE.yaml: verify_plan's operations with the limit and the
 // robust press force (motions not replayed).
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <cstdlib>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -58,6 +64,10 @@ struct PairResult {
   bool qp_stable = false;
   bool qp_status_stable = false;  // check_stability's status at the applied scale
   bool sim_stable = false;
+  // The patch friction model's QP margin at the applied scale (NaN when not computed).
+  double margin_patch_applied = std::numeric_limits<double>::quiet_NaN();
+  bool qp_patch_status_stable = false;  // check_stability's patch-model status at the scale
+  double margin_corner_applied = std::numeric_limits<double>::quiet_NaN();  // for the listings
   OperationCheckResult sim;
   double wall_s = 0.0;
   std::string robot;  // e.g. "L:grasp R:press"
@@ -257,7 +267,20 @@ int verify_modes(const std::string& plan_path, const std::string& scene_path) {
   return 0;
 }
 
-int main(int argc, char** argv) {
+int main(int raw_argc, char** raw_argv) {
+  // `patch` (issue 10) is a flag anywhere on the line; the rest stay positional.
+  bool patch_model = false;
+  std::vector<char*> args;
+  for (int i = 0; i < raw_argc; ++i) {
+    if (i > 0 && std::string(raw_argv[i]) == "patch") {
+      patch_model = true;
+    } else {
+      args.push_back(raw_argv[i]);
+    }
+  }
+  const int argc = static_cast<int>(args.size());
+  char** argv = args.data();
+  StabilitySettings patch_settings;  // the scene's settings with the patch model, set per scene
   if (argc > 3 && std::string(argv[1]) == "verify") return verify_modes(argv[2], argv[3]);
   if (argc > 5 && std::string(argv[1]) == "debug")
     return debug_pair(std::atoi(argv[2]), std::strtoul(argv[3], nullptr, 10),
@@ -317,6 +340,20 @@ int main(int argc, char** argv) {
     pool_total += static_cast<long>(pool.size());
     std::printf("# %s: %zu candidates (coarse, sampled in %.1f s), %zu pairs with finite margin\n",
                 name.c_str(), sampled.candidates.size(), sample_s, pool.size());
+    patch_settings = scene.settings.stability;
+    patch_settings.friction_model = FrictionModel::patch;
+    if (patch_model && si == 0 && sampled.candidates.size() > 47 && scene.task.operations.size() > 4) {
+      // Issue 10's case: rectangle_cut candidate 47, operation 4 (a 0.17 x 0.40 m strip, one
+      // left press).
+      const StabilityProblem problem = build_stability_problem(
+          sampled.candidates[47].profile, scene.object, g, scene.task.operations[4]);
+      std::printf("# issue 10 case %s candidate 47 op 4 (%s, accessible %d): margin corners %.4f, "
+                  "patch %.4f\n",
+                  name.c_str(), robot_summary(sampled.candidates[47]).c_str(),
+                  static_cast<int>(sampled.access[47].test(4)),
+                  check_stability(problem, scene.settings.stability, ws, query).margin,
+                  check_stability(problem, patch_settings, ws, query).margin);
+    }
     std::fflush(stdout);
     if (pool.empty()) continue;
 
@@ -344,6 +381,20 @@ int main(int argc, char** argv) {
               scene.settings.stability, ws);
           r.qp_status_stable = q.stable();
         }
+        if (patch_model) {
+          const StabilityResult q = check_stability(
+              build_stability_problem(cand.profile, scene.object, g, op), patch_settings, ws, query);
+          r.margin_patch_applied =
+              std::isnan(q.margin) ? -std::numeric_limits<double>::infinity() : q.margin / r.scale;
+          Operation scaled = op;
+          scaled.wrench_tool.force_N *= r.scale;
+          scaled.wrench_tool.torque_Nm *= r.scale;
+          r.qp_patch_status_stable =
+              check_stability(build_stability_problem(cand.profile, scene.object, g, scaled),
+                              patch_settings, ws)
+                  .stable();
+        }
+        r.margin_corner_applied = r.margin_applied;
         r.robot = robot_summary(cand);
         for (std::size_t m = 0; m < modes.size(); ++m) {
           pads.press_force = modes[m];
@@ -359,8 +410,25 @@ int main(int argc, char** argv) {
   }
 
   for (std::size_t m = 0; m < modes.size(); ++m) {
-  const std::vector<PairResult>& results = results_by_mode[m];
+  for (int model = 0; model < (patch_model ? 3 : 1); ++model) {
+  // model 1: the same pairs and simulations, the QP verdict and margin of the patch model;
+  // model 2: stable only when both models say so (margin = the smaller one).
+  std::vector<PairResult> patched;
+  if (model >= 1) {
+    patched = results_by_mode[m];
+    for (PairResult& r : patched) {
+      const bool both = model == 2;
+      r.margin_applied = both ? std::min(r.margin_patch_applied, r.margin_corner_applied)
+                              : r.margin_patch_applied;
+      r.qp_stable = r.margin_applied >= 1.0;
+      r.qp_status_stable = r.qp_patch_status_stable && (!both || r.qp_status_stable);
+    }
+  }
+  const std::vector<PairResult>& results = model >= 1 ? patched : results_by_mode[m];
   pads.press_force = modes[m];
+  const char* const model_names[] = {"corners", "patch", "min(corners, patch)"};
+  std::printf("\n# QP friction model: %s%s\n", model_names[model],
+              model >= 1 ? " (same pairs, same simulations; margins and |margin-1| of this model)" : "");
   std::printf("\n# grasp pads %s at the force limit\n", pads.cap_grasp_at_limit ? "capped" : "NOT capped");
   std::printf("\n# %zu pairs (pad face %.3f m, press force: %s; seed %llu; pool %ld finite-margin pairs, %ld with infinite margin and "
               "%ld with no positive scale left out)\n",
@@ -378,7 +446,8 @@ int main(int argc, char** argv) {
     std::vector<const PairResult*> rows;
     for (const PairResult& r : results)
       if (r.stratum == st) rows.push_back(&r);
-    print_row((std::string("margin ") + kStrata[st].name).c_str(), rows);
+    // (The strata are drawn by the corner model's margin, also in the patch tables.)
+    print_row((std::string(model >= 1 ? "corner m " : "margin ") + kStrata[st].name).c_str(), rows);
   }
   for (int si = 0; si < 4; ++si) {
     std::vector<const PairResult*> rows;
@@ -404,15 +473,17 @@ int main(int argc, char** argv) {
   for (const PairResult& r : results) status_mismatch += r.qp_status_stable != r.qp_stable;
   std::printf("\nQP status at the applied scale differs from (margin >= 1) in %d pairs\n",
               status_mismatch);
-  std::printf("\n# disagreements\n%-15s %5s %4s %-14s %7s %7s %9s %8s %9s %s\n", "scene", "cand",
-              "op", "robot", "margin", "scale", "drift_mm", "rot_deg", "speed", "sim status");
+  std::printf("\n# disagreements\n%-15s %5s %4s %-14s %7s %7s %7s %9s %8s %9s %s\n", "scene", "cand",
+              "op", "robot", "margin", "m_corn", "scale", "drift_mm", "rot_deg", "speed", "sim status");
   for (const PairResult& r : results) {
     if (r.qp_stable == r.sim_stable) continue;
-    std::printf("%-15s %5zu %4zu %-14s %7.3f %7.3f %9.3f %8.3f %9.2e %s\n", kScenes[r.scene],
-                r.candidate, r.operation, r.robot.c_str(), r.margin_applied, r.scale,
+    std::printf("%-15s %5zu %4zu %-14s %7.3f %7.3f %7.3f %9.3f %8.3f %9.2e %s\n", kScenes[r.scene],
+                r.candidate, r.operation, r.robot.c_str(), r.margin_applied,
+                r.margin_corner_applied, r.scale,
                 1e3 * r.sim.drift_m, r.sim.rotation_rad * 180.0 / M_PI, r.sim.final_speed_mps,
                 r.sim.status == SimulationStatus::Completed ? "completed" : r.sim.message.c_str());
   }
+  }  // models
   }  // modes
   return 0;
 }

@@ -7,7 +7,10 @@
 //   {"schema_version":1, "plan": s, "force_scale": k, "all_stable": b,
 //    "operations": [{"configuration", "operation", "label", "planned_margin", "drift_m",
 //                    "rotation_rad", "final_speed_mps", "stable"}],
-//    "motions": [{"trajectory", "step", "kind", "arm", "drift_m", "rotation_rad", "stable"}],
+//    "motions": [{"trajectory", "step", "kind", "arm", "slide", "drift_m", "rotation_rad",
+//                 "max_drift_m", "max_rotation_rad", "stable", "replayed"}],
+//   (a slide: drift_m / rotation_rad are the deviation from the planned object pose at the
+//   step's end, max_* the largest along it; other steps: the largest drift, max_* the same)
 //    "simulated_s": t, "wall_s": t, "counts": {"rhs_evaluations": n, "steps": n}}
 // A non-finite planned margin (e.g. unbounded) is written as null.
 // Exit code: 0 everything stable, 1 something unstable, 2 bad input.
@@ -88,8 +91,11 @@ std::string report_json(const VerifyOptions& o, const Plan& plan, const PlanVeri
     e["step"] = v.step;
     e["kind"] = to_string(v.kind);
     e["arm"] = to_string(v.arm);
+    e["slide"] = v.slide;
     e["drift_m"] = v.drift_m;
     e["rotation_rad"] = v.rotation_rad;
+    e["max_drift_m"] = v.max_drift_m;
+    e["max_rotation_rad"] = v.max_rotation_rad;
     e["stable"] = v.stable;
     e["replayed"] = v.replayed;
     out["motions"].push_back(e);
@@ -114,23 +120,27 @@ void print_tables(const Plan& plan, const PlanVerifyReport& r) {
     std::printf("\n%-10s %-4s %-9s %-5s %9s %8s %s\n", "trajectory", "step", "kind", "arm",
                 "drift_mm", "rot_deg", "verdict");
     for (const MotionVerdict& v : r.motions) {
-      std::printf("%-10d %-4d %-9s %-5s %9.3f %8.3f %s\n", v.trajectory, v.step, to_string(v.kind),
-                  to_string(v.arm), 1e3 * v.drift_m, kDeg * v.rotation_rad,
-                  !v.replayed ? "NOT REPLAYED (slide)" : v.stable ? "stable" : "UNSTABLE");
+      std::printf("%-10d %-4d %-9s %-5s %9.3f %8.3f %s\n", v.trajectory, v.step,
+                  v.slide ? "slide" : to_string(v.kind), to_string(v.arm), 1e3 * v.drift_m,
+                  kDeg * v.rotation_rad,
+                  !v.replayed ? "NOT REPLAYED" : v.stable ? "stable" : "UNSTABLE");
     }
   }
   int bad_ops = 0, bad_motions = 0;
   for (const OperationVerdict& v : r.operations) bad_ops += !v.stable;
-  int not_replayed = 0;
+  int not_replayed = 0, slides = 0, bad_slides = 0;
   for (const MotionVerdict& v : r.motions) {
-    bad_motions += v.replayed && !v.stable;
+    bad_motions += !v.stable;
     not_replayed += !v.replayed;
+    slides += v.slide;
+    bad_slides += v.slide && !v.stable;
   }
-  std::printf("\n%s: %zu operations (%d unstable), %zu motion steps (%d unstable, %d slides not "
-              "replayed); %.2f s simulated in %.2f s, %ld rhs evaluations, %ld steps\n",
+  std::printf("\n%s: %zu operations (%d unstable), %zu motion steps (%d unstable; %d slides, %d of "
+              "them unstable; %d not replayed); %.2f s simulated in %.2f s, %ld rhs evaluations, "
+              "%ld steps\n",
               r.all_stable() ? "STABLE" : "NOT VERIFIED", r.operations.size(), bad_ops,
-              r.motions.size(), bad_motions, not_replayed, r.simulated_s, r.wall_s,
-              r.counts.rhs_evaluations, r.counts.steps);
+              r.motions.size(), bad_motions, slides, bad_slides, not_replayed, r.simulated_s,
+              r.wall_s, r.counts.rhs_evaluations, r.counts.steps);
 }
 
 int run_verify(const VerifyOptions& o) {

@@ -97,6 +97,96 @@ void drift_over(const SimulationResult& sim, const Pose& T_ref, double t0, doubl
   }
 }
 
+// The planned object path of a slide as a C1 curve, for the carriers of the dragging pads.
+// The plan's path is piecewise linear (lerp + slerp between waypoints): its velocity jumps at
+// every waypoint, and at the start (from rest) and the end (to rest). Each jump is an impulse
+// the pads cannot give through friction (a slip of about dv^2 / (2 a) behind the plan) and a
+// restart of CVODE (measured on a 0.10 m press slide: 52,900 right-hand sides with 20 corners,
+// 104,000 with 200). So every corner k is rounded over w_k = min(blend_s, the durations of its
+// two segments) centred on it: pose = L_in + beta(u) (L_out - L_in), beta the smoothstep,
+// L_in / L_out the incoming and outgoing segments' motions extended through the corner
+// (rest before the first waypoint and after the last). The velocity is then continuous (for
+// rotations exactly when they share an axis, e.g. a slide's turns about the vertical) and the
+// curve stays within |dv| w / 8 of the plan's corner; it starts w_0 / 2 before t = 0 and
+// reaches the last waypoint w_n / 2 after the end. blend_s = 0: the plan's path as it is.
+class SmoothPath {
+ public:
+  SmoothPath(const TrajectoryStep& step, double blend_s) {
+    for (const TrajectoryPoint& p : step.points) {
+      if (!t_.empty() && p.t_s - t_.back() <= 1e-9) {  // a repeated time: keep the later pose
+        pose_.back() = p.T_world_object;
+        continue;
+      }
+      t_.push_back(p.t_s);
+      pose_.push_back(p.T_world_object);
+    }
+    const std::size_t n = t_.size();
+    for (std::size_t j = 0; j + 1 < n; ++j) {
+      const Eigen::AngleAxisd turn(pose_[j].linear().transpose() * pose_[j + 1].linear());
+      rotation_body_.push_back(turn.angle() * turn.axis());
+    }
+    auto dt = [&](std::size_t j) { return t_[j + 1] - t_[j]; };  // segment j
+    for (std::size_t k = 0; k < n; ++k) {
+      double w = blend_s;
+      if (k > 0) w = std::min(w, dt(k - 1));
+      if (k + 1 < n) w = std::min(w, dt(k));
+      width_.push_back(w);
+    }
+  }
+
+  /// Half the blend of the last corner: how long after the last waypoint the curve gets there.
+  [[nodiscard]] double tail_s() const { return 0.5 * width_.back(); }
+
+  [[nodiscard]] Pose operator()(double t) const {
+    const auto n = static_cast<long>(t_.size());
+    // Segment j: [t_j, t_j+1); -1 before the first waypoint, n - 1 after the last.
+    const long j = static_cast<long>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
+    if (j >= 0 && t - t_[static_cast<std::size_t>(j)] < 0.5 * width_[static_cast<std::size_t>(j)]) {
+      return blend(j, t);
+    }
+    if (j + 1 < n && t_[static_cast<std::size_t>(j + 1)] - t < 0.5 * width_[static_cast<std::size_t>(j + 1)]) {
+      return blend(j + 1, t);
+    }
+    return segment(j, t);
+  }
+
+ private:
+  // Segment j's motion at time t (extended beyond its ends); j = -1 / n - 1: rest at the ends.
+  Pose segment(long j, double t) const {
+    const auto n = static_cast<long>(t_.size());
+    if (j < 0) return pose_.front();
+    if (j >= n - 1) return pose_.back();
+    const auto i = static_cast<std::size_t>(j);
+    const double s = (t - t_[i]) / (t_[i + 1] - t_[i]);
+    Pose out = Pose::Identity();
+    out.translation() = pose_[i].translation() + s * (pose_[i + 1].translation() - pose_[i].translation());
+    const Eigen::Vector3d phi = s * rotation_body_[i];
+    const double angle = phi.norm();
+    out.linear() = angle > 1e-15 ? Eigen::Matrix3d(pose_[i].linear() * Eigen::AngleAxisd(angle, phi / angle).toRotationMatrix())
+                                 : pose_[i].linear();
+    return out;
+  }
+
+  // The blend around corner k, between segments k - 1 and k.
+  Pose blend(long k, double t) const {
+    const double w = width_[static_cast<std::size_t>(k)];
+    const double u = std::clamp((t - t_[static_cast<std::size_t>(k)] + 0.5 * w) / w, 0.0, 1.0);
+    const double beta = u * u * (3.0 - 2.0 * u);
+    const Pose a = segment(k - 1, t);
+    const Pose b = segment(k, t);
+    Pose out = Pose::Identity();
+    out.translation() = a.translation() + beta * (b.translation() - a.translation());
+    const Eigen::AngleAxisd turn(a.linear().transpose() * b.linear());
+    out.linear() = a.linear() * Eigen::AngleAxisd(beta * turn.angle(), turn.axis()).toRotationMatrix();
+    return out;
+  }
+
+  std::vector<double> t_;
+  std::vector<Pose> pose_;
+  std::vector<Eigen::Vector3d> rotation_body_;  // segment j: log(R_j^T R_j+1)
+  std::vector<double> width_;                   // corner k's blend
+};
+
 const ObjectSample& sample_at(const SimulationResult& sim, double t) {
   std::size_t i = 0;
   while (i + 1 < sim.trajectory.size() && sim.trajectory[i].time_s < t - 1e-9) ++i;
@@ -204,6 +294,10 @@ void validate(const PlanVerifySettings& s) {
   if (!(s.contact_change_s > 0.0)) fail_setting("contact_change_s", s.contact_change_s, "must be > 0");
   if (!(s.release_backoff_m >= 0.0)) fail_setting("release_backoff_m", s.release_backoff_m, "must be >= 0");
   if (!(s.max_motion_s >= 0.0)) fail_setting("max_motion_s", s.max_motion_s, "must be >= 0");
+  if (!(s.slide_blend_s >= 0.0) || s.slide_blend_s > 2.0 * s.motion_settle_s) {
+    fail_setting("slide_blend_s", s.slide_blend_s,
+                 "must be in [0, 2 x motion_settle_s = " + str(2.0 * s.motion_settle_s) + "]");
+  }
 }
 
 const char* to_string(ExecutionVerdict verdict) {
@@ -425,6 +519,87 @@ struct Run {
     return !step.points.empty();
   }
 
+  // A slide (see the header): the object on the environment supports, the dragging contact's
+  // pads on carriers that follow the planned tip path T_world_pad(t) = T_world_object_plan(t)
+  // T_object_pad. Judged on the object's pose relative to the planned one at the end.
+  void verify_slide(const TrajectoryStep& step, MotionVerdict& v) {
+    const double full_s = step_duration_s(step);
+    double step_s = full_s;
+    if (settings.max_motion_s > 0.0) step_s = std::min(step_s, settings.max_motion_s);
+    const double settle = settings.motion_settle_s;
+    const auto path = std::make_shared<const SmoothPath>(step, settings.slide_blend_s);
+    // The whole step: until the carriers have reached the last waypoint (the blend's tail).
+    const double end_s = step_s < full_s ? step_s : full_s + path->tail_s();
+    const double duration = settle + std::max(end_s, settings.contact_change_s);
+    const Pose T_world_object0 = step.points.front().T_world_object;
+    Candidate cand;
+    cand.T_world_object = T_world_object0;
+    cand.profile.robot = step.holding;  // the dragging contact (a grasp or a press), at its limit
+    PhysicsScene physics =
+        physics_scene_from_candidate(scene.object, scene.environment, cand, settings.pads);
+    // D(t) = T_world_object_plan(t) T_world_object_plan(0)^-1 (the plan's path, its corners
+    // rounded: SmoothPath): every pad's carrier (its pose at t = 0 is where
+    // physics_scene_from_candidate put it on the planned object pose).
+    const Pose T0_inv = T_world_object0.inverse();
+    auto path_time = [settle, step_s](double time) { return std::clamp(time - settle, 0.0, step_s); };
+    const std::function<Pose(double)> D = [path, T0_inv, settle](double time) {
+      return Pose((*path)(time - settle) * T0_inv);
+    };
+    for (PhysicsFingerPad& pad : physics.pads) {
+      pad.carrier_motion_world = D;
+      pad.touches_supports = true;  // a press that loses the object lands on the table
+    }
+    IntegratorSettings integ = integrator();
+    const double n = std::max(1.0, std::round(settle / integ.output_interval_s));
+    integ.output_interval_s = settle / n;
+    const SimulationResult sim = simulate(physics, integ, duration);
+    const Pose T_settled = sample_at(sim, settle).T_world_object;
+    // Deviation from the planned pose: where the planned motion (the plan's own path, not the
+    // rounded one) takes the settled object.
+    auto deviation = [&](const ObjectSample& s, double& m, double& rad) {
+      const Pose T_expected =
+          interpolate(step, path_time(s.time_s)).T_world_object * T0_inv * T_settled;
+      m = (s.T_world_object.translation() - T_expected.translation()).norm();
+      rad = rotation_angle_between(T_expected, s.T_world_object);
+    };
+    for (const ObjectSample& s : sim.trajectory) {
+      if (s.time_s < settle - 1e-9) continue;
+      double m = 0.0, rad = 0.0;
+      deviation(s, m, rad);
+      v.max_drift_m = std::max(v.max_drift_m, m);
+      v.max_rotation_rad = std::max(v.max_rotation_rad, rad);
+    }
+    deviation(sim.final_sample(), v.drift_m, v.rotation_rad);
+    const bool completed = sim.status == SimulationStatus::Completed;
+    v.slide = true;
+    v.stable = completed && sim.final_sample().time_s >= duration - 1e-9 &&
+               v.drift_m <= settings.motion_drift_tolerance_m &&
+               v.rotation_rad <= settings.motion_rotation_tolerance_rad;
+    if (!v.stable) {
+      std::ostringstream detail;
+      detail << " from the planned pose at the end of the slide (largest along it "
+             << 1e3 * v.max_drift_m << " mm, " << v.max_rotation_rad * 180.0 / M_PI << " deg)";
+      describe_instability(completed, sim.message, v.drift_m, v.rotation_rad, detail.str(),
+                           v.message);
+    }
+    emit_samples(sim, time_offset_s, settings.state_rate_hz, next_emit_s, on_sample,
+                 [&](const ObjectSample& s, ExecutionSample& e) {
+                   const TrajectoryPoint p = interpolate(step, path_time(s.time_s));
+                   e.q_left = p.q_left;
+                   e.q_right = p.q_right;
+                   e.gripper_left_m = p.gripper_left_m;
+                   e.gripper_right_m = p.gripper_right_m;
+                   deviation(s, e.drift_m, e.drift_rad);
+                   e.verdict = s.time_s >= duration - 1e-9
+                                   ? (v.stable ? ExecutionVerdict::stable : ExecutionVerdict::unstable)
+                                   : ExecutionVerdict::pending;
+                 });
+    v.simulated_s = duration;
+    v.counts = sim.counts;
+    finish(sim, duration);
+    report.motions.push_back(std::move(v));
+  }
+
   // One motion step with the robot contacts `before` (and `after` at its end).
   void verify_step(int trajectory, int step_index, const TrajectoryStep& step,
                    const std::vector<RobotContact>& before, const std::vector<RobotContact>& after) {
@@ -434,11 +609,7 @@ struct Run {
     v.kind = step.kind;
     v.arm = step.arm;
     if (step.kind == StepKind::transfer && slides_on_support(step)) {
-      v.stable = false;
-      v.replayed = false;
-      v.message = "slide along the support: not replayed (no model of fingertips dragging the "
-                  "object over a support yet)";
-      report.motions.push_back(std::move(v));
+      verify_slide(step, v);
       return;
     }
     double step_s = step_duration_s(step);
@@ -555,6 +726,8 @@ struct Run {
     const SimulationResult sim = simulate(physics, integ, duration);
     const Pose T_settled = sample_at(sim, settle).T_world_object;
     drift_over(sim, T_settled, settle, duration, v.drift_m, v.rotation_rad);
+    v.max_drift_m = v.drift_m;  // already the largest over the step
+    v.max_rotation_rad = v.rotation_rad;
     const bool completed = sim.status == SimulationStatus::Completed;
     v.stable = completed && sim.final_sample().time_s >= duration - 1e-9 &&
                v.drift_m <= settings.motion_drift_tolerance_m &&
@@ -581,6 +754,8 @@ struct Run {
                                    ? (v.stable ? ExecutionVerdict::stable : ExecutionVerdict::unstable)
                                    : ExecutionVerdict::pending;
                  });
+    v.simulated_s = duration;
+    v.counts = sim.counts;
     finish(sim, duration);
     report.motions.push_back(std::move(v));
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -44,6 +45,29 @@ ContactBox box_on_body(const Pose& T_world_body, const Eigen::Vector3d& w_world,
   return cb;
 }
 
+// A pad carrier's rigid displacement D(t) (physics_scene.hpp) and its velocity: a point fixed
+// on the carrier at world position x moves at v_origin + w x (x - D.translation()).
+struct CarrierMotion {
+  Pose D = Pose::Identity();
+  Eigen::Vector3d angular_velocity_world = Eigen::Vector3d::Zero();
+  Eigen::Vector3d origin_velocity_world = Eigen::Vector3d::Zero();  // of D.translation()
+};
+
+CarrierMotion carrier_motion_at(const std::function<Pose(double)>& motion, double t) {
+  CarrierMotion c;
+  if (!motion) return c;
+  constexpr double h = 1e-5;  // central differences (see physics_scene.hpp)
+  c.D = motion(t);
+  const Pose a = motion(t - h);
+  const Pose b = motion(t + h);
+  c.origin_velocity_world = (b.translation() - a.translation()) / (2.0 * h);
+  // w^ = R_dot R^T; its antisymmetric part's vector.
+  const Eigen::Matrix3d W = (b.linear() - a.linear()) / (2.0 * h) * c.D.linear().transpose();
+  c.angular_velocity_world =
+      0.5 * Eigen::Vector3d(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
+  return c;
+}
+
 // The Simbody system of a scene. Subsystems refer to `system`, so the model is not movable.
 struct Model {
   SimTK::MultibodySystem system;
@@ -54,6 +78,7 @@ struct Model {
   std::vector<PlacedBox> pad_boxes;  // each pad's box in its own body frame (identity pose)
   std::vector<ContactLaw> support_laws;
   std::vector<ContactLaw> pad_laws;
+  std::vector<std::vector<ContactLaw>> pad_support_laws;  // [pad][support], touches_supports pads
   // The robot, if the scene has one, and the boxes of its contact links.
   struct RobotBox {
     int link = -1;
@@ -75,9 +100,41 @@ struct OtherBody {
   OtherKind kind = OtherKind::Support;
   std::size_t index = 0;                    // support, pad or robot box index
   SimTK::MobilizedBodyIndex body;           // invalid for supports (ground)
+  // Where the force on the body is applied: in the body's SIMBODY frame, which for a pad on a
+  // moving carrier is the carrier's (R_sim_world rotates world vectors into it).
   Eigen::Vector3d origin_world = Eigen::Vector3d::Zero();
   Eigen::Vector3d box_centre_world = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_sim_world = Eigen::Matrix3d::Identity();
 };
+
+// Pad p's box as the contact sees it (world) and where its force goes (OtherBody).
+OtherBody pad_contact_box(const PhysicsScene& scene, const Model& model, const SimTK::State& state,
+                          std::size_t p, ContactBox& pad) {
+  const SimTK::MobilizedBody& mb = model.pads[p];
+  const Pose T_wb = from_simtk(mb.getBodyTransform(state));
+  const SimTK::SpatialVec V = mb.getBodyVelocity(state);
+  pad = box_on_body(T_wb, from_simtk(V[0]), from_simtk(V[1]), model.pad_boxes[p]);
+  OtherBody other;
+  other.kind = OtherKind::Pad;
+  other.index = p;
+  other.body = mb.getMobilizedBodyIndex();
+  other.origin_world = T_wb.translation();
+  other.box_centre_world = pad.T_world_box.translation();
+  if (scene.pads[p].carrier_motion_world) {
+    // The slider's Simbody pose is relative to the carrier; the contact sees the pad where the
+    // carrier has taken it, moving with the carrier's velocity added.
+    const CarrierMotion c = carrier_motion_at(scene.pads[p].carrier_motion_world, state.getTime());
+    const Eigen::Matrix3d& R = c.D.linear();
+    pad.T_world_box = c.D * pad.T_world_box;
+    pad.linear_velocity_world_mps =
+        c.origin_velocity_world +
+        c.angular_velocity_world.cross(pad.T_world_box.translation() - c.D.translation()) +
+        R * pad.linear_velocity_world_mps;  // the box centre's velocity on the slider
+    pad.angular_velocity_world_rad_s = c.angular_velocity_world + R * pad.angular_velocity_world_rad_s;
+    other.R_sim_world = R.transpose();
+  }
+  return other;
+}
 
 // Visits every (object box, support / pad / robot box) pair with its current contact:
 // visit(object_box_index, other, result, T_world_object).
@@ -113,7 +170,7 @@ void for_each_contact(const PhysicsScene& scene, const Model& model, const SimTK
     }
     for (std::size_t p = 0; p < model.pads.size(); ++p) {
       ContactBox pad;
-      const OtherBody other = moving(model.pads[p], model.pad_boxes[p], OtherKind::Pad, p, pad);
+      const OtherBody other = pad_contact_box(scene, model, state, p, pad);
       visit(i, other, compute_box_contact(pad, object_box, model.pad_laws[p]), T_wo);
     }
     for (std::size_t k = 0; k < model.robot_boxes.size(); ++k) {
@@ -153,10 +210,32 @@ class SceneForce : public SimTK::Force::Custom::Implementation {
                        body_forces[object_index] +=
                            spatial_force(r.wrench_on_object_world, c_obj, T_wo.translation());
                        if (other.body.isValid()) {
-                         body_forces[other.body] += spatial_force(
-                             r.wrench_on_other_world, other.box_centre_world, other.origin_world);
+                         // (a carrier's pad: the wrench in the carrier's frame; the slider
+                         // takes its axial part, the carrier the rest)
+                         Wrench w = r.wrench_on_other_world;
+                         w.force_N = other.R_sim_world * w.force_N;
+                         w.torque_Nm = other.R_sim_world * w.torque_Nm;
+                         body_forces[other.body] +=
+                             spatial_force(w, other.box_centre_world, other.origin_world);
                        }
                      });
+    // Pads that touch the supports (a fingertip that slips off the object meets the table).
+    for (std::size_t p = 0; p < model_.pads.size(); ++p) {
+      if (model_.pad_support_laws[p].empty()) continue;
+      ContactBox pad;
+      const OtherBody other = pad_contact_box(scene_, model_, state, p, pad);
+      for (std::size_t j = 0; j < scene_.supports.size(); ++j) {
+        ContactBox support;
+        support.T_world_box = scene_.supports[j].box.T_frame_box;
+        support.half_size_m = 0.5 * scene_.supports[j].box.size_m;
+        const BoxContactResult r = compute_box_contact(support, pad, model_.pad_support_laws[p][j]);
+        if (!r.touching || r.quadrature_points == 0) continue;
+        Wrench w = r.wrench_on_object_world;  // on the pad, about its box centre
+        w.force_N = other.R_sim_world * w.force_N;
+        w.torque_Nm = other.R_sim_world * w.torque_Nm;
+        body_forces[other.body] += spatial_force(w, other.box_centre_world, other.origin_world);
+      }
+    }
     const double t = state.getTime();
     for (std::size_t p = 0; p < model_.pads.size(); ++p) {
       const PhysicsFingerPad& pad = scene_.pads[p];
@@ -230,6 +309,12 @@ Model::Model(const PhysicsScene& scene) {
     box.size_m = p.size_m;
     pad_boxes.push_back(box);
     pad_laws.push_back(make_law(rc, vt, o.friction, p.friction));
+    pad_support_laws.emplace_back();
+    if (p.touches_supports) {
+      for (const PhysicsSupport& s : scene.supports) {
+        pad_support_laws.back().push_back(make_law(rc, vt, p.friction, s.friction));
+      }
+    }
   }
   if (scene.robot) {
     const PhysicsRobot& r = *scene.robot;

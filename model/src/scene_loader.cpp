@@ -35,6 +35,21 @@ std::optional<SamplerResolution> sampler_resolution_from_string(std::string_view
   return std::nullopt;
 }
 
+std::string_view to_string(FrictionModel model) {
+  switch (model) {
+    case FrictionModel::corners: return "corners";
+    case FrictionModel::patch: return "patch";
+  }
+  return "?";
+}
+
+std::optional<FrictionModel> friction_model_from_string(std::string_view text) {
+  for (FrictionModel m : {FrictionModel::corners, FrictionModel::patch}) {
+    if (text == to_string(m)) return m;
+  }
+  return std::nullopt;
+}
+
 namespace {
 
 // ---------------------------------------------------------------------------------------------
@@ -586,7 +601,8 @@ PlannerSettings read_settings(const Reader& r, const YAML::Node& node) {
   PlannerSettings settings;
   const Map map(r, node, "settings", {"stability", "sampler"});
   if (map.has("stability")) {
-    const Map s(r, map.get("stability"), map.child("stability"), {"friction_edges"});
+    const Map s(r, map.get("stability"), map.child("stability"),
+                {"friction_edges", "friction_model"});
     if (s.has("friction_edges")) {
       const YAML::Node edges_node = s.get("friction_edges");
       const long long edges = r.integer(edges_node, s.child("friction_edges"));
@@ -595,6 +611,15 @@ PlannerSettings read_settings(const Reader& r, const YAML::Node& node) {
                "must be an integer from 3 to 64, got " + describe(edges_node));
       }
       settings.stability.friction_edges = static_cast<int>(edges);
+    }
+    if (s.has("friction_model")) {  // issue 10: opt-in patch friction (settings.hpp)
+      const YAML::Node model_node = s.get("friction_model");
+      const auto model = friction_model_from_string(r.string(model_node, s.child("friction_model")));
+      if (!model) {
+        r.fail(s.child("friction_model"), model_node,
+               "expected corners or patch, got " + describe(model_node));
+      }
+      settings.stability.friction_model = *model;
     }
   }
   if (map.has("sampler")) {

@@ -49,6 +49,9 @@ void build_stability_problem(const ContactProfile& profile,
   problem.contacts.resize(count);  // keeps capacity: no allocation once grown
 
   std::size_t k = 0;
+  // Patch ids (PointContact::patch, used only by StabilitySettings::friction_model == patch):
+  // environmental region e is patch e; a robot contact's limit groups (its pads) follow.
+  int patch = 0;
   for (const EnvironmentContact& env : profile.environment) {
     if (env.object_face < 0 || static_cast<std::size_t>(env.object_face) >= faces_object.size()) {
       throw std::out_of_range("build_stability_problem: object_face " +
@@ -64,7 +67,10 @@ void build_stability_problem(const ContactProfile& profile,
       c.mu = env.mu;
       c.max_normal_force_N.reset();
       c.limit_group = -1;
+      c.friction_point_m.reset();
+      c.patch = patch;
     }
+    ++patch;
   }
   // A robot contact's limit groups (its pads) are numbered apart from the other contact's.
   int group_base = 0;
@@ -77,6 +83,8 @@ void build_stability_problem(const ContactProfile& profile,
       c.mu = rob.mu;
       c.max_normal_force_N = rob.max_normal_force_N;
       c.limit_group = p.limit_group < 0 ? -1 : group_base + p.limit_group;
+      c.friction_point_m = p.friction_point_m;
+      c.patch = p.limit_group < 0 ? -1 : patch + group_base + p.limit_group;  // a pad
       groups = std::max(groups, p.limit_group + 1);
     }
     group_base += groups;

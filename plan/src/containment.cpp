@@ -269,9 +269,13 @@ bool near(double a, double b, double tol) { return std::abs(a - b) <= tol; }
 
 bool env_contact_covered(const EnvironmentContact& a, const EnvironmentContact& b,
                          const ContainmentSettings& s) {
+  // Patch friction (issue 10): a region's friction points scale toward ITS centroid, so only
+  // an equal region carries the same wrench set (ContainmentSettings::friction_model).
+  const bool equal_only = s.friction_model == FrictionModel::patch;
   return a.object_face == b.object_face && near(a.mu, b.mu, s.value_tolerance) &&
          a.material == b.material &&
-         polygon_contains(b.region_face_m, a.region_face_m, s.region_tolerance_m);
+         polygon_contains(b.region_face_m, a.region_face_m, s.region_tolerance_m) &&
+         (!equal_only || polygon_contains(a.region_face_m, b.region_face_m, s.region_tolerance_m));
 }
 
 bool robot_contact_equal(const RobotContact& a, const RobotContact& b,
@@ -649,7 +653,7 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
     return true;
   };
   // region of ca inside region of cb (polygon_contains(cb, ca, tol), same result).
-  auto region_covered = [&](const PreparedContact& ca, const PreparedContact& cb) {
+  auto region_inside = [&](const PreparedContact& ca, const PreparedContact& cb) {
     if (ca.vert_begin == ca.vert_end) return true;
     if (!cb.box.holds(ca.box, tol)) return false;  // necessary: inner vertices near outer's box
     if (!cb.polygon) {
@@ -663,6 +667,11 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
       }
     }
     return true;
+  };
+  // Under the patch friction model only equal regions are contained (env_contact_covered).
+  const bool equal_regions = settings.friction_model == FrictionModel::patch;
+  auto region_covered = [&](const PreparedContact& ca, const PreparedContact& cb) {
+    return region_inside(ca, cb) && (!equal_regions || region_inside(cb, ca));
   };
   // env_profile_contained(a, b) on the prepared data.
   auto env_contained = [&](std::size_t ia, std::size_t ib) {
@@ -764,7 +773,7 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
           contained = true;
         } else {
           ++g.stats_.environment_pair_tests;
-          if (env_single[ia] && env_rect[ib]) {
+          if (env_single[ia] && env_rect[ib] && !equal_regions) {
             // b's region is its box and a's box lies inside it (tested above): a ⊆ b, given
             // the same face and material — the polygon test would say the same.
             const PreparedContact& ca = prepared[contact_begin[ia]];

@@ -12,6 +12,31 @@
 // Verdict: NNLS min ||A x - b|| over x = [lambda; sigma] >= 0, stable iff the residual reaches
 // feasibility_tolerance * ||b||_inf. Margin: LP max s over A x + s [w_op; 0] = [-w_gravity; F].
 // Forces (2a): least-distance program over the point forces (see min_norm_forces below).
+//
+// Patch friction (issue 10, opt-in: StabilitySettings::friction_model == patch, or explicit
+// PointContact::friction_point_m). A contact whose friction acts at p_f instead of its position
+// r has generator wrench [g; r x n + p_f x (g - n)] (torques about the COM): the normal part n of
+// each pyramid edge g keeps its moment arm r, the tangential part g - n moves to p_f. Eq. 2b is
+// unchanged otherwise, so it stays one LP/NNLS with the same columns and the same pyramids.
+// Under the patch model the corners of one patch (PointContact::patch) get
+// p_f = c + s (r - c), c the patch's area centroid, s = r_mean(area) / r_mean(corners): with the
+// corners' normal forces N_i, twisting about c is resisted up to sum mu N_i s |r_i - c|, which
+// for a rectangle (equal corner distances) is mu N r_mean, the torsional friction of a
+// uniformly pressed patch (the compliant simulation's), instead of the rigid corner model's
+// mu N R_corner (other polygons under a centred load: at most mu N r_mean). Translation friction (the forces) and tipping (the normal
+// forces' arms) are those of the corner model. Why scaled friction points rather than an explicit
+// torsional generator per patch: a generator +-mu N r_mean about the normal would need its own
+// coupling to the corners' normal forces and lose the per-corner pyramid structure; the scaled
+// points keep Eq. 2's point-contact form (same columns, same sizes, no new rows), and coincide
+// with the soft patch's limit for pure twisting. Not a bound either way in general (the true
+// compliant pressure is not uniform under tipping loads). Known side effect (tested): when the
+// normal forces' centre P is away from c (an off-centre load), friction shared in proportion to
+// N_i has its resultant at c + s (P - c) instead of at P, so a push through P also needs a
+// twist and the sliding margin drops too (8 % in the test's case); no fixed friction points can
+// avoid this (sum N_i (p_i - r_i) = 0 for every N >= 0 forces p_i = r_i). The wrench set is not
+// nested in the corner model's either: a load that needs the friction resultant nearer c than P
+// gets a LARGER margin (bench/agreement_bench.cpp `patch` measured both directions). Containment
+// (Def. 1) is no longer sound for region subsets (containment.cpp).
 
 #include "holdfast/plan/stability.hpp"
 
@@ -44,6 +69,16 @@ struct StabilityBuffers {
   std::vector<Eigen::Vector3d> tangent_u;
   std::vector<Eigen::Vector3d> tangent_v;
   std::vector<Eigen::Vector3d> r_com;  // contact position relative to the COM
+  // Friction points (patch model / explicit friction_point_m): relative to the COM, and whether
+  // contact i has one differing from its position. Only read when Built::friction_points.
+  std::vector<Eigen::Vector3d> r_fric;
+  std::vector<unsigned char> has_fric;
+  // Patch model scratch: members of the current patch, their plane coordinates and angles.
+  std::vector<int> patch_members;
+  std::vector<unsigned char> patch_done;
+  std::vector<Eigen::Vector2d> patch_uv;
+  std::vector<double> patch_angle;
+  std::vector<int> patch_order;
   // cos / sin of the pyramid edge angles 2 pi j / k for the current k (j = 0..k).
   int trig_k = 0;
   std::vector<double> cos_t;
@@ -80,6 +115,13 @@ struct StabilityBuffers {
     tangent_u.assign(contacts, Eigen::Vector3d::Zero());
     tangent_v.assign(contacts, Eigen::Vector3d::Zero());
     r_com.assign(contacts, Eigen::Vector3d::Zero());
+    r_fric.assign(contacts, Eigen::Vector3d::Zero());
+    has_fric.assign(contacts, 0);
+    patch_members.assign(contacts, 0);
+    patch_done.assign(contacts, 0);
+    patch_uv.assign(contacts, Eigen::Vector2d::Zero());
+    patch_angle.assign(contacts, 0.0);
+    patch_order.assign(contacts, 0);
     trig_k = 0;
     cos_t.assign(edges + 1, 0.0);
     sin_t.assign(edges + 1, 0.0);
@@ -171,6 +213,7 @@ bool problem_is_finite(const StabilityProblem& p) {
   for (const PointContact& c : p.contacts) {
     if (!finite(c.position_m) || !finite(c.normal) || !std::isfinite(c.mu)) return false;
     if (c.max_normal_force_N && !std::isfinite(*c.max_normal_force_N)) return false;
+    if (c.friction_point_m && !finite(*c.friction_point_m)) return false;
   }
   return true;
 }
@@ -197,6 +240,9 @@ void validate(const StabilityProblem& p, const StabilitySettings& s) {
                                   std::to_string(*c.max_normal_force_N));
     if (!(c.normal.stableNorm() > 0.0))
       throw std::invalid_argument(where() + ".normal: expected a non-zero vector");
+    if (c.patch < -1)
+      throw std::invalid_argument(where() + ".patch: expected >= -1, got " +
+                                  std::to_string(c.patch));
     if (c.limit_group < -1)
       throw std::invalid_argument(where() + ".limit_group: expected >= -1, got " +
                                   std::to_string(c.limit_group));
@@ -227,16 +273,25 @@ struct Built {
   Eigen::Matrix<double, 6, 1> w_op = Eigen::Matrix<double, 6, 1>::Zero();       // scaled
   Eigen::Matrix<double, 6, 1> w_gravity = Eigen::Matrix<double, 6, 1>::Zero();  // scaled
   bool finite = true;  ///< false when building overflowed (the check is a numerical failure)
+  /// Some contact's friction acts away from its position (buf.has_fric); false: the paper's
+  /// corner model, the original fast path.
+  bool friction_points = false;
 };
 
-Built build_system(const StabilityProblem& p, int k, detail::StabilityBuffers& buf) {
+Built build_system(const StabilityProblem& p, int k, bool friction_points,
+                   detail::StabilityBuffers& buf) {
   Built out;
+  out.friction_points = friction_points;
   const int n = static_cast<int>(p.contacts.size());
   // stableNorm: coordinates above ~1e154 would overflow norm()'s sum of squares (the torque rows
   // were then divided by infinity, i.e. dropped: a 1 N push at x = 1e200 came out "stable").
   double length = (p.point_m - p.com_m).stableNorm();
   for (const PointContact& c : p.contacts)
     length = std::max(length, (c.position_m - p.com_m).stableNorm());
+  if (friction_points) {
+    for (int i = 0; i < n; ++i)
+      if (buf.has_fric[i]) length = std::max(length, buf.r_fric[i].stableNorm());
+  }
   if (!(length > 1e-12)) length = 1.0;
   out.length_m = length;
   const double inv_l = 1.0 / length;
@@ -280,10 +335,15 @@ Built build_system(const StabilityProblem& p, int k, detail::StabilityBuffers& b
     buf.first_col[i] = col;
     const int gens = mu > 0.0 ? k : 1;
     buf.n_gen[i] = gens;
+    const bool moved = friction_points && buf.has_fric[i] && mu > 0.0;
+    if (moved && !buf.r_fric[i].allFinite()) out.finite = false;
     for (int j = 0; j < gens; ++j) {
       const Eigen::Vector3d g =
           mu > 0.0 ? Eigen::Vector3d(nrm + mu * (buf.cos_t[j] * tu + buf.sin_t[j] * tv)) : nrm;
-      const Eigen::Vector3d m = r.cross(g) * inv_l;
+      // Patch friction (header): the tangential part g - n acts at the friction point.
+      const Eigen::Vector3d m =
+          moved ? Eigen::Vector3d((r.cross(nrm) + buf.r_fric[i].cross(g - nrm)) * inv_l)
+                : Eigen::Vector3d(r.cross(g) * inv_l);
       double* column = a + static_cast<long>(col) * lda;
       for (int q = 0; q < out.rows; ++q) column[q] = 0.0;
       column[0] = g.x();
@@ -411,9 +471,15 @@ bool min_norm_forces(const StabilityProblem& p, const Built& sys, int k,
     const Eigen::Vector3d& r = buf.r_com[i];
     const double mu = pyramid_mu(c.mu);
     const int d = mu > 0.0 ? 3 : 1;
+    const bool moved = sys.friction_points && buf.has_fric[i] && d == 3;
     for (int e = 0; e < d; ++e) {
       const Eigen::Vector3d dir = d == 3 ? Eigen::Vector3d::Unit(e) : nrm;
-      const Eigen::Vector3d m = r.cross(dir) * inv_l;
+      // Patch friction: the normal part (n . e) n of the unit force e acts at r, the rest at the
+      // friction point.
+      const Eigen::Vector3d m =
+          moved ? Eigen::Vector3d((r.cross(nrm[e] * nrm) +
+                                   buf.r_fric[i].cross(dir - nrm[e] * nrm)) * inv_l)
+                : Eigen::Vector3d(r.cross(dir) * inv_l);
       for (int q = 0; q < 3; ++q) et[(var + e) + q * dim] = dir[q];
       for (int q = 0; q < 3; ++q) et[(var + e) + (q + 3) * dim] = m[q];
     }
@@ -650,7 +716,166 @@ bool interior_distribution(const StabilityProblem& p, const Built& sys,
   return true;
 }
 
+// Patch friction scale s = r_mean(area) / r_mean(corners) of the convex polygon pts[0..m)
+// (any order; `order` and `angle` are scratch of m entries). Sets `centroid` to the area
+// centroid. No allocation.
+double patch_scale(const Eigen::Vector2d* pts, int m, int* order, double* angle,
+                   Eigen::Vector2d& centroid) {
+  centroid = Eigen::Vector2d::Zero();
+  if (m <= 0) return 1.0;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (int j = 0; j < m; ++j) mean += pts[j];
+  mean /= m;
+  double extent = 0.0;
+  for (int j = 0; j < m; ++j) extent = std::max(extent, (pts[j] - mean).norm());
+  centroid = mean;
+  if (!(extent > 0.0)) return 1.0;  // a point: nothing to twist about
+  // Counter-clockwise order around the vertex mean (insertion sort: m is a handful).
+  for (int j = 0; j < m; ++j) {
+    order[j] = j;
+    angle[j] = std::atan2(pts[j].y() - mean.y(), pts[j].x() - mean.x());
+  }
+  for (int j = 1; j < m; ++j) {
+    const int o = order[j];
+    int q = j - 1;
+    while (q >= 0 && angle[order[q]] > angle[o]) {
+      order[q + 1] = order[q];
+      --q;
+    }
+    order[q + 1] = o;
+  }
+  // Shoelace area and centroid, relative to the mean.
+  double area2 = 0.0;
+  Eigen::Vector2d c6 = Eigen::Vector2d::Zero();
+  for (int j = 0; j < m; ++j) {
+    const Eigen::Vector2d a = pts[order[j]] - mean;
+    const Eigen::Vector2d b = pts[order[(j + 1) % m]] - mean;
+    const double cr = a.x() * b.y() - a.y() * b.x();
+    area2 += cr;
+    c6 += (a + b) * cr;
+  }
+  double corner_mean = 0.0;
+  if (area2 > 1e-12 * extent * extent) {
+    const Eigen::Vector2d c = c6 / (3.0 * area2);  // relative to the mean
+    centroid = mean + c;
+    // Integral of |x - c| over the polygon: per edge (a, b), the triangle (c, a, b) in polar
+    // form, int rho^3/3 dtheta with rho = d / cos: (d t rho + d^3 asinh(t / d)) / 6 between
+    // the edge's ends (t along the edge from the foot of the perpendicular, d its distance).
+    double integral = 0.0;
+    for (int j = 0; j < m; ++j) {
+      const Eigen::Vector2d a = pts[order[j]] - mean - c;
+      const Eigen::Vector2d b = pts[order[(j + 1) % m]] - mean - c;
+      const Eigen::Vector2d e = b - a;
+      const double len = e.norm();
+      if (!(len > 0.0)) continue;
+      const Eigen::Vector2d u = e / len;
+      const double d = std::abs(a.x() * u.y() - a.y() * u.x());
+      if (!(d > 1e-15 * len)) continue;
+      const double t1 = a.dot(u);
+      const double t2 = b.dot(u);
+      const double r1 = std::hypot(d, t1);
+      const double r2 = std::hypot(d, t2);
+      integral += (d * (t2 * r2 - t1 * r1) + d * d * d * (std::asinh(t2 / d) - std::asinh(t1 / d))) / 6.0;
+    }
+    const double area = 0.5 * area2;
+    for (int j = 0; j < m; ++j) corner_mean += (pts[j] - centroid).norm();
+    corner_mean /= m;
+    return corner_mean > 0.0 ? (integral / area) / corner_mean : 1.0;
+  }
+  // Degenerate (collinear): a uniformly loaded segment between the two farthest points; its
+  // mean distance from the midpoint is a quarter of its length.
+  int i0 = 0, i1 = 0;
+  double best = -1.0;
+  for (int a = 0; a < m; ++a)
+    for (int b = a + 1; b < m; ++b) {
+      const double dd = (pts[a] - pts[b]).squaredNorm();
+      if (dd > best) {
+        best = dd;
+        i0 = a;
+        i1 = b;
+      }
+    }
+  centroid = 0.5 * (pts[i0] + pts[i1]);
+  for (int j = 0; j < m; ++j) corner_mean += (pts[j] - centroid).norm();
+  corner_mean /= m;
+  return corner_mean > 0.0 ? 0.25 * std::sqrt(best) / corner_mean : 1.0;
+}
+
+// Friction points of the contacts (header "Patch friction"): explicit friction_point_m first,
+// then, under the patch model, every patch member without one. Fills buf.r_fric / has_fric and
+// returns whether any contact's friction acts away from its position. No allocation.
+bool friction_points(const StabilityProblem& p, const StabilitySettings& settings,
+                     detail::StabilityBuffers& buf) {
+  const int n = static_cast<int>(p.contacts.size());
+  if (settings.friction_model != FrictionModel::patch) {  // the default: read-only scan
+    bool explicit_point = false;
+    for (const PointContact& c : p.contacts) explicit_point = explicit_point || c.friction_point_m;
+    if (!explicit_point) return false;
+  }
+  bool any = false;
+  for (int i = 0; i < n; ++i) {
+    const PointContact& c = p.contacts[i];
+    buf.has_fric[i] = 0;
+    if (c.friction_point_m && *c.friction_point_m != c.position_m) {
+      buf.has_fric[i] = 1;
+      buf.r_fric[i] = *c.friction_point_m - p.com_m;
+      any = true;
+    }
+  }
+  if (settings.friction_model != FrictionModel::patch) return any;
+  for (int i = 0; i < n; ++i) buf.patch_done[i] = 0;
+  for (int i = 0; i < n; ++i) {
+    const PointContact& first = p.contacts[i];
+    if (first.patch < 0 || buf.patch_done[i]) continue;
+    const Eigen::Vector3d nrm = first.normal.stableNormalized();
+    Eigen::Vector3d tu, tv;
+    tangent_basis(nrm, tu, tv);
+    int m = 0;
+    for (int j = i; j < n; ++j) {
+      const PointContact& c = p.contacts[j];
+      if (c.patch != first.patch) continue;
+      if ((c.normal.stableNormalized() - nrm).norm() > 1e-6)
+        throw std::invalid_argument("StabilityProblem.contacts[" + std::to_string(j) +
+                                    "].patch: members of patch " + std::to_string(c.patch) +
+                                    " must share one normal (differs from contacts[" +
+                                    std::to_string(i) + "])");
+      buf.patch_done[j] = 1;
+      const Eigen::Vector3d d = c.position_m - first.position_m;
+      buf.patch_uv[m] = Eigen::Vector2d(d.dot(tu), d.dot(tv));
+      buf.patch_members[m++] = j;
+    }
+    if (m < 2) continue;  // a lone point: friction at the point
+    Eigen::Vector2d centroid;
+    const double scale = patch_scale(buf.patch_uv.data(), m, buf.patch_order.data(),
+                                     buf.patch_angle.data(), centroid);
+    if (scale == 1.0) continue;
+    const Eigen::Vector3d c3 = first.position_m + centroid.x() * tu + centroid.y() * tv;
+    for (int q = 0; q < m; ++q) {
+      const int j = buf.patch_members[q];
+      const PointContact& c = p.contacts[j];
+      if (c.friction_point_m) continue;  // explicit point wins
+      const Eigen::Vector3d fp = c3 + scale * (c.position_m - c3);
+      if (fp == c.position_m) continue;
+      buf.r_fric[j] = fp - p.com_m;
+      buf.has_fric[j] = 1;
+      any = true;
+    }
+  }
+  return any;
+}
+
 }  // namespace
+
+double patch_friction_scale(const std::vector<Eigen::Vector2d>& polygon_m,
+                            Eigen::Vector2d* centroid_m) {
+  const int m = static_cast<int>(polygon_m.size());
+  std::vector<int> order(static_cast<std::size_t>(std::max(m, 1)));
+  std::vector<double> angle(static_cast<std::size_t>(std::max(m, 1)));
+  Eigen::Vector2d centroid;
+  const double s = patch_scale(polygon_m.data(), m, order.data(), angle.data(), centroid);
+  if (centroid_m) *centroid_m = centroid;
+  return s;
+}
 
 StabilityResult check_stability(const StabilityProblem& problem, const StabilitySettings& settings,
                                 StabilityWorkspace& workspace, const StabilityQuery& query) {
@@ -671,7 +896,9 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
     }
     buf.trig_k = k;
   }
-  const Built sys = build_system(problem, k, buf);
+  // Default (corner model, no friction_point_m): a flag, and the original columns.
+  const bool moved = friction_points(problem, settings, buf);
+  const Built sys = build_system(problem, k, moved, buf);
   if (!sys.finite) {
     result.status = StabilityStatus::numerical_failure;
     return result;

@@ -83,7 +83,8 @@ StabilityProblemFile parse_stability_problem(const std::string& text, const std:
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const std::string where = "contacts[" + std::to_string(i) + "]";
     const json& c = r.require_object(contacts[i], where);
-    r.only_keys(c, where, {"position", "normal", "mu", "max_normal_force_N", "limit_group"});
+    r.only_keys(c, where,
+                {"position", "normal", "mu", "max_normal_force_N", "limit_group", "friction_point"});
     PointContact pc;
     pc.position_m = r.vec3(r.require(c, where, "position"), where + ".position");
     pc.normal = r.vec3(r.require(c, where, "normal"), where + ".normal");
@@ -96,6 +97,9 @@ StabilityProblemFile parse_stability_problem(const std::string& text, const std:
       r.fail(where + ".normal", msg.str());
     }
     pc.mu = r.non_negative(r.require(c, where, "mu"), where + ".mu");
+    // Where the friction force acts (issue 10, patch friction); null or absent: at position.
+    if (auto it = c.find("friction_point"); it != c.end() && !it->is_null())
+      pc.friction_point_m = r.vec3(*it, where + ".friction_point");
     if (auto it = c.find("max_normal_force_N"); it != c.end() && !it->is_null())
       pc.max_normal_force_N = r.non_negative(*it, where + ".max_normal_force_N");
     if (auto it = c.find("limit_group"); it != c.end() && !it->is_null()) {

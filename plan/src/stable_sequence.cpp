@@ -77,7 +77,10 @@ StableSequence plan_stable_sequence(const std::vector<Candidate>& candidates,
   const bool use_containment = settings.find_stable.method == FindStableMethod::containment;
   if (use_containment) {
     const auto start = std::chrono::steady_clock::now();
-    containment = ContainmentGraph::build(candidates, settings.containment);  // Alg. 3 line 2
+    // Def. 1 depends on the friction model (the patch model needs equal regions).
+    ContainmentSettings containment_settings = settings.containment;
+    containment_settings.friction_model = settings.stability.friction_model;
+    containment = ContainmentGraph::build(candidates, containment_settings);  // Alg. 3 line 2
     stats.containment_graph_s = seconds_since(start);
   }
 

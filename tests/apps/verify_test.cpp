@@ -28,7 +28,7 @@ TEST(VerifyCommand, AStablePlanExits0AndWritesTheJsonReport) {
   const ProgramRun r = run_holdfast("verify '" + kPlan + "' --json '" + json + "'");
   EXPECT_EQ(r.exit_code, 0) << r.all;
   EXPECT_TRUE(contains(r.out, "push down")) << r.out;
-  EXPECT_TRUE(contains(r.out, "STABLE: 1 operations (0 unstable), 1 motion steps (0 unstable, 0 slides not replayed)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "STABLE: 1 operations (0 unstable), 1 motion steps (0 unstable; 0 slides, 0 of them unstable; 0 not replayed)")) << r.out;
   std::ifstream in(json);
   ASSERT_TRUE(in.good()) << json;
   const nlohmann::json report = nlohmann::json::parse(in);
@@ -48,6 +48,10 @@ TEST(VerifyCommand, AStablePlanExits0AndWritesTheJsonReport) {
   EXPECT_EQ(report["motions"][0]["kind"], "press");
   EXPECT_EQ(report["motions"][0]["arm"], "left");
   EXPECT_EQ(report["motions"][0]["stable"], true);
+  EXPECT_EQ(report["motions"][0]["slide"], false);
+  EXPECT_EQ(report["motions"][0]["replayed"], true);
+  EXPECT_GE(report["motions"][0]["max_drift_m"].get<double>(),
+            report["motions"][0]["drift_m"].get<double>());
   EXPECT_GT(report["simulated_s"].get<double>(), 1.0);
   EXPECT_GT(report["counts"]["rhs_evaluations"].get<long>(), 0);
   EXPECT_GT(report["counts"]["steps"].get<long>(), 0);

@@ -337,11 +337,14 @@ class SampledPlanVerify : public ::testing::Test {
     delete robot_;
     delete scene_;
   }
-  static double margin(const Candidate& c, std::size_t op) {
+  static double margin(const Candidate& c, std::size_t op,
+                       FrictionModel model = FrictionModel::corners) {
     StabilityQuery q;
     q.want_margin = true;
+    StabilitySettings stability = scene_->settings.stability;
+    stability.friction_model = model;
     return check_stability(build_stability_problem(c.profile, scene_->object, 9.81, scene_->task.operations[op]),
-                           scene_->settings.stability, q)
+                           stability, q)
         .margin;
   }
   // A plan of q0 + the given (candidate, operation) pairs, one segment each.
@@ -375,13 +378,19 @@ SampledCandidates* SampledPlanVerify::sampled_ = nullptr;
 
 TEST_F(SampledPlanVerify, MarginAbove1_3StableAndTwiceTheMarginUnstable) {
   // The first three candidates (sampler order) with a robot contact and a finite margin in
-  // [1.3, 10] for some accessible operation, each with its first such operation.
+  // [1.3, 10] for some accessible operation, each with its first such operation. The margin
+  // must be >= 1.3 under both friction models (corners, the paper's and the planner's; patch,
+  // the twisting of a compliant patch): under the corner model alone the third one is candidate
+  // 47 (margin 1.60, a 0.17 x 0.40 m strip on the table's front edge and one press), which
+  // twists away in simulation already at half the operation; under the patch model its margin
+  // is 0.51 (the QP's twisting friction of a strip, issue 10's measured disagreements).
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
   for (std::size_t c = 0; c < sampled_->candidates.size() && pairs.size() < 3; ++c) {
     if (sampled_->candidates[c].profile.robot.empty()) continue;
     for (std::size_t op = 0; op < scene_->task.operations.size(); ++op) {
       if (!sampled_->access[c].test(op)) continue;
-      const double m = margin(sampled_->candidates[c], op);
+      const double m = std::min(margin(sampled_->candidates[c], op),
+                                margin(sampled_->candidates[c], op, FrictionModel::patch));
       if (std::isfinite(m) && m >= 1.3 && m <= 10.0) {
         pairs.emplace_back(c, op);
         break;
@@ -438,6 +447,221 @@ TEST_F(SampledPlanVerify, RemovingANeededGraspIsUnstable) {
     }
   }
   FAIL() << "no candidate needing its grasp found";
+}
+
+}  // namespace
+}  // namespace holdfast
+
+// ---------------------------------------------------------------------------------------------
+// Slides (issue 10: every trajectory replayed): a fingertip press or a grasp drags a box along a
+// table, the pads on carriers following the planned tip path (plan_verify.hpp).
+namespace holdfast {
+namespace {
+
+// A 0.10 x 0.10 x 0.06 m box of 0.5 kg (mu 0.5) resting on a table (mu 0.3; pair mu 0.3) at
+// world (0.80, 0, -0.07), its bottom on the table top z = -0.10.
+struct SlideCase {
+  Scene scene;
+  Plan plan;
+  RobotModel robot;
+  Pose T_start = Pose::Identity();
+
+  SlideCase() : scene(make_scene()) {
+    T_start.translation() = Eigen::Vector3d(0.80, 0.0, -0.07);
+    Candidate c;
+    c.T_world_object = T_start;
+    c.profile.environment = environment_contacts_at(scene.object, scene.environment, T_start);
+    PlannedConfiguration q0;
+    q0.q = c;
+    plan.configurations = {q0, q0};
+  }
+
+  static Scene make_scene() {
+    Structure table;
+    table.name = "table";
+    table.material = Material{"wood", 0.3};
+    table.boxes.push_back(box("top", {0.75, 1.40, 0.05}, {0.825, 0.0, -0.125}));
+    return Scene{{},
+                 {},
+                 ObjectModel::from_mass("block", {box("block", {0.10, 0.10, 0.06}, Eigen::Vector3d::Zero())},
+                                        0.5, Material{"wood", 0.5}),
+                 EnvironmentModel{std::vector<Structure>{table}},
+                 {},
+                 {},
+                 {}};
+  }
+
+  // A fingertip pushing down on the top face's centre (20 N, pad mu as given).
+  static RobotContact press(double mu) {
+    RobotContact rc;
+    rc.arm = Arm::right;
+    rc.kind = RobotContactKind::press;
+    rc.max_normal_force_N = 20.0;
+    rc.mu = mu;
+    PointContact p;
+    p.position_m = Eigen::Vector3d(0.0, 0.0, 0.03);
+    p.normal = -Eigen::Vector3d::UnitZ();
+    p.mu = mu;
+    p.max_normal_force_N = 20.0;
+    rc.points_object = {p};
+    return rc;
+  }
+
+  // Two 16 x 16 mm pads pinching the +y and -y faces at mid-height (20 N each, pad mu as given).
+  static RobotContact grasp(double mu) {
+    RobotContact rc;
+    rc.arm = Arm::right;
+    rc.kind = RobotContactKind::grasp;
+    rc.max_normal_force_N = 20.0;
+    rc.mu = mu;
+    for (int pad = 0; pad < 2; ++pad) {
+      const double side = pad == 0 ? 1.0 : -1.0;
+      for (int corner = 0; corner < 4; ++corner) {
+        PointContact p;
+        p.position_m = Eigen::Vector3d((corner & 1) ? 0.008 : -0.008, side * 0.05, (corner & 2) ? 0.008 : -0.008);
+        p.normal = Eigen::Vector3d(0.0, -side, 0.0);
+        p.mu = mu;
+        p.max_normal_force_N = 20.0;
+        p.limit_group = pad;
+        rc.points_object.push_back(p);
+      }
+    }
+    return rc;
+  }
+
+  // One transfer step dragging the box `distance_m` along world `direction` in `duration_s`,
+  // a smooth (3 s^2 - 2 s^3) profile through 21 waypoints, the object on the table throughout.
+  // Turning the box by yaw_rad about the vertical through its centre on the way.
+  void slide(const RobotContact& contact, const Eigen::Vector3d& direction, double distance_m,
+             double duration_s, double yaw_rad = 0.0) {
+    TrajectoryStep step;
+    step.kind = StepKind::transfer;
+    step.arm = Arm::right;
+    step.holding = {contact};
+    for (int k = 0; k <= 20; ++k) {
+      const double s = k / 20.0;
+      TrajectoryPoint p;
+      p.t_s = s * duration_s;
+      p.T_world_object = T_start;
+      const double profile = 3.0 * s * s - 2.0 * s * s * s;
+      p.T_world_object.translation() += distance_m * profile * direction;
+      p.T_world_object.linear() = rotation_from_rpy({0.0, 0.0, profile * yaw_rad}) * T_start.linear();
+      step.points.push_back(p);
+    }
+    Trajectory tr;
+    tr.from = 0;
+    tr.to = 1;
+    tr.steps = {step};
+    plan.trajectories = {tr};
+  }
+
+  MotionVerdict verify(const PlanVerifySettings& s = {}) const {
+    const PlanVerifyReport r = verify_plan(plan, scene, robot, s);
+    EXPECT_EQ(r.motions.size(), 1u);
+    const MotionVerdict& v = r.motions.at(0);
+    ::testing::Test::RecordProperty("end_deviation_mm", std::to_string(1e3 * v.drift_m));
+    ::testing::Test::RecordProperty("max_deviation_mm", std::to_string(1e3 * v.max_drift_m));
+    ::testing::Test::RecordProperty("rhs_evaluations", std::to_string(r.counts.rhs_evaluations));
+    ::testing::Test::RecordProperty("steps", std::to_string(r.counts.steps));
+    ::testing::Test::RecordProperty("simulated_s", std::to_string(r.simulated_s));
+    return v;
+  }
+};
+
+TEST(PlanVerifySlide, APressDragsTheBoxAlongThePlannedPath) {
+  // Fingertip friction 0.5 x 20 N = 10 N beats the table's 0.3 x (4.9 + 20) N = 7.5 N.
+  SlideCase c;
+  c.slide(SlideCase::press(0.5), Eigen::Vector3d::UnitX(), 0.10, 1.0);
+  const MotionVerdict v = c.verify();
+  EXPECT_TRUE(v.slide);
+  EXPECT_TRUE(v.replayed);
+  EXPECT_TRUE(v.stable) << v.message;
+  EXPECT_LT(v.drift_m, 1e-3);
+  EXPECT_LT(v.rotation_rad, 0.5 * M_PI / 180.0);
+  EXPECT_GE(v.max_drift_m, v.drift_m);
+  EXPECT_LT(v.max_drift_m, 2e-3);
+}
+
+TEST(PlanVerifySlide, AGraspDragsTheBoxAlongThePlannedPath) {
+  SlideCase c;
+  c.slide(SlideCase::grasp(0.5), -Eigen::Vector3d::UnitX(), 0.10, 1.0);
+  const MotionVerdict v = c.verify();
+  EXPECT_TRUE(v.slide);
+  EXPECT_TRUE(v.stable) << v.message;
+  EXPECT_LT(v.drift_m, 1e-3);
+  EXPECT_LT(v.rotation_rad, 0.5 * M_PI / 180.0);
+  EXPECT_LT(v.max_drift_m, 2e-3);
+}
+
+TEST(PlanVerifySlide, AGraspTurnsTheBoxWithItsPath) {
+  // The pads' friction couple 2 x 0.5 x 20 N x 0.05 m = 1 N m turns the box 30 degrees.
+  SlideCase c;
+  c.slide(SlideCase::grasp(0.5), Eigen::Vector3d::UnitY(), 0.05, 1.0, 30.0 * M_PI / 180.0);
+  const MotionVerdict v = c.verify();
+  EXPECT_TRUE(v.stable) << v.message;
+  EXPECT_LT(v.drift_m, 1e-3);
+  EXPECT_LT(v.rotation_rad, 0.5 * M_PI / 180.0);
+}
+
+TEST(PlanVerifySlide, APressCannotTurnTheBox) {
+  // A single fingertip (6 mm pad) has almost no torsional friction: the box does not turn.
+  SlideCase c;
+  c.slide(SlideCase::press(0.5), Eigen::Vector3d::UnitY(), 0.0, 1.0, 30.0 * M_PI / 180.0);
+  const MotionVerdict v = c.verify();
+  EXPECT_FALSE(v.stable);
+  EXPECT_GT(v.rotation_rad, 20.0 * M_PI / 180.0);
+}
+
+TEST(PlanVerifySlide, AFrictionlessFingertipLeavesTheBoxBehind) {
+  for (const bool is_press : {true, false}) {
+    SlideCase c;
+    const RobotContact slippery = is_press ? SlideCase::press(1e-3) : SlideCase::grasp(1e-3);
+    c.slide(slippery, Eigen::Vector3d::UnitX(), 0.05, 0.5);
+    const MotionVerdict v = c.verify();
+    EXPECT_TRUE(v.slide);
+    EXPECT_FALSE(v.stable) << (is_press ? "press" : "grasp");
+    // The box barely moves: about the whole 0.05 m behind the planned pose.
+    EXPECT_GT(v.drift_m, 0.045) << (is_press ? "press" : "grasp");
+    EXPECT_NE(v.message.find("from the planned pose"), std::string::npos) << v.message;
+  }
+}
+
+TEST(PlanVerifySlide, APressTooWeakForTheTableFrictionFails) {
+  // 0.5 x F < 0.3 x (4.9 + F) for F < 7.4 N: at 2 N the fingertip slips over the box.
+  SlideCase c;
+  RobotContact weak = SlideCase::press(0.5);
+  weak.max_normal_force_N = 2.0;
+  weak.points_object[0].max_normal_force_N = 2.0;
+  c.slide(weak, Eigen::Vector3d::UnitX(), 0.10, 1.0);
+  const MotionVerdict v = c.verify();
+  EXPECT_FALSE(v.stable);
+  EXPECT_GT(v.drift_m, 0.05);
+}
+
+TEST(PlanVerifySlide, RejectsABlendLongerThanTheSettle) {
+  SlideCase c;
+  c.slide(SlideCase::press(0.5), Eigen::Vector3d::UnitX(), 0.10, 1.0);
+  PlanVerifySettings s;
+  s.slide_blend_s = 3.0 * s.motion_settle_s;
+  try {
+    (void)verify_plan(c.plan, c.scene, c.robot, s);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("slide_blend_s = 0.15"), std::string::npos) << e.what();
+  }
+  s.slide_blend_s = -0.01;
+  EXPECT_THROW((void)verify_plan(c.plan, c.scene, c.robot, s), std::invalid_argument);
+}
+
+TEST(PlanVerifySlide, MaxMotionSecondsCutsTheSlideAndJudgesItWhereItStops) {
+  SlideCase c;
+  c.slide(SlideCase::press(0.5), Eigen::Vector3d::UnitX(), 0.10, 1.0);
+  PlanVerifySettings s;
+  s.max_motion_s = 0.3;
+  const PlanVerifyReport r = verify_plan(c.plan, c.scene, c.robot, s);
+  ASSERT_EQ(r.motions.size(), 1u);
+  EXPECT_TRUE(r.motions[0].stable) << r.motions[0].message;
+  EXPECT_NEAR(r.simulated_s, s.motion_settle_s + 0.3, 1e-9);
 }
 
 }  // namespace

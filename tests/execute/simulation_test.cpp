@@ -340,3 +340,49 @@ TEST(Simulation, IntegratorFailureIsAResultWithTheReason) {
 
 }  // namespace
 }  // namespace holdfast
+
+namespace holdfast {
+namespace {
+
+using namespace holdfast::test;  // NOLINT
+
+// A fingertip on a CARRIER (PhysicsFingerPad::carrier_motion_world) pressing down on the
+// board's centre with F and moving along +x drags the board when its friction beats the
+// table's: mu_pad F > mu_table (m g + F), here 0.3 F > 0.2 (m g + F), F > 2 m g (plain
+// Coulomb: mu_dynamic = mu_static on both pairs). The carrier accelerates at 0.04 m/s^2 for
+// 0.5 s, then moves at 0.02 m/s (the inertial share m a is 2% of the spare friction at 1.03).
+TEST(Simulation, AFingertipOnACarrierDragsTheBoardOrSlipsOverIt) {
+  const double limit_N = 2.0 * kMass * kG;
+  auto carrier_x = [](double t) { return t < 0.5 ? 0.02 * t * t : 0.005 + 0.02 * (t - 0.5); };
+  for (const double ratio : {0.97, 1.03}) {
+    PhysicsScene scene = table_scene(0.0);
+    scene.supports[0].friction = {0.2, 0.2};
+    PhysicsFingerPad pad;
+    pad.name = "fingertip";
+    pad.size_m = Eigen::Vector3d(0.01, 0.01, 0.01);
+    pad.T_world_pad.translation() = Eigen::Vector3d(0.0, 0.0, 2.0 * kBoardHalfZ + 0.005);
+    pad.press_direction_world = Eigen::Vector3d(0.0, 0.0, -1.0);
+    pad.friction = {0.3, 0.3};
+    pad.force_N = [f = ratio * limit_N](double) { return f; };
+    pad.kd_N_s_per_m = 0.0;
+    // The pad starts at its equilibrium penetration (no impact).
+    pad.T_world_pad.translation().z() -=
+        ratio * limit_N / (resolve_contact(scene).stiffness_N_per_m3 * 1e-4);
+    pad.carrier_motion_world = [carrier_x](double t) {
+      Pose D = Pose::Identity();
+      D.translation().x() = carrier_x(t);
+      return D;
+    };
+    scene.pads.push_back(pad);
+    const SimulationResult r = run(scene, 1.5);
+    const double moved_m = r.final_sample().T_world_object.translation().x();
+    if (ratio > 1.0) {
+      EXPECT_NEAR(moved_m, carrier_x(1.5), 1e-3) << "ratio " << ratio;
+    } else {
+      EXPECT_LT(moved_m, 0.5 * carrier_x(1.5)) << "ratio " << ratio;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace holdfast

@@ -418,5 +418,26 @@ TEST(SceneLoaderErrors, UnreadableFiles) {
   EXPECT_THROW((void)load_scene(kData), InputError);  // a folder
 }
 
+// Issue 10: the opt-in patch friction model (settings.stability.friction_model).
+TEST(SceneLoaderFrictionModel, DefaultCornersAndPatchAccepted) {
+  EXPECT_EQ(parse(kBase).settings.stability.friction_model, FrictionModel::corners);
+  const Scene patch = parse(std::string(kBase) + "settings: {stability: {friction_model: patch}}\n");
+  EXPECT_EQ(patch.settings.stability.friction_model, FrictionModel::patch);
+  EXPECT_EQ(patch.settings.stability.friction_edges, 8);
+  const Scene corners =
+      parse(std::string(kBase) + "settings: {stability: {friction_model: corners, friction_edges: 6}}\n");
+  EXPECT_EQ(corners.settings.stability.friction_model, FrictionModel::corners);
+  EXPECT_EQ(corners.settings.stability.friction_edges, 6);
+  EXPECT_EQ(to_string(FrictionModel::patch), "patch");
+  EXPECT_FALSE(friction_model_from_string("Patch").has_value());
+}
+
+TEST(SceneLoaderFrictionModel, UnknownValueRejected) {
+  expect_error(std::string(kBase) + "settings: {stability: {friction_model: soft}}\n",
+               "settings.stability.friction_model", "'soft'", 23);
+  expect_error(std::string(kBase) + "settings: {stability: {friction_model: [patch]}}\n",
+               "settings.stability.friction_model", "a list", 23);
+}
+
 }  // namespace
 }  // namespace holdfast

@@ -151,5 +151,70 @@ TEST(CandidateTest, SyntheticBoardHasTheAdvertisedSize) {
   EXPECT_EQ(board.accessible.size(), 28u);
 }
 
+// Issue 10: build_stability_problem numbers the patches (regions, then grasp pads) that the
+// opt-in patch friction model reads; the default model ignores them.
+RobotContact two_pad_grasp(Arm arm, double x) {
+  RobotContact r;
+  r.arm = arm;
+  r.kind = RobotContactKind::grasp;
+  r.site = 1;
+  r.max_normal_force_N = 25.0;
+  r.mu = 0.8;
+  for (int pad = 0; pad < 2; ++pad) {
+    for (int corner = 0; corner < 4; ++corner) {  // Z order, as contact_regions.cpp
+      PointContact c;
+      c.position_m = Eigen::Vector3d(x + ((corner & 1) ? 0.008 : -0.008),
+                                     0.18 + ((corner & 2) ? 0.018 : -0.018), pad == 0 ? 0.01 : -0.01);
+      c.normal = pad == 0 ? Eigen::Vector3d(-Eigen::Vector3d::UnitZ()) : Eigen::Vector3d::UnitZ();
+      c.limit_group = pad;
+      r.points_object.push_back(c);
+    }
+  }
+  return r;
+}
+
+TEST(CandidateTest, ProblemNumbersPatchesForThePatchFrictionModel) {
+  const std::vector<BoxFace> faces = synthetic_box_faces(0.3, 0.2, 0.01);
+  ContactProfile p = board_on_table(0.1);
+  EnvironmentContact wall = p.environment[0];
+  wall.object_face = 1;  // -x
+  wall.region_face_m = {{-0.1, -0.005}, {0.1, -0.005}, {0.1, 0.005}, {-0.1, 0.005}};
+  p.environment.push_back(wall);
+  p.robot.push_back(two_pad_grasp(Arm::left, -0.1));
+  p.robot.push_back(synthetic_grasp(Arm::right, 3, Eigen::Vector2d(0.0, -0.185), 0.01));
+  p.robot.push_back(two_pad_grasp(Arm::right, 0.1));
+  const ObjectMass mass{0.5, Eigen::Vector3d::Zero(), 9.81};
+  Operation op = push_down_at(0.0, 0.0, 0.0);
+  op.wrench_tool.torque_Nm = Eigen::Vector3d(0, 0, 1.0);  // a twist about the board's normal
+  StabilityProblem problem;
+  build_stability_problem(p, faces, mass, op, problem);
+  ASSERT_EQ(problem.contacts.size(), 4u + 4u + 8u + 2u + 8u);
+  const std::vector<int> expected = {0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3,
+                                     -1, -1, 4, 4, 4, 4, 5, 5, 5, 5};
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(problem.contacts[i].patch, expected[i]) << i;
+    EXPECT_FALSE(problem.contacts[i].friction_point_m.has_value()) << i;
+  }
+  // A stale friction point in a reused buffer is cleared.
+  problem.contacts[0].friction_point_m = Eigen::Vector3d::Zero();
+  build_stability_problem(p, faces, mass, op, problem);
+  EXPECT_FALSE(problem.contacts[0].friction_point_m.has_value());
+
+  // The patch model lowers the twisting margin, the corner model is the one without patches.
+  StabilitySettings patch;
+  patch.friction_model = FrictionModel::patch;
+  StabilityQuery q;
+  q.want_margin = true;
+  const double off = check_stability(problem, {}, q).margin;
+  const double on = check_stability(problem, patch, q).margin;
+  StabilityProblem untagged = problem;
+  for (PointContact& c : untagged.contacts) c.patch = -1;
+  EXPECT_EQ(check_stability(untagged, {}, q).margin, off);
+  EXPECT_EQ(check_stability(untagged, patch, q).margin, off);
+  ASSERT_TRUE(std::isfinite(off) && std::isfinite(on));
+  EXPECT_LT(on, 0.99 * off);
+  EXPECT_GT(on, 0.3 * off);
+}
+
 }  // namespace
 }  // namespace holdfast

@@ -519,5 +519,175 @@ TEST(ContainmentTest, NodeSetOperations) {
   EXPECT_THROW(c.set_range(0, 130), std::out_of_range);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Issue 10: under the opt-in patch friction model (StabilitySettings::friction_model == patch)
+// region subsets are not sound, so containment (ContainmentSettings::friction_model == patch)
+// keeps only equal regions.
+
+ContainmentSettings patch_containment() {
+  ContainmentSettings s;
+  s.friction_model = FrictionModel::patch;
+  return s;
+}
+
+StabilitySettings patch_stability() {
+  StabilitySettings s;
+  s.friction_model = FrictionModel::patch;
+  return s;
+}
+
+double margin(const ContactProfile& p, const std::vector<BoxFace>& faces, const ObjectMass& mass,
+              const Operation& op, const StabilitySettings& settings) {
+  StabilityProblem problem;
+  build_stability_problem(p, faces, mass, op, problem);
+  StabilityQuery q;
+  q.want_margin = true;
+  return check_stability(problem, settings, q).margin;
+}
+
+TEST(ContainmentPatchFriction, ASmallRegionInABigOnesCornerIsNotContained) {
+  // Face -z of a 0.6 x 0.4 x 0.2 box (u = +x, v = -y, centre z = -0.1). b rests on a 0.4 m
+  // square, a on the 5 cm square in b's corner; the object's COM sits over a's centre, a push
+  // along x acts at the COM.
+  const std::vector<BoxFace> faces = synthetic_box_faces(0.3, 0.2, 0.1);
+  ContactProfile b;
+  EnvironmentContact e;
+  e.support_face = 0;
+  e.object_face = 5;
+  e.region_face_m = square(-0.2, 0.2);
+  e.mu = 0.5;
+  e.material = "m";
+  b.environment = {e};
+  ContactProfile a = b;
+  a.environment[0].region_face_m = square(0.15, 0.2);
+  const ObjectMass mass{1.0, Eigen::Vector3d(0.175, -0.175, -0.1), 9.81};
+  Operation op;
+  op.T_object_tool.translation() = mass.com_object_m;
+  op.wrench_tool.force_N = {1.0, 0.0, 0.0};
+
+  // Def. 1 as in the paper: contained, and sound (the corner model).
+  ASSERT_TRUE(is_contained(a, b));
+  const double a_corner = margin(a, faces, mass, op, {});
+  const double b_corner = margin(b, faces, mass, op, {});
+  EXPECT_LE(a_corner, b_corner + 1e-9);
+  // The patch model: a slides at mu m g (its friction points surround the COM), b's friction
+  // points are pulled toward b's centre, far from where its normal force must act: a holds a
+  // push b does not. Containment would be unsound here.
+  const double a_patch = margin(a, faces, mass, op, patch_stability());
+  const double b_patch = margin(b, faces, mass, op, patch_stability());
+  EXPECT_NEAR(a_patch, 0.5 * 9.81, 1e-6);
+  ASSERT_GT(a_patch, 1.05 * b_patch);
+  Operation between = op;
+  between.wrench_tool.force_N *= 0.5 * (a_patch + b_patch);
+  StabilityProblem pa, pb;
+  build_stability_problem(a, faces, mass, between, pa);
+  build_stability_problem(b, faces, mass, between, pb);
+  EXPECT_TRUE(check_stability(pa, patch_stability()).stable());
+  EXPECT_FALSE(check_stability(pb, patch_stability()).stable());
+  // The safe rule: not contained under the patch model, in the pair test and in the graph.
+  EXPECT_FALSE(is_contained(a, b, patch_containment()));
+  const ContainmentGraph corner_graph = ContainmentGraph::build(std::vector<ContactProfile>{a, b});
+  const ContainmentGraph patch_graph =
+      ContainmentGraph::build(std::vector<ContactProfile>{a, b}, patch_containment());
+  EXPECT_TRUE(corner_graph.contains(1, 0));
+  EXPECT_FALSE(patch_graph.contains(1, 0));
+  // Equal regions, and robot contacts added on top, stay contained under the patch model.
+  ContactProfile c = b;
+  c.robot = simple_profile().robot;
+  ContactProfile b_reordered = b;  // the same region listed from another vertex
+  std::rotate(b_reordered.environment[0].region_face_m.begin(),
+              b_reordered.environment[0].region_face_m.begin() + 1,
+              b_reordered.environment[0].region_face_m.end());
+  EXPECT_TRUE(is_contained(b, c, patch_containment()));
+  EXPECT_TRUE(is_contained(b_reordered, c, patch_containment()));
+  EXPECT_FALSE(is_contained(c, b, patch_containment()));
+  const ContainmentGraph g =
+      ContainmentGraph::build(std::vector<ContactProfile>{a, b, c, b_reordered}, patch_containment());
+  EXPECT_TRUE(g.contains(2, 1));
+  EXPECT_TRUE(g.contains(2, 3));
+  EXPECT_TRUE(g.contains(1, 3));
+  EXPECT_FALSE(g.contains(2, 0));
+  EXPECT_FALSE(g.contains(1, 0));
+}
+
+// Soundness of the rule with the real check: pairs contained under the patch rule (equal
+// regions, robot subsets) keep stable(q_a) => stable(q_b) under the patch friction model.
+TEST(ContainmentPatchFriction, PropertyEqualRegionPairsKeepStability) {
+  Rng rng(20261213);
+  const std::vector<BoxFace> faces = synthetic_box_faces(0.3, 0.2, 0.1);
+  StabilityWorkspace ws(32, 8);
+  const StabilitySettings settings = patch_stability();
+  int pairs = 0, a_stable = 0, b_only = 0, failures = 0, rejected_subsets = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    RandomPair pair = random_contained_pair(rng, faces);
+    // Under the rule a subset region is not contained ...
+    if (!is_contained(pair.a, pair.b, patch_containment())) ++rejected_subsets;
+    // ... an equal one is: give a the regions of b's contacts on the same faces.
+    for (EnvironmentContact& ea : pair.a.environment)
+      for (const EnvironmentContact& eb : pair.b.environment)
+        if (eb.object_face == ea.object_face) ea.region_face_m = eb.region_face_m;
+    ASSERT_TRUE(is_contained(pair.a, pair.b, patch_containment())) << "trial " << trial;
+    const ObjectMass mass{rng.uniform(0.2, 2.0),
+                          Eigen::Vector3d(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1),
+                                          rng.uniform(-0.05, 0.05)),
+                          9.81};
+    const Operation op = random_operation(rng);
+    const StabilityProblem pa = random_problem_for(rng, pair.a, faces, mass, op);
+    const StabilityProblem pb = random_problem_for(rng, pair.b, faces, mass, op);
+    const StabilityResult ra = check_stability(pa, settings, ws);
+    const StabilityResult rb = check_stability(pb, settings, ws);
+    ++pairs;
+    if (ra.status == StabilityStatus::numerical_failure ||
+        rb.status == StabilityStatus::numerical_failure) {
+      ++failures;
+      continue;
+    }
+    if (ra.stable()) {
+      ++a_stable;
+      ASSERT_TRUE(rb.stable()) << "trial " << trial << ": q_a stable, q_b (containing it) not";
+    } else if (rb.stable()) {
+      ++b_only;
+    }
+  }
+  EXPECT_GE(a_stable, 200);
+  EXPECT_GE(b_only, 50);
+  EXPECT_GE(rejected_subsets, 1000);
+  EXPECT_LE(failures, pairs / 100);
+}
+
+// The graph under the rule equals the pairwise rule on every pair (and is sparser than Def. 1).
+TEST(ContainmentPatchFriction, GraphAgreesWithThePairwiseRule) {
+  Rng rng(11);
+  std::vector<RobotContact> robots;
+  for (int k = 0; k < 3; ++k) robots.push_back(random_robot_contact(rng, k % 2 ? Arm::right : Arm::left, k));
+  std::vector<ContactProfile> profiles;
+  for (int i = 0; i < 200; ++i) {
+    ContactProfile p;
+    const int n_env = rng.integer(1, 2);
+    for (int k = 0; k < n_env; ++k) {
+      EnvironmentContact e;
+      e.object_face = rng.integer(4, 5);
+      const double lo = -0.1 + 0.02 * rng.integer(0, 3), hi = 0.1 - 0.02 * rng.integer(0, 3);
+      e.region_face_m = {{lo, -0.1}, {hi, -0.1}, {hi, 0.1}, {lo, 0.1}};
+      e.mu = 0.5;
+      e.material = "m";
+      p.environment.push_back(e);
+    }
+    for (const RobotContact& r : robots)
+      if (rng.chance(0.3)) p.robot.push_back(r);
+    profiles.push_back(p);
+  }
+  const ContainmentGraph patch = ContainmentGraph::build(profiles, patch_containment());
+  const ContainmentGraph corner = ContainmentGraph::build(profiles);
+  for (int a = 0; a < patch.size(); ++a)
+    for (int b = 0; b < patch.size(); ++b)
+      ASSERT_EQ(patch.contains(b, a), is_contained(profiles[static_cast<std::size_t>(a)],
+                                                   profiles[static_cast<std::size_t>(b)],
+                                                   patch_containment()))
+          << "a " << a << " b " << b;
+  EXPECT_GT(patch.count_relations(), 100);
+  EXPECT_LT(patch.count_relations(), corner.count_relations());
+}
+
 }  // namespace
 }  // namespace holdfast

@@ -195,5 +195,38 @@ TEST(StabilityIo, MalformedLimitGroupsNameTheKeyAndValue) {
                "contacts[0] has 4");
 }
 
+// Issue 10: the optional per-contact friction point (patch friction).
+TEST(StabilityIo, ReadsFrictionPoints) {
+  const StabilityProblemFile none = parse_stability_problem(good_text(), "none.json");
+  EXPECT_FALSE(none.problem.contacts[0].friction_point_m.has_value());
+  const StabilityProblemFile f = parse_stability_problem(
+      replaced(R"("mu": 0.5, "max_normal_force_N": null})",
+               R"("mu": 0.5, "max_normal_force_N": null, "friction_point": [0.05, 0.04, 0.0]})"),
+      "fp.json");
+  ASSERT_TRUE(f.problem.contacts[0].friction_point_m.has_value());
+  EXPECT_EQ(*f.problem.contacts[0].friction_point_m, Eigen::Vector3d(0.05, 0.04, 0.0));
+  EXPECT_FALSE(f.problem.contacts[1].friction_point_m.has_value());
+  const StabilityProblemFile n = parse_stability_problem(
+      replaced(R"("max_normal_force_N": 20})", R"("max_normal_force_N": 20, "friction_point": null})"),
+      "null.json");
+  EXPECT_FALSE(n.problem.contacts[1].friction_point_m.has_value());
+  EXPECT_EQ(n.settings.friction_model, FrictionModel::corners);
+}
+
+TEST(StabilityIo, MalformedFrictionPointsNameTheKeyAndValue) {
+  const std::string from = R"("max_normal_force_N": 20})";
+  expect_error("fp_short", replaced(from, R"("max_normal_force_N": 20, "friction_point": [0, 1]})"),
+               "contacts[1].friction_point");
+  expect_error("fp_string",
+               replaced(from, R"("max_normal_force_N": 20, "friction_point": "centre"})"),
+               "contacts[1].friction_point", "centre");
+  expect_error("fp_huge",
+               replaced(from, R"("max_normal_force_N": 20, "friction_point": [0, 1e200, 0]})"),
+               "contacts[1].friction_point[1]", "magnitude");
+  expect_error("fp_name",
+               replaced(from, R"("max_normal_force_N": 20, "friction_points": [0, 0, 0]})"),
+               "contacts[1].friction_points");
+}
+
 }  // namespace
 }  // namespace holdfast

@@ -641,5 +641,341 @@ TEST(StabilityInteriorForces, KeepSlackToEveryFace) {
   EXPECT_GT(w.interior_slack_N, 0.0);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Patch friction (issue 10, opt-in): StabilitySettings::friction_model == patch moves each patch
+// corner's friction force to centroid + s (corner - centroid); PointContact::friction_point_m
+// sets it explicitly.
+
+// Mean distance of a convex polygon's area from its centroid, by a fine grid (independent of
+// the library's closed form): what the tests compare against.
+double grid_mean_distance(const std::vector<Eigen::Vector2d>& poly, Eigen::Vector2d* centroid_out) {
+  Eigen::Vector2d lo = poly[0], hi = poly[0];
+  for (const Eigen::Vector2d& v : poly) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  auto inside = [&](const Eigen::Vector2d& x) {
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const Eigen::Vector2d e = poly[(i + 1) % poly.size()] - poly[i];
+      const Eigen::Vector2d d = x - poly[i];
+      if (e.x() * d.y() - e.y() * d.x() < 0.0) return false;  // CCW polygon
+    }
+    return true;
+  };
+  const int n = 1200;
+  std::vector<Eigen::Vector2d> pts;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const Eigen::Vector2d x(lo.x() + (hi.x() - lo.x()) * (i + 0.5) / n,
+                              lo.y() + (hi.y() - lo.y()) * (j + 0.5) / n);
+      if (!inside(x)) continue;
+      pts.push_back(x);
+      sum += x;
+    }
+  const Eigen::Vector2d c = sum / static_cast<double>(pts.size());
+  double d = 0.0;
+  for (const Eigen::Vector2d& x : pts) d += (x - c).norm();
+  if (centroid_out) *centroid_out = c;
+  return d / static_cast<double>(pts.size());
+}
+
+// A flat patch in the plane z = 0 (normal +z, mu), all its corners in patch 0, an object of
+// mass_kg with its COM at (com_xy, com_z), and no operation yet.
+StabilityProblem patch_problem(const std::vector<Eigen::Vector2d>& corners, double mu,
+                               double mass_kg, const Eigen::Vector2d& com_xy, double com_z) {
+  StabilityProblem p;
+  p.mass_kg = mass_kg;
+  p.com_m = {com_xy.x(), com_xy.y(), com_z};
+  for (const Eigen::Vector2d& v : corners) {
+    PointContact c = contact({v.x(), v.y(), 0.0}, {0, 0, 1}, mu);
+    c.patch = 0;
+    p.contacts.push_back(c);
+  }
+  p.point_m = p.com_m;
+  return p;
+}
+
+StabilitySettings patch_settings() {
+  StabilitySettings s;
+  s.friction_model = FrictionModel::patch;
+  return s;
+}
+
+double margin_of(const StabilityProblem& p, const StabilitySettings& s) {
+  StabilityQuery q;
+  q.want_margin = true;
+  return check_stability(p, s, q).margin;
+}
+
+constexpr double kPi8 = 3.14159265358979323846 / 8.0;
+
+TEST(StabilityPatchFriction, ScaleMatchesTheAreaIntegral) {
+  // Uniform square: r_mean / R_corner = (sqrt 2 + asinh 1) / 3 / sqrt 2 = 0.5411.
+  const std::vector<Eigen::Vector2d> sq = {{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}};
+  const double square_s = (std::sqrt(2.0) + std::asinh(1.0)) / 3.0 / std::sqrt(2.0);
+  EXPECT_NEAR(square_s, 0.5411, 1e-4);
+  Eigen::Vector2d c;
+  EXPECT_NEAR(patch_friction_scale(sq, &c), square_s, 1e-12);
+  EXPECT_NEAR(c.norm(), 0.0, 1e-15);
+  // Vertex order does not matter (grasp pads list their corners in Z order).
+  EXPECT_NEAR(patch_friction_scale({{-0.1, -0.1}, {0.1, -0.1}, {-0.1, 0.1}, {0.1, 0.1}}), square_s,
+              1e-12);
+  // Against the grid: the issue's 0.17 x 0.40 m strip, a thin strip, a triangle, a pentagon.
+  const std::vector<std::vector<Eigen::Vector2d>> polys = {
+      {{0.0, 0.0}, {0.17, 0.0}, {0.17, 0.40}, {0.0, 0.40}},
+      {{0.0, 0.0}, {0.5, 0.0}, {0.5, 0.01}, {0.0, 0.01}},
+      {{0.0, 0.0}, {0.3, 0.05}, {0.1, 0.2}},
+      {{0.0, 0.0}, {0.2, -0.05}, {0.3, 0.1}, {0.15, 0.25}, {-0.05, 0.12}}};
+  for (const auto& poly : polys) {
+    Eigen::Vector2d grid_c;
+    const double r_mean = grid_mean_distance(poly, &grid_c);
+    double corner_mean = 0.0;
+    for (const Eigen::Vector2d& v : poly) corner_mean += (v - grid_c).norm();
+    corner_mean /= static_cast<double>(poly.size());
+    const double s = patch_friction_scale(poly, &c);
+    EXPECT_NEAR(s, r_mean / corner_mean, 2e-3 * s) << poly.size() << " vertices";
+    EXPECT_NEAR((c - grid_c).norm(), 0.0, 1e-3);
+  }
+  // The thin strip tends to 1/2; the 0.17 x 0.40 strip is in between.
+  EXPECT_NEAR(patch_friction_scale(polys[1]), 0.5, 0.01);
+  EXPECT_GT(patch_friction_scale(polys[0]), 0.5);
+  EXPECT_LT(patch_friction_scale(polys[0]), square_s);
+  // Degenerate: a segment (uniform line load: L/4 over L/2) and a point.
+  EXPECT_NEAR(patch_friction_scale({{0.0, 0.0}, {0.2, 0.0}}), 0.5, 1e-12);
+  EXPECT_NEAR(patch_friction_scale({{0.0, 0.0}, {0.1, 0.0}, {0.2, 0.0}}), 0.05 / (0.2 / 3.0),
+              1e-12);
+  EXPECT_EQ(patch_friction_scale({{0.3, 0.1}}), 1.0);
+  EXPECT_EQ(patch_friction_scale({}), 1.0);
+}
+
+TEST(StabilityPatchFriction, SquarePatchUnderPureTorsion) {
+  // 0.2 x 0.2 m patch, 2 kg centred on it (COM in the patch plane), mu 0.5; the operation is a
+  // pure 1 N m twist about the normal, so the margin is the twisting capacity in N m.
+  const double a = 0.1, mu = 0.5, m = 2.0;
+  const std::vector<Eigen::Vector2d> sq = {{-a, -a}, {a, -a}, {a, a}, {-a, a}};
+  StabilityProblem p = patch_problem(sq, mu, m, {0.0, 0.0}, 0.0);
+  p.wrench_at_point.torque_Nm = {0.0, 0.0, 1.0};
+  const double N = m * kG;
+  const double r_corner = std::sqrt(2.0) * a;
+  Eigen::Vector2d grid_c;
+  const double r_mean = grid_mean_distance(sq, &grid_c);  // 0.0765 m
+  const double off = margin_of(p, {});
+  const double on = margin_of(p, patch_settings());
+  EXPECT_NEAR(off, mu * N * r_corner, 0.02 * mu * N * r_corner);
+  EXPECT_NEAR(on, mu * N * r_mean, 0.02 * mu * N * r_mean);
+  EXPECT_NEAR(on / off, 0.5411, 0.01);
+  // The verdict follows: a twist of 1.0 N m (between the two capacities) holds only off.
+  EXPECT_TRUE(check_stability(p, {}).stable());
+  EXPECT_FALSE(check_stability(p, patch_settings()).stable());
+  // The issue's 0.17 x 0.40 m strip, loaded at its centre: mu N r_mean of the strip. Its corner
+  // tangents lie between pyramid edges (k = 8 loses up to cos(pi/8) = 0.924 there): k = 64.
+  StabilitySettings fine;
+  fine.friction_edges = 64;
+  StabilitySettings fine_patch = patch_settings();
+  fine_patch.friction_edges = 64;
+  const std::vector<Eigen::Vector2d> strip = {{0.0, 0.0}, {0.17, 0.0}, {0.17, 0.40}, {0.0, 0.40}};
+  const double strip_mean = grid_mean_distance(strip, &grid_c);
+  StabilityProblem ps = patch_problem(strip, mu, m, grid_c, 0.0);
+  ps.wrench_at_point.torque_Nm = {0.0, 0.0, -1.0};
+  EXPECT_NEAR(margin_of(ps, fine_patch), mu * N * strip_mean, 0.02 * mu * N * strip_mean);
+  const double strip_corner = 0.5 * std::hypot(0.17, 0.40);
+  EXPECT_NEAR(margin_of(ps, fine), mu * N * strip_corner, 0.02 * mu * N * strip_corner);
+  // With k = 8 both are lower by the pyramid's factor, never above the cone's values.
+  EXPECT_LE(margin_of(ps, patch_settings()), mu * N * strip_mean * (1.0 + 1e-9));
+  EXPECT_GE(margin_of(ps, patch_settings()), std::cos(kPi8) * mu * N * strip_mean * (1.0 - 1e-6));
+  // A triangle loaded at its centroid (equal corner loads N/3, corners at different
+  // distances): twisting needs zero net friction, so it is at most mu N r_mean.
+  const std::vector<Eigen::Vector2d> tri = {{0.0, 0.0}, {0.3, 0.05}, {0.1, 0.2}};
+  const double tri_mean = grid_mean_distance(tri, &grid_c);
+  StabilityProblem pt = patch_problem(tri, mu, m, grid_c, 0.0);
+  pt.wrench_at_point.torque_Nm = {0.0, 0.0, 1.0};
+  const double tri_on = margin_of(pt, fine_patch);
+  EXPECT_LE(tri_on, mu * N * tri_mean * (1.0 + 1e-6));
+  EXPECT_GE(tri_on, 0.9 * mu * N * tri_mean);
+  EXPECT_LT(tri_on, 0.7 * margin_of(pt, fine));
+}
+
+TEST(StabilityPatchFriction, TranslationAndTippingMarginsUnchanged) {
+  const std::vector<Eigen::Vector2d> sq = {{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}};
+  // Sliding: a horizontal push at the COM (0.05 m up), mu 0.5: margin mu m g / F either way.
+  StabilityProblem slide = patch_problem(sq, 0.5, 2.0, {0.0, 0.0}, 0.05);
+  slide.wrench_at_point.force_N = {4.0, 1.0, 0.0};
+  const double slide_off = margin_of(slide, {});
+  EXPECT_NEAR(margin_of(slide, patch_settings()), slide_off, 1e-9 * slide_off);
+  // Sliding of a centred load on the 0.17 x 0.40 strip, with a downward part.
+  StabilityProblem strip = patch_problem({{0, 0}, {0.17, 0}, {0.17, 0.4}, {0, 0.4}}, 0.6, 1.5,
+                                         {0.085, 0.2}, 0.004);
+  strip.wrench_at_point.force_N = {0.0, -3.0, -2.0};
+  const double strip_off = margin_of(strip, {});
+  EXPECT_NEAR(margin_of(strip, patch_settings()), strip_off, 1e-9 * strip_off);
+  // An OFF-centre load slides earlier under the patch model (a limitation of the model, stated
+  // in stability.cpp): equal-share friction acts at c + s (P - c), not at the pressure centre P,
+  // so pushing through P also twists. Lower, and by less than the twist factor.
+  StabilityProblem off_centre = strip;
+  off_centre.com_m = {0.05, 0.3, 0.004};
+  off_centre.point_m = off_centre.com_m;
+  const double oc_off = margin_of(off_centre, {});
+  const double oc_on = margin_of(off_centre, patch_settings());
+  EXPECT_LT(oc_on, oc_off);
+  EXPECT_GT(oc_on, 0.8 * oc_off);
+  // Tipping: mu 2 (no sliding), a push at 0.3 m height tips about the far edge at
+  // F = m g 0.1 / (0.3) (lever arms about the edge).
+  StabilityProblem tip = patch_problem(sq, 2.0, 2.0, {0.0, 0.0}, 0.05);
+  tip.wrench_at_point.force_N = {1.0, 0.0, 0.0};
+  tip.point_m = {0.0, 0.0, 0.3};
+  const double tip_off = margin_of(tip, {});
+  EXPECT_NEAR(tip_off, 2.0 * kG * 0.1 / 0.3, 1e-6);
+  EXPECT_NEAR(margin_of(tip, patch_settings()), tip_off, 1e-9 * tip_off);
+  // A downward load on an overhang tips the same way.
+  StabilityProblem over = patch_problem(sq, 0.5, 1.0, {0.0, 0.0}, 0.0);
+  over.wrench_at_point.force_N = {0.0, 0.0, -1.0};
+  over.point_m = {0.3, 0.0, 0.0};
+  const double over_off = margin_of(over, {});
+  EXPECT_NEAR(over_off, kG * 0.1 / 0.2, 1e-6);
+  EXPECT_NEAR(margin_of(over, patch_settings()), over_off, 1e-9 * over_off);
+}
+
+TEST(StabilityPatchFriction, FrictionPointAtThePositionIsTheDefault) {
+  StabilityProblem p = test::box_on_table(2.0, 0.5);
+  p.wrench_at_point.force_N = {3.0, -2.0, -4.0};
+  p.wrench_at_point.torque_Nm = {0.1, 0.2, 0.4};
+  p.point_m = {0.15, 0.05, 0.02};
+  StabilityQuery q;
+  q.want_forces = q.want_margin = q.want_margin_forces = true;
+  const StabilityResult plain = check_stability(p, {}, q);
+  ASSERT_TRUE(plain.stable());
+  StabilityProblem same = p;
+  for (PointContact& c : same.contacts) {
+    c.friction_point_m = c.position_m;
+    c.patch = 3;  // ignored by the corner model
+  }
+  const StabilityResult r = check_stability(same, {}, q);
+  EXPECT_EQ(r.status, plain.status);
+  EXPECT_EQ(r.margin, plain.margin);  // bit for bit
+  EXPECT_EQ(r.residual_N, plain.residual_N);
+  ASSERT_EQ(r.forces.size(), plain.forces.size());
+  for (std::size_t i = 0; i < r.forces.size(); ++i) {
+    EXPECT_EQ(r.forces[i], plain.forces[i]) << i;
+    EXPECT_EQ(r.margin_forces[i], plain.margin_forces[i]) << i;
+  }
+  // Patch ids without the patch model change nothing either, explicit points under it neither.
+  StabilityProblem tagged = p;
+  for (PointContact& c : tagged.contacts) c.patch = 0;
+  EXPECT_EQ(check_stability(tagged, {}, q).margin, plain.margin);
+  EXPECT_EQ(check_stability(same, patch_settings(), q).margin, plain.margin);
+}
+
+TEST(StabilityPatchFriction, ExplicitFrictionPointsEqualThePatchModel) {
+  // The patch model's points given by hand under the corner model: the same margin; all the
+  // friction at the centroid: no twisting capacity at all.
+  const double a = 0.1;
+  const std::vector<Eigen::Vector2d> sq = {{-a, -a}, {a, -a}, {a, a}, {-a, a}};
+  StabilityProblem p = patch_problem(sq, 0.5, 2.0, {0.02, -0.01}, 0.0);
+  p.wrench_at_point.torque_Nm = {0.0, 0.0, 0.5};
+  p.wrench_at_point.force_N = {1.0, 0.5, 0.0};
+  const double s = patch_friction_scale(sq);
+  StabilityProblem hand = p;
+  for (PointContact& c : hand.contacts) {
+    c.patch = -1;
+    c.friction_point_m = s * c.position_m;  // centroid at the origin
+  }
+  const double on = margin_of(p, patch_settings());
+  EXPECT_NEAR(margin_of(hand, {}), on, 1e-9 * on);
+  EXPECT_LT(on, margin_of(p, {}));
+  StabilityProblem centre = p;
+  for (PointContact& c : centre.contacts) c.friction_point_m = Eigen::Vector3d::Zero();
+  centre.wrench_at_point.force_N.setZero();
+  EXPECT_NEAR(margin_of(centre, {}), 0.0, 1e-9);
+}
+
+TEST(StabilityPatchFriction, MinNormForcesBalanceWithTheFrictionPoints) {
+  const std::vector<Eigen::Vector2d> strip = {{0, 0}, {0.17, 0}, {0.17, 0.4}, {0, 0.4}};
+  StabilityProblem p = patch_problem(strip, 0.6, 1.2, {0.08, 0.25}, 0.004);
+  // A grasp pad above as a second patch (four corners in Z order, one limit group).
+  for (int k = 0; k < 4; ++k) {
+    PointContact c = contact({0.05 + 0.016 * (k & 1), 0.1 + 0.036 * (k >> 1), 0.008}, {0, 0, -1},
+                             0.8, 20.0);
+    c.limit_group = 0;
+    c.patch = 1;
+    p.contacts.push_back(c);
+  }
+  p.wrench_at_point.force_N = {1.5, -1.0, -3.0};
+  p.wrench_at_point.torque_Nm = {0.0, 0.0, 0.25};
+  p.point_m = {0.1, 0.3, 0.008};
+  StabilityQuery q;
+  q.want_forces = q.want_margin = q.want_margin_forces = true;
+  const StabilitySettings settings = patch_settings();
+  const StabilityResult r = check_stability(p, settings, q);
+  ASSERT_TRUE(r.stable());
+  // Recompute each patch's friction points by hand and check Eq. 2b with them.
+  auto points = [&](int first, int count) {
+    std::vector<Eigen::Vector2d> uv;
+    for (int i = first; i < first + count; ++i) uv.push_back(p.contacts[i].position_m.head<2>());
+    Eigen::Vector2d c;
+    const double s = patch_friction_scale(uv, &c);
+    std::vector<Eigen::Vector3d> out;
+    for (int i = first; i < first + count; ++i) {
+      const Eigen::Vector3d c3(c.x(), c.y(), p.contacts[i].position_m.z());
+      out.push_back(c3 + s * (p.contacts[i].position_m - c3));
+    }
+    return out;
+  };
+  std::vector<Eigen::Vector3d> fp = points(0, 4);
+  for (const Eigen::Vector3d& v : points(4, 4)) fp.push_back(v);
+  auto check = [&](const std::vector<Eigen::Vector3d>& forces, double scale) {
+    ASSERT_EQ(forces.size(), p.contacts.size());
+    Eigen::Vector3d force = p.mass_kg * p.gravity_mps2 + scale * p.wrench_at_point.force_N;
+    Eigen::Vector3d torque = scale * (p.wrench_at_point.torque_Nm +
+                                      (p.point_m - p.com_m).cross(p.wrench_at_point.force_N));
+    double grip = 0.0;
+    for (std::size_t i = 0; i < forces.size(); ++i) {
+      const PointContact& c = p.contacts[i];
+      const Eigen::Vector3d fn = forces[i].dot(c.normal) * c.normal;
+      force += forces[i];
+      torque += (c.position_m - p.com_m).cross(fn) + (fp[i] - p.com_m).cross(forces[i] - fn);
+      EXPECT_GE(forces[i].dot(c.normal), -1e-9);
+      EXPECT_LE((forces[i] - fn).norm(), c.mu * forces[i].dot(c.normal) + 1e-9);
+      if (i >= 4) grip += forces[i].dot(c.normal);
+    }
+    EXPECT_LE(grip, 20.0 + 1e-9);
+    EXPECT_LT(force.norm(), 1e-8);
+    EXPECT_LT(torque.norm(), 1e-8);
+  };
+  check(r.forces, 1.0);
+  ASSERT_TRUE(std::isfinite(r.margin));
+  check(r.margin_forces, r.margin);
+  // The corner model's forces do not balance with these arms (the check above can fail): the
+  // friction moments differ by sum (p_f - r) x f_t, which carries the twist here.
+  const StabilityResult corner = check_stability(p, {}, q);
+  ASSERT_TRUE(corner.stable());
+  EXPECT_GE(corner.margin, r.margin - 1e-9);
+  Eigen::Vector3d moved = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < corner.forces.size(); ++i) {
+    const PointContact& c = p.contacts[i];
+    const Eigen::Vector3d ft = corner.forces[i] - corner.forces[i].dot(c.normal) * c.normal;
+    moved += (fp[i] - c.position_m).cross(ft);
+  }
+  EXPECT_GT(moved.norm(), 1e-3);
+}
+
+TEST(StabilityPatchFriction, PatchMembersMustShareTheNormal) {
+  StabilityProblem p = patch_problem({{0, 0}, {0.1, 0}, {0.1, 0.1}}, 0.5, 1.0, {0.05, 0.03}, 0.0);
+  p.contacts[2].normal = Eigen::Vector3d(0.0, 1.0, 1.0).normalized();
+  try {
+    (void)check_stability(p, patch_settings());
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("contacts[2].patch"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW((void)check_stability(p, {}));  // the corner model ignores patches
+  p.contacts[0].patch = -2;
+  EXPECT_THROW((void)check_stability(p, {}), std::invalid_argument);
+  // A non-finite friction point is a numerical failure, not a throw.
+  StabilityProblem q = patch_problem({{0, 0}, {0.1, 0}, {0.1, 0.1}}, 0.5, 1.0, {0.05, 0.03}, 0.0);
+  q.contacts[1].friction_point_m = Eigen::Vector3d(0.0, std::nan(""), 0.0);
+  EXPECT_EQ(check_stability(q, {}).status, StabilityStatus::numerical_failure);
+}
+
 }  // namespace
 }  // namespace holdfast

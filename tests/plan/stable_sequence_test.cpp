@@ -71,6 +71,31 @@ TEST(StableSequence, NaiveAndContainmentGiveTheSamePlanWithFewerSolves) {
   EXPECT_EQ(containment.stats.operations, 28);
 }
 
+// The patch friction model (StabilitySettings::friction_model): plan_stable_sequence hands it to
+// the containment graph (equal regions only), so containment still gives naive's columns.
+TEST(StableSequence, UnderThePatchModelContainmentStillGivesTheNaiveColumns) {
+  const BoardProblem p = make_problem();
+  StableSequenceSettings naive_settings = settings_for(FindStableMethod::naive);
+  naive_settings.stability.friction_model = FrictionModel::patch;
+  StableSequenceSettings containment_settings = settings_for(FindStableMethod::containment);
+  containment_settings.stability.friction_model = FrictionModel::patch;
+  const StableSequence naive = plan_stable_sequence(p.board.candidates, p.access, p.q0, p.object,
+                                                    p.task, 9.81, naive_settings);
+  const StableSequence containment = plan_stable_sequence(p.board.candidates, p.access, p.q0,
+                                                          p.object, p.task, 9.81, containment_settings);
+  for (int k = 0; k < naive.graph.operations(); ++k) {
+    EXPECT_EQ(naive.graph.column(k), containment.graph.column(k)) << "operation " << k;
+  }
+  EXPECT_EQ(naive.proposed.total_weight, containment.proposed.total_weight);
+  // The columns differ from the corner model's somewhere on this board (the model is in use).
+  const StableSequence corners = plan_stable_sequence(p.board.candidates, p.access, p.q0, p.object,
+                                                      p.task, 9.81, settings_for(FindStableMethod::naive));
+  bool differs = false;
+  for (int k = 0; k < naive.graph.operations(); ++k)
+    differs = differs || !(naive.graph.column(k) == corners.graph.column(k));
+  EXPECT_TRUE(differs);
+}
+
 TEST(StableSequence, ProposedIsNeverWorseThanTheBaseline) {
   const BoardProblem p = make_problem();
   const StableSequence result =

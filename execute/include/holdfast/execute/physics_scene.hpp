@@ -77,6 +77,20 @@ struct PhysicsFingerPad {
   /// e.g. a gripper finger that cannot push harder than its force limit however far it is
   /// driven back; <= 0: no cap.
   double max_drive_force_N = 0.0;
+  /// Empty: the slider's base is fixed to the ground. Set: the base is a CARRIER moving on a
+  /// prescribed path, D(t) = carrier_motion_world(t) a rigid displacement of the world
+  /// (D(0) = identity, so T_world_pad is the pose at t = 0): the pad's pose at slider
+  /// displacement q is D(t) T_world_pad Translation(q along the axis), e.g. a fingertip that
+  /// follows a planned tip path T_world_pad(t) and drags the object along a support. The
+  /// carrier is rigid (an arm tracking its plan exactly): contact forces across the axis and
+  /// torques go into it; only the axial component drives the slider, whose drive above acts
+  /// relative to the carrier (the carrier's acceleration fed forward, so the slider moves as on
+  /// a fixed base). The carrier's velocity is taken by central differences of D (1e-5 s), so D
+  /// should be continuous and, for a smooth drag, C1.
+  std::function<Pose(double)> carrier_motion_world;
+  /// true: the pad also has contact with the supports (a fingertip dragged off the object's
+  /// edge meets the table instead of falling through it); false: with the object only.
+  bool touches_supports = false;
 };
 
 /// An external wrench on the object: wrench_tool(t) in the tool frame, applied at the tool

@@ -45,6 +45,28 @@
 //    Euler, are left out: Baxter's carry motions turn at < 1 rad/s, omega^2 r < 0.3 m/s^2 at
 //    r = 0.3 m). The environment is left out: the grasp alone must hold the object (true
 //    between lift and place; conservative at both ends). Drift is relative to the gripper.
+//  - slide (a transfer whose object touches a support at every waypoint: a grasp or a press
+//    drags it along the support): simulated in the WORLD frame with the environment supports
+//    (friction from the scene). The dragging contact's pads (pad_footprints, a press pushing
+//    down with its limit force, a grasp pinching as in operations) sit on carriers that follow
+//    the planned tip path T_world_pad(t) = T_world_object_plan(t) T_object_pad
+//    (PhysicsFingerPad::carrier_motion_world = T_world_object_plan(t) T_world_object_plan(0)^-1).
+//    Design choice: a PRESCRIBED carrier rather than a free carrier body on a stiff 6-D
+//    spring-damper. Why: the arms are taken as rigid everywhere else in this check (pads fixed
+//    laterally to the ground), the prescribed path adds no state (a spring-damper adds 6 stiff
+//    states per pad and a tracking error of its own that would be judged as slip), and it is the
+//    model the planner assumes (the tip follows its IK path). Only the pad's slider stays
+//    dynamic: a press follows the object with its force, a grasp pinches with its capped PD.
+//    After motion_settle_s at rest, the carriers follow the path with its corners (waypoints,
+//    start, stop) rounded over slide_blend_s (a C1 path: a velocity jump is an impulse no
+//    fingertip friction gives, and a CVODE restart); verdict: the object's pose at the end of
+//    the step (once the carriers have reached the last waypoint) relative to the planned one
+//    (the settled pose carried along the plan's own path) within motion_drift_tolerance_m /
+//    motion_rotation_tolerance_rad; MotionVerdict::max_drift_m / max_rotation_rad give the
+//    largest deviation along the step. A press too weak or too slippery to drag the object
+//    leaves it behind, and a press cannot turn a board (a fingertip has almost no torsional
+//    friction): unstable. The pads also touch the supports (a press dragged off the object's
+//    edge lands on the table).
 // Each simulated phase is a separate simulate() call starting at rest (no state carried over).
 
 #include <functional>
@@ -76,6 +98,10 @@ struct PlanVerifySettings {
   double release_backoff_m = 5e-3;   ///< how far a releasing pad backs off
   /// Longest simulated time of one motion step (longer steps are simulated up to this; 0: all).
   double max_motion_s = 0.0;
+  /// Slides: the corners of the planned path (waypoints, start, stop) are rounded over this
+  /// long for the dragging carriers (a C1 path, see plan_verify.cpp SmoothPath); 0: the plan's
+  /// piecewise-linear path. At most 2 x motion_settle_s (the first blend starts before t = 0).
+  double slide_blend_s = 0.02;
 };
 
 /// Throws std::invalid_argument naming the field and value (also checks the nested operation,
@@ -115,13 +141,22 @@ struct MotionVerdict {
   int step = 0;
   StepKind kind = StepKind::transit;
   Arm arm = Arm::left;
+  /// What the verdict is judged on: the largest drift / rotation over the step (slides: the
+  /// deviation from the planned object pose at the step's end).
   double drift_m = 0.0, rotation_rad = 0.0;
+  /// The largest drift / rotation along the step (slides: the largest deviation from the
+  /// planned pose; other steps: the same as drift_m / rotation_rad).
+  double max_drift_m = 0.0, max_rotation_rad = 0.0;
   bool stable = false;
-  /// false: the step was not simulated (a slide of the object along its support: the replay has
-  /// no model of fingertips dragging the object over a support yet); `stable` is then false too
-  /// and `message` says so, so a plan with slides never verifies as all stable.
+  /// true: the step is a slide of the object along its support (replayed with the dragging
+  /// fingertips on carriers, see the header comment).
+  bool slide = false;
+  /// false: the step was not simulated (`stable` is then false and `message` says why). Every
+  /// step is replayed now (slides too); kept for the report formats.
   bool replayed = true;
   std::string message;
+  double simulated_s = 0.0;  ///< of this step (settle included)
+  SimulationCounts counts;   ///< of this step's simulation
 };
 
 struct PlanVerifyReport {

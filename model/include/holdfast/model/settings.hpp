@@ -10,6 +10,22 @@
 
 namespace holdfast {
 
+/// How the friction of a planar contact patch (an environmental region, a grasp pad) is
+/// modelled in Eq. 2 (issue 10; plan/src/stability.cpp "Patch friction").
+///   corners: the paper's model. Each corner of the patch is a point contact whose normal AND
+///            friction force act at the corner: exact for a rigid patch, but it lets the solver
+///            put the normal force at far corners, so the twisting (torsional) friction moment
+///            reaches mu N R_corner.
+///   patch:   the normal force stays at the corners (tipping, translation friction mu N
+///            unchanged); each corner's friction force acts at centroid + s (corner - centroid),
+///            s = (mean distance of the patch's AREA from its centroid) / (mean distance of its
+///            corners), so pure twisting is resisted up to mu N r_mean, as by a uniformly
+///            pressed compliant patch. Opt-in: containment must then require equal regions
+///            (plan/src/containment.cpp).
+enum class FrictionModel { corners, patch };
+std::string_view to_string(FrictionModel model);
+std::optional<FrictionModel> friction_model_from_string(std::string_view text);
+
 /// Stability checking (Eq. 2).
 struct StabilitySettings {
   /// Edges of the inscribed friction pyramid (k >= 3). Inscribed: every pyramid force is inside
@@ -22,6 +38,8 @@ struct StabilitySettings {
   double solver_tolerance = 1e-12;
   /// Iteration cap of each dense solve, as a multiple of the number of columns.
   int max_iterations_factor = 10;
+  /// Friction of contact patches (points sharing a PointContact::patch); corners = the paper.
+  FrictionModel friction_model = FrictionModel::corners;
 };
 
 /// How densely candidate configurations Q_s are sampled (Alg. 1, line 1).

@@ -40,6 +40,18 @@ struct PointContact {
   /// wrench set of a convex patch under a total force bound is that of its corners under the
   /// same bound). -1: the bound, if any, is this point's own.
   int limit_group = -1;
+  /// Where this point's friction (tangential) force acts, same frame as position_m; the normal
+  /// force always acts at position_m. Unset (the default, the paper's model): at position_m.
+  /// Moving it changes only the moment of the friction force (a point in the contact's tangent
+  /// plane changes only the moment about the normal: the twisting capacity). A value equal to
+  /// position_m gives the identical result to no value.
+  std::optional<Eigen::Vector3d> friction_point_m;
+  /// Contacts with the same patch >= 0 are the corners of ONE planar contact patch (an
+  /// environmental region, a grasp pad), with one normal. Used only under
+  /// StabilitySettings::friction_model == patch, which gives every member without its own
+  /// friction_point_m the friction point centroid + s (position - centroid) (settings.hpp).
+  /// -1: not part of a patch. build_stability_problem (candidate.hpp) numbers the patches.
+  int patch = -1;
 };
 
 /// Everything the check needs, in one frame.
@@ -159,6 +171,15 @@ class StabilityWorkspace {
 /// with u, v the solver's tangent basis of the (normalized) normal. Each edge has n . g_j = 1.
 [[nodiscard]] std::vector<Eigen::Vector3d> friction_pyramid_edges(const Eigen::Vector3d& normal,
                                                                   double mu, int k);
+
+/// The patch friction model's scale for a convex planar polygon (settings.hpp, FrictionModel):
+/// (mean distance of the polygon's AREA from its area centroid) / (mean distance of its
+/// vertices from it). Vertices in any order (convex position; repeats allowed). A degenerate
+/// polygon (collinear vertices) is taken as a uniformly loaded segment; a single point gives 1.
+/// Sets centroid_m to the area centroid (the segment's midpoint / the point when degenerate).
+/// A uniform square: 0.5411; a thin strip: -> 0.5.
+[[nodiscard]] double patch_friction_scale(const std::vector<Eigen::Vector2d>& polygon_m,
+                                          Eigen::Vector2d* centroid_m = nullptr);
 
 /// A PROBLEM.json file (schema in docs/stability-problem.md) with its settings (the file's
 /// friction_edges; the other settings keep their defaults).
