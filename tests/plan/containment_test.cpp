@@ -213,45 +213,60 @@ Operation random_operation(Rng& rng) {
   return op;
 }
 
+// Counts of the stable(q_a) => stable(q_b) property tests.
+struct ImplicationCounts {
+  int pairs = 0, a_stable = 0, b_only = 0, failures = 0;
+};
+
+// One random mass and operation for the contained pair (q_a, q_b); false when q_a is stable and
+// q_b, which contains it, is not.
+::testing::AssertionResult implication_holds(Rng& rng, const RandomPair& pair,
+                                             const std::vector<BoxFace>& faces,
+                                             const StabilitySettings& settings,
+                                             StabilityWorkspace& ws, ImplicationCounts& counts) {
+  const ObjectMass mass{rng.uniform(0.2, 2.0),
+                        Eigen::Vector3d(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1),
+                                        rng.uniform(-0.05, 0.05)),
+                        9.81};
+  const Operation op = random_operation(rng);
+  const StabilityProblem pa = random_problem_for(rng, pair.a, faces, mass, op);
+  const StabilityProblem pb = random_problem_for(rng, pair.b, faces, mass, op);
+  const StabilityResult ra = check_stability(pa, settings, ws);
+  const StabilityResult rb = check_stability(pb, settings, ws);
+  ++counts.pairs;
+  if (ra.status == StabilityStatus::numerical_failure ||
+      rb.status == StabilityStatus::numerical_failure) {
+    ++counts.failures;
+    return ::testing::AssertionSuccess();
+  }
+  if (ra.stable()) {
+    ++counts.a_stable;
+    if (!rb.stable()) return ::testing::AssertionFailure() << "q_a stable, q_b (containing it) not";
+  } else if (rb.stable()) {
+    ++counts.b_only;
+  }
+  return ::testing::AssertionSuccess();
+}
+
 // Def. 1 soundness with the real check: stable(q_a) => stable(q_b), on >= 10,000 pairs.
 TEST(ContainmentTest, PropertyContainedPairsKeepStability) {
   Rng rng(20261212);
   const std::vector<BoxFace> faces = synthetic_box_faces(0.3, 0.2, 0.1);
   StabilityWorkspace ws(32, 8);
   const StabilitySettings settings;
-  int pairs = 0, a_stable = 0, b_only = 0, failures = 0;
+  ImplicationCounts counts;
   for (int trial = 0; trial < 12000; ++trial) {
     const RandomPair pair = random_contained_pair(rng, faces);
     ASSERT_TRUE(is_contained(pair.a, pair.b)) << "trial " << trial;
-    const ObjectMass mass{rng.uniform(0.2, 2.0),
-                          Eigen::Vector3d(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1),
-                                          rng.uniform(-0.05, 0.05)),
-                          9.81};
-    const Operation op = random_operation(rng);
-    const StabilityProblem pa = random_problem_for(rng, pair.a, faces, mass, op);
-    const StabilityProblem pb = random_problem_for(rng, pair.b, faces, mass, op);
-    const StabilityResult ra = check_stability(pa, settings, ws);
-    const StabilityResult rb = check_stability(pb, settings, ws);
-    ++pairs;
-    if (ra.status == StabilityStatus::numerical_failure ||
-        rb.status == StabilityStatus::numerical_failure) {
-      ++failures;
-      continue;
-    }
-    if (ra.stable()) {
-      ++a_stable;
-      ASSERT_TRUE(rb.stable()) << "trial " << trial << ": q_a stable, q_b (containing it) not";
-    } else if (rb.stable()) {
-      ++b_only;
-    }
+    ASSERT_TRUE(implication_holds(rng, pair, faces, settings, ws, counts)) << "trial " << trial;
   }
-  EXPECT_GE(pairs, 10000);
+  EXPECT_GE(counts.pairs, 10000);
   // The test must exercise both sides of the implication.
-  EXPECT_GE(a_stable, 1000) << "stable q_a cases";
-  EXPECT_GE(b_only, 500) << "cases where only the container is stable";
-  EXPECT_LE(failures, pairs / 100);
-  std::printf("pairs %d, a stable %d, only b stable %d, failures %d\n", pairs, a_stable, b_only,
-              failures);
+  EXPECT_GE(counts.a_stable, 1000) << "stable q_a cases";
+  EXPECT_GE(counts.b_only, 500) << "cases where only the container is stable";
+  EXPECT_LE(counts.failures, counts.pairs / 100);
+  std::printf("pairs %d, a stable %d, only b stable %d, failures %d\n", counts.pairs,
+              counts.a_stable, counts.b_only, counts.failures);
 }
 
 ContactProfile simple_profile() {
@@ -617,7 +632,8 @@ TEST(ContainmentPatchFriction, PropertyEqualRegionPairsKeepStability) {
   const std::vector<BoxFace> faces = synthetic_box_faces(0.3, 0.2, 0.1);
   StabilityWorkspace ws(32, 8);
   const StabilitySettings settings = patch_stability();
-  int pairs = 0, a_stable = 0, b_only = 0, failures = 0, rejected_subsets = 0;
+  ImplicationCounts counts;
+  int rejected_subsets = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     RandomPair pair = random_contained_pair(rng, faces);
     // Under the rule a subset region is not contained ...
@@ -627,32 +643,12 @@ TEST(ContainmentPatchFriction, PropertyEqualRegionPairsKeepStability) {
       for (const EnvironmentContact& eb : pair.b.environment)
         if (eb.object_face == ea.object_face) ea.region_face_m = eb.region_face_m;
     ASSERT_TRUE(is_contained(pair.a, pair.b, patch_containment())) << "trial " << trial;
-    const ObjectMass mass{rng.uniform(0.2, 2.0),
-                          Eigen::Vector3d(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1),
-                                          rng.uniform(-0.05, 0.05)),
-                          9.81};
-    const Operation op = random_operation(rng);
-    const StabilityProblem pa = random_problem_for(rng, pair.a, faces, mass, op);
-    const StabilityProblem pb = random_problem_for(rng, pair.b, faces, mass, op);
-    const StabilityResult ra = check_stability(pa, settings, ws);
-    const StabilityResult rb = check_stability(pb, settings, ws);
-    ++pairs;
-    if (ra.status == StabilityStatus::numerical_failure ||
-        rb.status == StabilityStatus::numerical_failure) {
-      ++failures;
-      continue;
-    }
-    if (ra.stable()) {
-      ++a_stable;
-      ASSERT_TRUE(rb.stable()) << "trial " << trial << ": q_a stable, q_b (containing it) not";
-    } else if (rb.stable()) {
-      ++b_only;
-    }
+    ASSERT_TRUE(implication_holds(rng, pair, faces, settings, ws, counts)) << "trial " << trial;
   }
-  EXPECT_GE(a_stable, 200);
-  EXPECT_GE(b_only, 50);
+  EXPECT_GE(counts.a_stable, 200);
+  EXPECT_GE(counts.b_only, 50);
   EXPECT_GE(rejected_subsets, 1000);
-  EXPECT_LE(failures, pairs / 100);
+  EXPECT_LE(counts.failures, counts.pairs / 100);
 }
 
 // The graph under the rule equals the pairwise rule on every pair (and is sparser than Def. 1).
