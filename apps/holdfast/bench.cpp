@@ -45,6 +45,7 @@ struct MethodFigures {
   long long solves = 0;
   long long activated = 0;
   long long blocked = 0;
+  long long fewest_solves = -1;  // the fewest any pick order could need (containment only)
 };
 
 struct Row {
@@ -188,6 +189,7 @@ Row run_row(const Scene& scene, const RobotModel& robot, const std::string& task
     settings.stability = scene.settings.stability;
     settings.find_stable.method = method;
     settings.find_stable.seed = seed;
+    settings.measure_fewest_solves = method == FindStableMethod::containment;
     std::vector<double> graph_s, containment_s, search_s;
     SearchResult proposed, baseline;
     for (int r = 0; r < repeat; ++r) {
@@ -199,6 +201,7 @@ Row run_row(const Scene& scene, const RobotModel& robot, const std::string& task
       figures.solves = result.stats.solves;
       figures.activated = result.stats.activated;
       figures.blocked = result.stats.blocked;
+      figures.fewest_solves = result.stats.fewest_solves;
       proposed = result.proposed;
       baseline = result.baseline;
     }
@@ -252,6 +255,7 @@ nlohmann::json row_json(const Row& row) {
         {"solves", row.containment.solves},
         {"activated", row.containment.activated},
         {"blocked", row.containment.blocked},
+        {"fewest_solves", row.containment.fewest_solves},
         {"containment_graph_s", row.containment.containment_graph_s}}},
       {"solve_ratio", row.containment.solves > 0
                           ? static_cast<double>(row.naive.solves) / row.containment.solves
@@ -283,15 +287,23 @@ std::string markdown(const std::vector<Row>& rows, const std::string& machine, i
   }
   md << "\n**Table II: building the operation graph (s), stability solves, total planning (s)**\n\n"
      << "| task | candidates | Plan-N graph | Plan-N solves | Plan-Cont graph | Plan-Cont solves |"
-        " solve ratio | total planning |\n|---|---|---|---|---|---|---|---|\n";
+        " solve ratio | fewest possible (ratio) | total planning |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  auto ratio = [](long long naive, long long solves) {
+    return solves > 0 ? double(naive) / double(solves) : 0.0;
+  };
   for (const Row& r : rows) {
-    std::snprintf(cell, sizeof(cell), "| %s | %d | %.4f | %lld | %.4f | %lld | %.1f | %.3f |\n",
+    std::snprintf(cell, sizeof(cell),
+                  "| %s | %d | %.4f | %lld | %.4f | %lld | %.1f | %lld (%.1f) | %.3f |\n",
                   r.task.c_str(), r.candidates, r.naive.graph_s, r.naive.solves,
                   r.containment.graph_s, r.containment.solves,
-                  r.containment.solves > 0 ? double(r.naive.solves) / r.containment.solves : 0.0,
-                  r.total_planning_s);
+                  ratio(r.naive.solves, r.containment.solves), r.containment.fewest_solves,
+                  ratio(r.naive.solves, r.containment.fewest_solves), r.total_planning_s);
     md << cell;
   }
+  md << "\n\"Fewest possible\": the solves an oracle pick order would need (one per minimal "
+        "stable and per maximal unstable class of each column; no pick order can do with fewer), "
+        "and the solve ratio it would reach.\n";
   md << "\n**Table III: building the containment graph (s)**\n\n"
      << "| task | candidates | containment graph | share of Plan-Cont graph building |\n"
         "|---|---|---|---|\n";

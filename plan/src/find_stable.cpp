@@ -247,6 +247,38 @@ StableSet find_stable_configs(int n, const VerdictFn& verdict, const Containment
   return result;
 }
 
+NodeSet deciding_candidates(const NodeSet& stable, const ContainmentGraph& graph,
+                            const NodeSet* accessible) {
+  const int n = graph.size();
+  check_size("the stable set", n, stable.size());
+  if (accessible != nullptr) check_size("the accessibility mask", n, accessible->size());
+  NodeSet deciding(n), unstable(n), relatives(n), reverse(n);
+  if (accessible != nullptr) {
+    unstable = *accessible;
+  } else {
+    unstable.fill();
+  }
+  unstable.subtract(stable);
+  // Minimal stable classes: every stable candidate q contains is contained in q as well (its
+  // class), and q is the class's lowest index.
+  stable.for_each([&](int q) {
+    graph.contained_in(q, stable, relatives);
+    if (relatives.first() != q) return;
+    graph.containers_of(q, reverse);
+    relatives.subtract(reverse);
+    if (!relatives.any()) deciding.set(q);
+  });
+  // Maximal unstable classes, symmetrically.
+  unstable.for_each([&](int q) {
+    graph.containers_of(q, unstable, relatives);
+    if (relatives.first() != q) return;
+    graph.contained_in(q, reverse);
+    relatives.subtract(reverse);
+    if (!relatives.any()) deciding.set(q);
+  });
+  return deciding;
+}
+
 std::vector<StableSet> find_stable_columns(int n, int m, const OperationVerdictFn& verdict,
                                            const ContainmentGraph* graph,
                                            const std::vector<NodeSet>& accessible_per_operation,

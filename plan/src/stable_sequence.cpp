@@ -72,16 +72,18 @@ StableSequence plan_stable_sequence(const std::vector<Candidate>& candidates,
   stats.operations = m;
   const std::vector<NodeSet> accessible = access_per_operation(access, n, m);
 
-  const auto graph_start = std::chrono::steady_clock::now();
+  // Def. 1 depends on the friction model (the patch model needs equal regions).
+  ContainmentSettings containment_settings = settings.containment;
+  containment_settings.friction_model = settings.stability.friction_model;
   ContainmentGraph containment;
   const bool use_containment = settings.find_stable.method == FindStableMethod::containment;
+  if (!use_containment && settings.measure_fewest_solves) {
+    containment = ContainmentGraph::build(candidates, containment_settings);  // not timed
+  }
+  const auto graph_start = std::chrono::steady_clock::now();
   if (use_containment) {
-    const auto start = std::chrono::steady_clock::now();
-    // Def. 1 depends on the friction model (the patch model needs equal regions).
-    ContainmentSettings containment_settings = settings.containment;
-    containment_settings.friction_model = settings.stability.friction_model;
     containment = ContainmentGraph::build(candidates, containment_settings);  // Alg. 3 line 2
-    stats.containment_graph_s = seconds_since(start);
+    stats.containment_graph_s = seconds_since(graph_start);
   }
 
   // BuildOperationGraph lines 2-3: one column of stable, accessible candidates per operation.
@@ -106,6 +108,16 @@ StableSequence plan_stable_sequence(const std::vector<Candidate>& candidates,
   // Lines 4-10: the links are implicit (operation_graph.hpp); building means grouping the keys.
   OperationGraph graph(candidates, q0, std::move(column_indices));
   stats.graph_s = seconds_since(graph_start);
+  if (settings.measure_fewest_solves) {  // after the clock: a yardstick, not planning
+    stats.fewest_solves = 0;
+    for (int op = 0; op < m; ++op) {
+      const NodeSet* access =
+          accessible.empty() ? nullptr : &accessible[static_cast<std::size_t>(op)];
+      stats.fewest_solves +=
+          deciding_candidates(columns[static_cast<std::size_t>(op)].stable, containment, access)
+              .count();
+    }
+  }
 
   const auto search_start = std::chrono::steady_clock::now();
   SearchResult proposed = graph.search();  // Alg. 1 line 3

@@ -38,6 +38,10 @@ TEST(Bench, PrintsTheThreeTablesAndWritesJsonRows) {
   EXPECT_LE(row.at("containment").at("solves").get<long long>(),
             row.at("naive").at("solves").get<long long>());
   EXPECT_TRUE(row.at("methods_agree").get<bool>());
+  // No pick order beats the oracle's count, and it is measured (> 0 on a non-empty task).
+  const long long fewest = row.at("containment").at("fewest_solves").get<long long>();
+  EXPECT_GT(fewest, 0);
+  EXPECT_LE(fewest, row.at("containment").at("solves").get<long long>());
   if (!row.at("proposed_changes").is_null()) {
     EXPECT_LE(row["proposed_changes"].get<int>(), row.at("baseline_changes").get<int>());
   }

@@ -153,6 +153,94 @@ TEST(FindStableTest, MiddleBisectsAChain) {
   }
 }
 
+// deciding_candidates on a chain with a threshold: the lowest stable link and the highest
+// unstable one.
+TEST(FindStableTest, TwoCandidatesDecideAChain) {
+  std::vector<ContactProfile> chain;
+  for (int i = 0; i < 16; ++i) {
+    ContactProfile p;
+    EnvironmentContact e;
+    e.object_face = 5;
+    const double hi = 0.01 * (i + 1);
+    e.region_face_m = {{0, 0}, {hi, 0}, {hi, 0.1}, {0, 0.1}};
+    p.environment = {e};
+    chain.push_back(p);
+  }
+  chain.push_back(chain[3]);  // 16: equivalent to 3
+  const ContainmentGraph graph = ContainmentGraph::build(chain);
+  for (int threshold : {0, 3, 4, 9, 16}) {
+    NodeSet stable(17);
+    for (int q = 0; q < 16; ++q) {
+      if (q >= threshold) stable.set(q);
+    }
+    if (stable.test(3)) stable.set(16);
+    std::vector<int> expected;
+    if (threshold > 0) expected.push_back(threshold - 1);  // the highest unstable
+    if (threshold < 16) expected.push_back(threshold);      // the lowest stable
+    EXPECT_EQ(deciding_candidates(stable, graph, nullptr).indices(), expected)
+        << "threshold " << threshold;
+  }
+  // Without 0-5 accessible, the lowest unstable is the lowest accessible one.
+  NodeSet access(17);
+  access.set_range(6, 17);
+  NodeSet stable(17);
+  stable.set_range(10, 16);
+  EXPECT_EQ(deciding_candidates(stable, graph, &access).indices(), (std::vector<int>{9, 10}));
+}
+
+// On the board, for random operations: no strategy solves fewer than deciding_candidates, and
+// the verdicts of those alone decide the column through Properties 1 and 2.
+TEST(FindStableTest, DecidingCandidatesBoundEveryPickOrderAndDecideTheColumn) {
+  const SyntheticBoard board = small_board();
+  const int n = static_cast<int>(board.candidates.size());
+  const ContainmentGraph graph = ContainmentGraph::build(board.candidates);
+  const std::vector<Operation> ops = random_operations(5, 8);
+  const OperationVerdictFn verdict = make_stability_verdict(
+      board.candidates, board.faces, board.mass, ops, StabilitySettings{});
+  FindStableSettings naive;
+  naive.method = FindStableMethod::naive;
+  const std::vector<StableSet> truth = find_stable_columns(n, 8, verdict, &graph, {}, naive);
+  long long fewest = 0, walk_solves = 0;
+  for (const Strategy& s : kStrategies) {
+    FindStableSettings settings;
+    settings.method = s.method;
+    settings.pick = s.pick;
+    settings.seed = s.seed;
+    const std::vector<StableSet> columns = find_stable_columns(n, 8, verdict, &graph, {}, settings);
+    for (int op = 0; op < 8; ++op) {
+      const NodeSet& stable = truth[static_cast<std::size_t>(op)].stable;
+      const NodeSet deciding = deciding_candidates(stable, graph, nullptr);
+      EXPECT_GE(columns[static_cast<std::size_t>(op)].solves, deciding.count())
+          << to_string(s.pick) << " operation " << op;
+      if (s.method == FindStableMethod::naive) {
+        fewest += deciding.count();
+        // Properties 1 and 2 from the deciding verdicts alone.
+        NodeSet decided_stable(n), decided_unstable(n), relatives(n);
+        deciding.for_each([&](int q) {
+          if (stable.test(q)) {
+            graph.containers_of(q, relatives);
+            decided_stable |= relatives;
+          } else {
+            graph.contained_in(q, relatives);
+            decided_unstable |= relatives;
+          }
+        });
+        NodeSet unstable(n);
+        unstable.fill();
+        unstable.subtract(stable);
+        EXPECT_EQ(decided_stable, stable) << "operation " << op;
+        EXPECT_EQ(decided_unstable, unstable) << "operation " << op;
+      }
+      if (s.method == FindStableMethod::containment && s.pick == PickOrder::walk && s.seed == 1) {
+        walk_solves += columns[static_cast<std::size_t>(op)].solves;
+      }
+    }
+  }
+  EXPECT_GT(fewest, 8);  // the columns are not trivial
+  std::printf("board, 8 random operations: fewest possible %lld solves, walk %lld\n", fewest,
+              walk_solves);
+}
+
 TEST(FindStableTest, FailedSolvesPropagateNothing) {
   std::vector<ContactProfile> chain;
   for (int i = 0; i < 8; ++i) {

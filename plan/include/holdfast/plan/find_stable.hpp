@@ -82,6 +82,17 @@ struct FindStableWorkspace {
                                             const FindStableSettings& settings,
                                             FindStableWorkspace& workspace);
 
+/// The fewest candidates whose verdicts decide a whole column, given its truth `stable` (a
+/// subset of `accessible`; nullptr = all accessible): one per class of mutually contained
+/// candidates among the minimal stable ones and one per class among the maximal unstable ones
+/// (the class's lowest index). Nothing decides those without a solve (no stable candidate lies
+/// strictly below a minimal stable one, Property 1; no unstable one strictly above a maximal
+/// unstable one, Property 2), and their verdicts decide every other candidate: count() is the
+/// fewest solves ANY pick order of Alg. 3 needs, which an oracle order reaches. A yardstick for
+/// pick orders (holdfast bench), not part of planning. O(n^2/64).
+[[nodiscard]] NodeSet deciding_candidates(const NodeSet& stable, const ContainmentGraph& graph,
+                                          const NodeSet* accessible);
+
 /// Stability of (candidate, operation).
 using OperationVerdictFn = std::function<Verdict(int candidate, int operation)>;
 

@@ -22,6 +22,9 @@ struct StableSequenceSettings {
   FindStableSettings find_stable;  ///< naive (Alg. 2) or containment (Alg. 3), pick order
   StabilitySettings stability;
   ContainmentSettings containment;
+  /// Also count the fewest solves any pick order could have needed (deciding_candidates per
+  /// column; builds the containment graph for the naive method too). For benchmarks.
+  bool measure_fewest_solves = false;
 };
 
 /// What building and searching the operation graph cost.
@@ -36,6 +39,7 @@ struct StableSequenceStats {
   long long activated = 0;           ///< decided stable by Property 1
   long long blocked = 0;             ///< decided unstable by Property 2
   long long failures = 0;            ///< numerical failures
+  long long fewest_solves = -1;      ///< deciding_candidates over the columns (-1: not measured)
 };
 
 struct StableSequence {
