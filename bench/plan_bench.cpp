@@ -1,5 +1,5 @@
 // Total planning time (plan_task, Alg. 1: sampling + operation graph + search + every
-// configuration change's arm motions) for the four example tasks at the fine (~1172) size, with
+// configuration change's arm motions) for the example tasks at the fine (~1172) size, with
 // the per-stage split as counters (seconds), and the plan's figures (candidates, changes,
 // removed links, motions). The target is <= 2 s per task on this machine; the paper
 // reports 115-138 s total planning. Speed is reported here, never asserted in tests.
@@ -19,7 +19,7 @@ namespace {
 
 using namespace holdfast;
 
-const char* const kTasks[] = {"rectangle_cut", "stool", "chair_assembly", "wave_cut"};
+const char* const kTasks[] = {"rectangle_cut", "stool", "chair_assembly", "wave_cut", "stool_on_stand"};
 
 double stage_s(const PlanStatistics& stats, const char* stage) {
   double seconds = 0.0;
@@ -59,7 +59,7 @@ void BM_PlanTask(benchmark::State& state) {
 }
 // Arguments: task index, threads.
 BENCHMARK(BM_PlanTask)
-    ->ArgsProduct({{0, 1, 2, 3}, {2}})
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {2}})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();

@@ -19,13 +19,16 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <exception>
 #include <functional>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <optional>
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,6 +39,7 @@
 #include "holdfast/plan/stability.hpp"
 
 namespace holdfast {
+
 
 const char* to_string(ConfigChangeStatus status) {
   switch (status) {
@@ -86,9 +90,42 @@ void validate(const ManipulationSettings& s) {
           "> 0");
 }
 
+std::optional<PlacementCache::Entry> PlacementCache::find(const std::vector<double>& key) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = entries_.find(key);
+  if (it == entries_.end()) return std::nullopt;
+  return it->second;
+}
+
+void PlacementCache::insert(const std::vector<double>& key, Entry entry) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  entries_.emplace(key, std::move(entry));  // a concurrent equal computation: either is the same
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Key entries of a pose (its 3x4 matrix).
+void append_pose(const Pose& T, std::vector<double>& key) {
+  for (int c = 0; c < 4; ++c) {
+    for (int r = 0; r < 3; ++r) key.push_back(T.matrix()(r, c));
+  }
+}
+
+// A seed from the bits of a key (FNV-1a over the doubles, then splitmix).
+std::uint64_t key_seed(const std::vector<double>& key) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (double v : key) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof(bits));
+    for (int b = 0; b < 8; ++b) {
+      h ^= (bits >> (8 * b)) & 0xffULL;
+      h *= 0x100000001b3ULL;
+    }
+  }
+  return h;
+}
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kSameJointsRad = 1e-9;
@@ -262,6 +299,54 @@ class Planner {
   // path is found or a waypoint does not rest. A long slide can change arms on the way.
   std::optional<std::vector<Pose>> slide_waypoints(const Pose& T_a, const Pose& T_b, int extra) {
     if (!slidable(T_a, T_b)) return std::nullopt;
+    std::vector<double> key{1.0, static_cast<double>(extra)};
+    append_pose(T_a, key);
+    append_pose(T_b, key);
+    append_settings(key);
+    return cached(key, [&]() { return compute_slide_waypoints(T_a, T_b, extra, key_seed(key)); });
+  }
+
+  // The settings the placement-only results depend on (PlacementCache keys).
+  void append_settings(std::vector<double>& key) const {
+    const SlidePathSettings& p = s_.slide_path;
+    for (double v : {static_cast<double>(p.max_checks), p.planning_time_s, p.bounds_margin_m,
+                     p.yaw_weight_m_per_rad, p.range_m, p.check_step_m,
+                     static_cast<double>(p.simplify_rounds), static_cast<double>(p.seed),
+                     s_.slide_end_zone_m, s_.slide_leg_max_m, s_.slide_leg_max_rad, s_.overhang_step_m,
+                     s_.overhang_max_m, static_cast<double>(s_.stability.friction_edges)}) {
+      key.push_back(v);
+    }
+    for (int j = 0; j < ArmChain::kDof; ++j) key.push_back(s_.park_left[j]);
+    for (int j = 0; j < ArmChain::kDof; ++j) key.push_back(s_.park_right[j]);
+  }
+
+  // A placement-only result from the context's cache, or computed (and cached); its gravity
+  // checks are counted either way, so the counts do not depend on which change came first.
+  std::optional<std::vector<Pose>> cached(const std::vector<double>& key,
+                                          const std::function<std::optional<std::vector<Pose>>()>& compute) {
+    if (ctx_.placement_cache) {
+      if (const auto hit = ctx_.placement_cache->find(key)) {
+        result_.stability_solves += hit->stability_solves;
+        if (!hit->found) return std::nullopt;
+        return hit->poses;
+      }
+    }
+    const long long solves_before = result_.stability_solves;
+    std::optional<std::vector<Pose>> out = compute();
+    if (ctx_.placement_cache) {
+      PlacementCache::Entry entry;
+      entry.found = out.has_value();
+      if (out) entry.poses = *out;
+      entry.stability_solves = result_.stability_solves - solves_before;
+      ctx_.placement_cache->insert(key, std::move(entry));
+    }
+    return out;
+  }
+
+  // slide_waypoints without the cache; the path's seed comes from its end poses (and
+  // slide_path.seed), not from the change, so it is the same for every change that needs it.
+  std::optional<std::vector<Pose>> compute_slide_waypoints(const Pose& T_a, const Pose& T_b, int extra,
+                                                           std::uint64_t seed) {
     const double w = s_.slide_path.yaw_weight_m_per_rad;
     const auto scaled_distance = [w](const Pose& x, const Pose& y) {
       const double dp = (x.translation() - y.translation()).norm();
@@ -275,7 +360,7 @@ class Planner {
              stable(env, {}, T);
     };
     SlidePathSettings ps = s_.slide_path;
-    ps.seed = mix_seed(s_.motion.seed, 0x511DEULL + static_cast<std::uint64_t>(extra));
+    ps.seed = mix_seed(seed, 0x511DEULL + static_cast<std::uint64_t>(extra));
     const SlidePathResult path = plan_slide_path(T_a, T_b, -gravity_world_, valid, ps);
     if (!path.found) return std::nullopt;
     std::vector<Pose> out;
@@ -301,6 +386,16 @@ class Planner {
   // its fingers clear there too). The nearest slide per site, nearest first, at most `count`
   // (distinct by 1 cm).
   std::vector<Pose> overhang_placements(const Pose& T_rest, const Pose* T_other, int count) {
+    std::vector<double> key{2.0, static_cast<double>(count), T_other ? 1.0 : 0.0};
+    append_pose(T_rest, key);
+    if (T_other) append_pose(*T_other, key);
+    append_settings(key);
+    return *cached(key, [&]() {
+      return std::optional<std::vector<Pose>>(compute_overhang_placements(T_rest, T_other, count));
+    });
+  }
+
+  std::vector<Pose> compute_overhang_placements(const Pose& T_rest, const Pose* T_other, int count) {
     struct Found {
       double distance_m;
       Pose T;
@@ -395,8 +490,23 @@ class Planner {
     if (!failure_) failure_ = Failure{status, std::move(message)};
   }
 
+  // A tip position no joint values reach: farther from the first joint's origin (fixed in the
+  // world) than the chain's length, the sum of the distances between consecutive joint origins
+  // and from the last one to the tip (each fixed in one link: the same at every q; triangle
+  // inequality), plus a margin far above the IK tolerance. IK cannot solve it: skipped.
+  bool out_of_reach(Arm arm, const Pose& T_world_tip) const {
+    const ArmChain& ch = chain(arm);
+    double length_m = ch.T_post.translation().norm();
+    for (int k = 1; k < ArmChain::kDof; ++k) length_m += ch.T_pre[static_cast<std::size_t>(k)].translation().norm();
+    return (T_world_tip.translation() - ch.T_pre[0].translation()).norm() > length_m + 1e-3;
+  }
+
   std::optional<ArmVector> ik(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
                               bool allow_restarts) {
+    if (out_of_reach(arm, T_world_tip)) {
+      ++ik_calls_;  // the seed counter as if it had been solved (and failed)
+      return std::nullopt;
+    }
     IkSettings ik;
     ik.seed = mix_seed(s_.motion.seed ^ 0x1CEULL, ik_calls_++);
     ik.max_restarts = allow_restarts ? s_.ik_attempts - 1 : 0;
@@ -1289,6 +1399,10 @@ class Planner {
   // frames (plan_check's match tolerance, 1e-6), so each arm's tip error must be far below it.
   std::optional<ArmVector> ik_tight(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
                                     bool allow_restarts) {
+    if (out_of_reach(arm, T_world_tip)) {
+      ++ik_calls_;  // the seed counter as if it had been solved (and failed)
+      return std::nullopt;
+    }
     IkSettings ik;
     ik.seed = mix_seed(s_.motion.seed ^ 0xD0A1ULL, ik_calls_++);
     ik.max_restarts = allow_restarts ? s_.ik_attempts - 1 : 0;
@@ -1622,7 +1736,29 @@ class Planner {
       state_ = saved_state;
       result_.steps.resize(saved_steps);
       result_.motions = saved_motions;
-      if (change_contacts(mid, "before the " + label)) {
+      // The carry itself first (stability, IK and collisions at every sample need only the
+      // grasping joints), from the state the contact change would leave: no transits for a
+      // pair whose carry fails at every lift height.
+      bool carries = false;
+      set_contacts_done(mid);
+      const State grasped_probe = state_;
+      for (const double factor : {1.0, 2.0, 4.0}) {
+        failure_.reset();
+        state_ = grasped_probe;
+        result_.steps.resize(saved_steps);
+        if (dual_carry(o, to, factor * s_.lift_height_m,
+                       label + " (lift " + std::to_string(factor * s_.lift_height_m) + " m)")) {
+          carries = true;
+          break;
+        }
+        if (!first) first = failure_;
+        if (failure_->status != ConfigChangeStatus::motion_failed) break;  // not a collision
+      }
+      state_ = saved_state;
+      result_.steps.resize(saved_steps);
+      result_.motions = saved_motions;
+      failure_.reset();
+      if (carries && change_contacts(mid, "before the " + label)) {
         const std::size_t before_carry = result_.steps.size();
         const State grasped = state_;
         for (const double factor : {1.0, 2.0, 4.0}) {  // a higher lift when the carry collides
@@ -1647,6 +1783,49 @@ class Planner {
     failure_ = first;
     if (!failure_) failure_ = Failure{ConfigChangeStatus::motion_failed, "two-arm carry failed"};
     return false;
+  }
+
+  // The state change_contacts(mid) leaves when it succeeds: each arm at its target joints,
+  // jaws and contact (make() and a transit to free joints end exactly there).
+  void set_contacts_done(const std::array<ArmTarget, 2>& mid) {
+    for (std::size_t a = 0; a < 2; ++a) {
+      state_.q[a] = mid[a].q;
+      state_.gripper[a] = mid[a].gripper;
+      state_.contact[a] = mid[a].contact;
+    }
+  }
+
+  // A necessary condition of the transfer by `o`, checked before the contact change (whose
+  // transits are the expensive part): from the state that change would leave, the slide plans
+  // (slide(): stable at every sample, continuous IK, collision-free), or the lift and lower
+  // segments of a carry are collision-free (carry() checks the same segments with the same
+  // robot state). The carry between them and the final checks are left to carry(). Nothing is
+  // kept: the state, steps and motions are restored; on failure failure_ says why.
+  bool transfer_precheck(const TransferOption& o, const std::array<ArmTarget, 2>& mid,
+                         const std::optional<std::vector<ArmVector>>& lift,
+                         const std::optional<std::vector<ArmVector>>& lower, const Candidate& to) {
+    const State saved_state = state_;
+    const std::size_t saved_steps = result_.steps.size();
+    const int saved_motions = result_.motions;
+    set_contacts_done(mid);
+    bool ok = true;
+    const std::string what = std::string("transfer by ") + to_string(o.arm) + " arm with " +
+                             describe_contact(o.contact);
+    if (o.slide) {
+      TransferOption probe = o;
+      ok = slide(probe, to);
+    } else if (lift && lower) {
+      begin_step(StepKind::transfer, o.arm, {o.contact});
+      ok = straight_move(o.arm, *lift, true, o.arm, o.T_tip_object, what + " (lift)");
+      if (ok) {
+        state_.q[static_cast<std::size_t>(o.arm)] = lower->front();
+        ok = straight_move(o.arm, *lower, true, o.arm, o.T_tip_object, what + " (lower)");
+      }
+    }
+    state_ = saved_state;
+    result_.steps.resize(saved_steps);
+    result_.motions = saved_motions;
+    return ok;
   }
 
   bool transfer(const Candidate& from, const Candidate& to, const std::array<ArmTarget, 2>& target) {
@@ -1710,6 +1889,12 @@ class Planner {
         mid[static_cast<std::size_t>(other)] =
             ArmTarget{std::nullopt, state_.q[static_cast<std::size_t>(other)],
                       state_.gripper[static_cast<std::size_t>(other)]};
+      }
+      // The object's own motion first, from the state the contact change would leave (cheap
+      // failures before any transit): the slide, or the lift and lower segments of a carry.
+      if (!transfer_precheck(o, mid, lift, lower, to)) {
+        last = failure_;
+        continue;
       }
       // A grasp of `from` kept as it is keeps its contact struct (and joints).
       if (!change_contacts(mid, "before the transfer by " + label) ||
@@ -1913,32 +2098,132 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
     for (const Pose& Tb : near_b)
       routes.push_back({{resting_at(Ta, from, to, settings), resting_at(Tb, from, to, settings)}, &overhang_leg});
   for (Route& route : routes) {
-    std::vector<Candidate>& mids = route.mids;
-    for (Candidate& m : mids) {
+    for (Candidate& m : route.mids) {
       m.profile.gravity_dir_object = m.T_world_object.linear().transpose() *
                                      context.environment.gravity_world_m_s2().normalized();
     }
-    ConfigChangeResult out;
+  }
+  // Legs already planned by this thread (routes share legs, e.g. from -> the same overhang
+  // placement): a leg is a deterministic function of its end configurations and settings, so
+  // its result is reused, not planned again.
+  struct PlannedLeg {
+    const Candidate* from;  // `from`, `to` or a route's mid (the routes outlive the loop)
+    const Candidate* to;
+    const ManipulationSettings* settings;
+    ConfigChangeResult result;
+  };
+  const auto same_configuration = [](const Candidate& a, const Candidate& b) {
+    if (&a == &b) return true;
+    if (a.T_world_object.matrix() != b.T_world_object.matrix() || a.q_left != b.q_left ||
+        a.q_right != b.q_right || a.gripper_left_m != b.gripper_left_m ||
+        a.gripper_right_m != b.gripper_right_m || a.profile.robot.size() != b.profile.robot.size() ||
+        a.profile.environment.size() != b.profile.environment.size()) {
+      return false;
+    }
+    for (std::size_t i = 0; i < a.profile.robot.size(); ++i) {
+      const RobotContact& x = a.profile.robot[i];
+      const RobotContact& y = b.profile.robot[i];
+      if (x.arm != y.arm || x.kind != y.kind || x.site != y.site) return false;
+    }
+    return a.profile.environment.empty();  // resting_at's configurations have none
+  };
+  // One route: its legs in order until one fails. `why` gets the failure.
+  struct RouteOutcome {
+    bool done = false;
+    bool ok = false;
+    ConfigChangeResult result;
+    std::string why;
+  };
+  const auto plan_route = [&](const Route& route, std::vector<PlannedLeg>& planned_legs, RouteOutcome& outcome) {
+    const std::vector<Candidate>& mids = route.mids;
+    ConfigChangeResult& out = outcome.result;
     out.status = ConfigChangeStatus::planned;
-    std::string first_failure;
     const Candidate* leg_from = &from;
     bool ok = true;
     for (std::size_t k = 0; k <= mids.size() && ok; ++k) {
       const Candidate& leg_to = k < mids.size() ? mids[k] : to;
-      const ConfigChangeResult leg = plan_configuration_change(context, *leg_from, leg_to, *route.legs);
-      out.stability_solves += leg.stability_solves;
-      ok = leg.ok();
-      if (!ok) {
-        first_failure = "leg " + std::to_string(k + 1) + " of " + std::to_string(mids.size() + 1) + ": " +
-                        to_string(leg.status) + ": " + leg.message;
+      const ConfigChangeResult* leg = nullptr;
+      for (const PlannedLeg& known : planned_legs) {
+        if (known.settings == route.legs && same_configuration(*known.from, *leg_from) &&
+            same_configuration(*known.to, leg_to)) {
+          leg = &known.result;
+          break;
+        }
       }
-      out.steps.insert(out.steps.end(), leg.steps.begin(), leg.steps.end());
-      out.motions += leg.motions;
+      if (!leg) {
+        planned_legs.push_back(
+            {leg_from, &leg_to, route.legs, plan_configuration_change(context, *leg_from, leg_to, *route.legs)});
+        leg = &planned_legs.back().result;
+      }
+      out.stability_solves += leg->stability_solves;  // as if planned again (thread-independent)
+      ok = leg->ok();
+      if (!ok) {
+        outcome.why = "route 1 of " + std::to_string(routes.size()) + " (" + std::to_string(mids.size()) +
+                      " rest placement" + (mids.size() == 1 ? "" : "s") + "): leg " + std::to_string(k + 1) +
+                      " of " + std::to_string(mids.size() + 1) + ": " + to_string(leg->status) + ": " +
+                      leg->message;
+      }
+      out.steps.insert(out.steps.end(), leg->steps.begin(), leg->steps.end());
+      out.motions += leg->motions;
       leg_from = &leg_to;
     }
-    if (ok) return out;
-    if (why.empty()) why = "route 1 of " + std::to_string(routes.size()) + " (" + std::to_string(mids.size()) +
-                           " rest placement" + (mids.size() == 1 ? "" : "s") + "): " + first_failure;
+    outcome.ok = ok;
+    outcome.done = true;
+  };
+  // The routes in order, by this thread and (when plan_task has an idle worker) one borrowed
+  // thread; a route after the first one found to plan is not started. The result is the one of
+  // the sequential loop: the first route in order whose legs all plan, else route 1's failure.
+  std::vector<RouteOutcome> outcomes(routes.size());
+  std::atomic<std::size_t> next_route{0};
+  std::atomic<std::size_t> first_ok{routes.size()};
+  const auto work = [&]() {
+    std::vector<PlannedLeg> planned_legs;
+    for (;;) {
+      const std::size_t i = next_route.fetch_add(1);
+      if (i >= routes.size() || i > first_ok.load()) break;
+      plan_route(routes[i], planned_legs, outcomes[i]);
+      if (outcomes[i].ok) {
+        std::size_t best = first_ok.load();
+        while (i < best && !first_ok.compare_exchange_weak(best, i)) {
+        }
+      }
+    }
+  };
+  bool borrowed = false;
+  if (routes.size() > 1 && context.spare_threads) {
+    int spare = context.spare_threads->load();
+    while (spare > 0 && !context.spare_threads->compare_exchange_weak(spare, spare - 1)) {
+    }
+    borrowed = spare > 0;
+  }
+  if (borrowed) {
+    std::exception_ptr helper_error;
+    std::thread helper([&]() {
+      try {
+        work();
+      } catch (...) {
+        helper_error = std::current_exception();
+        next_route.store(routes.size());
+      }
+    });
+    try {
+      work();
+    } catch (...) {
+      next_route.store(routes.size());
+      helper.join();
+      context.spare_threads->fetch_add(1);
+      throw;
+    }
+    helper.join();
+    context.spare_threads->fetch_add(1);
+    if (helper_error) std::rethrow_exception(helper_error);
+  } else {
+    work();
+  }
+  for (RouteOutcome& outcome : outcomes) {
+    if (!outcome.done) break;
+    if (outcome.ok) return std::move(outcome.result);
+    if (why.empty()) why = outcome.why;
   }
   if (why.empty()) why = "no rest placement found";
   return std::nullopt;

@@ -156,12 +156,21 @@ void plan_changes(const MotionStageInputs& in, const std::vector<std::pair<int, 
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> finished{0};
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(std::max(1, in.threads)));
+  const int threads = std::max(1, std::min<int>(in.threads, static_cast<int>(pending.size())));
+  // Workers with no change left (and threads beyond the pending count) are lent to the changes
+  // still running (their rest-placement routes; manipulation.hpp): the results do not change.
+  std::atomic<int> spare{std::max(1, in.threads) - threads};
+  ManipulationContext context = in.context;
+  context.spare_threads = &spare;
 
   auto work = [&](int worker, bool report) {
     try {
       for (;;) {
         const std::size_t i = next.fetch_add(1);
-        if (i >= pending.size()) break;
+        if (i >= pending.size()) {
+          spare.fetch_add(1);
+          break;
+        }
         if (in.clock.expired()) continue;  // leave it undone: the budget ran out
         const auto [from, to] = pending[i];
         ManipulationSettings settings = in.settings;
@@ -179,7 +188,7 @@ void plan_changes(const MotionStageInputs& in, const std::vector<std::pair<int, 
         const Candidate& a =
             from == kStartNode ? in.q0 : in.candidates[static_cast<std::size_t>(from)];
         const Candidate& b = in.candidates[static_cast<std::size_t>(to)];
-        records[i].result = plan_configuration_change(in.context, a, b, settings);  // Alg. 1 l. 5
+        records[i].result = plan_configuration_change(context, a, b, settings);  // Alg. 1 l. 5
         done[i] = 1;
         const std::size_t n = finished.fetch_add(1) + 1;
         if (report && on_done) on_done(n);
@@ -189,7 +198,6 @@ void plan_changes(const MotionStageInputs& in, const std::vector<std::pair<int, 
       next.store(pending.size());
     }
   };
-  const int threads = std::max(1, std::min<int>(in.threads, static_cast<int>(pending.size())));
   std::vector<std::thread> helpers;
   for (int t = 1; t < threads; ++t) helpers.emplace_back(work, t, false);
   work(0, true);
@@ -438,10 +446,12 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
   // The sampler's collision rule, so that the candidates pass here as they passed there.
   const CollisionModel collision =
       make_manipulation_collision_model(robot, scene.object, scene.environment);
-  const ManipulationContext context{robot,         collision,
-                                    scene.object,  scene.environment,
-                                    sampled.sites, sampled.settings.gripper,
-                                    &q0.T_world_object};
+  PlacementCache placement_cache;  // placement-only sub-results shared by the changes
+  ManipulationContext context{robot,         collision,
+                              scene.object,  scene.environment,
+                              sampled.sites, sampled.settings.gripper,
+                              &q0.T_world_object};
+  context.placement_cache = &placement_cache;
   const MotionStageInputs motion_inputs{
       context, sampled.candidates, q0, options.manipulation, options.threads, motion_clock};
   std::map<std::pair<int, int>, ChangeRecord> memo;

@@ -6,6 +6,7 @@
 #include "holdfast/plan/manipulation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -388,6 +389,51 @@ TEST_P(ManipulationTest, DeterministicForTheSeed) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ManipulationTest, ::testing::Values("stool", "rectangle_cut"));
+
+// A change that goes through rest-placement routes plans them in parallel when plan_task lends
+// it an idle worker (ManipulationContext::spare_threads): the result is the sequential one,
+// step for step, and the borrowed thread is given back.
+TEST(ManipulationRoutes, ABorrowedThreadGivesTheSameChange) {
+  const SceneData& d = scene_data("stool");
+  const auto pairs = pairs_where(d, 3, 12, [](const Candidate& a, const Candidate& b) {
+    return !same_placement(a, b) && slidable(a, b);
+  });
+  ASSERT_FALSE(pairs.empty());
+  int with_routes = 0;
+  for (const auto& [i, j] : pairs) {
+    const Candidate& from = d.sampled.candidates[static_cast<std::size_t>(i)];
+    const Candidate& to = d.sampled.candidates[static_cast<std::size_t>(j)];
+    const ConfigChangeResult a = plan_configuration_change(context_of(d), from, to, test_settings());
+    // Only changes whose direct transfer failed and that had several routes to try.
+    const std::size_t at = a.message.find("via rest placements: route 1 of ");
+    const bool routes = a.status == ConfigChangeStatus::planned
+                            ? std::count_if(a.steps.begin(), a.steps.end(),
+                                            [](const TrajectoryStep& s) { return s.kind == StepKind::transfer; }) > 1
+                            : at != std::string::npos && a.message.compare(at + 32, 2, "1 ") != 0;
+    if (!routes) continue;
+    ++with_routes;
+    std::atomic<int> spare{1};
+    ManipulationContext lent = context_of(d);
+    lent.spare_threads = &spare;
+    const ConfigChangeResult b = plan_configuration_change(lent, from, to, test_settings());
+    EXPECT_EQ(spare.load(), 1) << i << " -> " << j;
+    ASSERT_EQ(to_string(a.status), std::string(to_string(b.status))) << i << " -> " << j;
+    EXPECT_EQ(a.message, b.message);
+    EXPECT_EQ(a.motions, b.motions);
+    EXPECT_EQ(a.stability_solves, b.stability_solves);
+    ASSERT_EQ(a.steps.size(), b.steps.size());
+    for (std::size_t k = 0; k < a.steps.size(); ++k) {
+      ASSERT_EQ(a.steps[k].points.size(), b.steps[k].points.size()) << k;
+      for (std::size_t n = 0; n < a.steps[k].points.size(); ++n) {
+        EXPECT_EQ(a.steps[k].points[n].q_left, b.steps[k].points[n].q_left);
+        EXPECT_EQ(a.steps[k].points[n].q_right, b.steps[k].points[n].q_right);
+        EXPECT_EQ(a.steps[k].points[n].t_s, b.steps[k].points[n].t_s);
+      }
+    }
+    if (with_routes >= 2) break;
+  }
+  EXPECT_GE(with_routes, 1) << "no change of " << pairs.size() << " pairs went through several routes";
+}
 
 // A box over the target placement (from just above the object to 0.4 m higher, 0.3 m around
 // it): the object cannot be lowered there; a failure status with a message, not a crash.

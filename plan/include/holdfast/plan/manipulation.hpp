@@ -39,7 +39,9 @@
 //      (three object paths are tried: turning while translating, translate then turn, turn
 //      then translate; during a slide the object pose is kept on the support plane);
 //    then the contacts are changed to `to`'s at the new placement. Up to transfer_options
-//    carrying choices are tried until one succeeds.
+//    carrying choices are tried until one succeeds. The object's own motion is checked first,
+//    from the state the contact change would leave (the slide, or the lift and lower segments;
+//    for a two-arm carry the whole carry): a choice whose object motion fails costs no transit.
 //    A grasp is two finger pads, each its patch's four corners under the gripper's force limit
 //    (candidate.hpp): a grasp near a board's edge holds the board alone (about 0.7 N m against
 //    tipping for 20 N on Baxter's 16 x 36 mm fingertips), so a board lifts by one grasp once
@@ -56,7 +58,9 @@
 //    reaches; the same through the scene's initial placement (ManipulationContext::
 //    T_world_object_home); (b) a slide to a placement where a grasp site overhangs (its fingers
 //    clear of the supports) and a lift from there, the same at the goal end, or both
-//    (overhang_tries placements per end). The first route whose legs all plan is taken.
+//    (overhang_tries placements per end). The first route whose legs all plan is taken (legs
+//    shared by routes are planned once; with ManipulationContext::spare_threads the routes
+//    are planned in parallel, with the same outcome).
 //  - An arm that keeps its contact but must end at other joints (after a slide, its IK-tracked
 //    joints differ from the target configuration's) first tries its self-motion: the tip fixed,
 //    the joints moved along the arm's null space (tight IK projections, one transfer step with
@@ -80,11 +84,16 @@
 //    midpoints where the joint interpolation strays by > straight_tolerance_m or 1 degree),
 //    checked by check_arm_path (1 cm / 1 degree, intended touches as kTouch), timed by
 //    time_arm_path at straight_velocity_scale. Gripper changes take |delta| / gripper_speed_mps.
-//  - Seeds: each motion and IK call derives its seed from motion.seed and a call counter.
+//  - Seeds: each motion and IK call derives its seed from motion.seed and a call counter
+//    (an IK target farther than the arm's chain length is not solved, its count still taken).
 //
 // Thread-safety: the context is only read; calls may run in parallel threads.
 
+#include <atomic>
 #include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -165,6 +174,27 @@ struct ManipulationSettings {
 /// Throws std::invalid_argument naming the field and value for settings out of range.
 void validate(const ManipulationSettings& settings);
 
+/// Sub-results of configuration changes that depend only on object placements and the settings
+/// (no robot configuration, no per-change seed): the rest placements for a lift near a
+/// placement, and the object's slide path between two placements (seeded by its end poses).
+/// Shared by the changes planned with one context (plan_task makes one per run), each
+/// computed once; thread-safe. The results are the same with or without it.
+class PlacementCache {
+ public:
+  struct Entry {
+    bool found = false;
+    std::vector<Pose> poses;
+    long long stability_solves = 0;  ///< of the computation (counted again on every use)
+  };
+  /// The entry for `key`, if computed.
+  [[nodiscard]] std::optional<Entry> find(const std::vector<double>& key) const;
+  void insert(const std::vector<double>& key, Entry entry);
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::vector<double>, Entry> entries_;
+};
+
 /// What a configuration change reads; everything outlives the calls.
 struct ManipulationContext {
   const RobotModel& robot;
@@ -178,6 +208,12 @@ struct ManipulationContext {
   /// The scene's initial object pose (q0's), or nullptr: slides across the workspace may pass
   /// through it (both arms reach it).
   const Pose* T_world_object_home = nullptr;
+  /// Idle worker threads a change may borrow (plan_task's workers that have no change left to
+  /// plan), or nullptr: none. The rest-placement routes of a change are then planned in
+  /// parallel; the route taken is the same (the first in order whose legs all plan).
+  std::atomic<int>* spare_threads = nullptr;
+  /// Placement-only sub-results shared by the changes (see PlacementCache), or nullptr.
+  PlacementCache* placement_cache = nullptr;
 };
 
 enum class ConfigChangeStatus {

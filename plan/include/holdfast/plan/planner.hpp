@@ -45,6 +45,7 @@ struct PlannerOptions {
   std::size_t target_count = 0;                 ///< 0: the resolution's own |Q_s|
   /// Sampler workers, and configuration changes planned in parallel (each change has its own
   /// seed, derived from manipulation.motion.seed and the pair): the plan does not depend on it.
+  /// A worker with no change left helps a running one with its rest-placement routes.
   int threads = 2;
   ManipulationSettings manipulation;            ///< motion budgets and limits
   /// Alg. 1 lines 7-9: at most this many links removed before giving up (no_feasible_sequence).
