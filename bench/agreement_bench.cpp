@@ -15,6 +15,8 @@
 // agreement_bench debug SCENE CAND OP SCALE;
 // agreement_bench verify PLAN.json SCENE.yaml: verify_plan's operations with the limit and the
 // robust press force (motions not replayed).
+// agreement_bench trace SCENE CAND OP MARGIN / forces SCENE CAND OP MARGIN T: why one pair
+// disagrees (see trace_pair, forces_pair).
 
 #include <algorithm>
 #include <chrono>
@@ -189,6 +191,164 @@ int debug_pair(int si, std::size_t c, std::size_t k, double scale) {
   return 0;
 }
 
+// agreement_bench trace SCENE CAND OP MARGIN: why one pair disagrees, at the scale where the
+// corner model's margin is MARGIN (the bench's listing prints it). QP margins under both
+// friction models, the simulated verdict with the bench's settings (robust press force), with a
+// longer hold (bounded creep or an ongoing loss?) and at lower scales (where the simulation's
+// own limit lies, as a share of the QP's).
+int trace_pair(int si, std::size_t c, std::size_t k, double target_margin) {
+  const Scene scene = load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" +
+                                 kScenes[si] + ".yaml");
+  const RobotModel robot = load_urdf_file(scene.urdf_path.string());
+  CandidateSamplerSettings ss;
+  ss.resolution = SamplerResolution::coarse;
+  ss.seed = 1;
+  ss.threads = 2;
+  const SampledCandidates sampled =
+      sample_candidates({scene.object, scene.environment, scene.task, &robot}, ss);
+  const Candidate& cand = sampled.candidates.at(c);
+  const Operation& op = scene.task.operations.at(k);
+  const double g = scene.environment.gravity_world_m_s2().norm();
+  StabilityWorkspace ws;
+  StabilityQuery query;
+  query.want_margin = true;
+  StabilitySettings patch = scene.settings.stability;
+  patch.friction_model = FrictionModel::patch;
+  const StabilityProblem problem = build_stability_problem(cand.profile, scene.object, g, op);
+  const double m_corner = check_stability(problem, scene.settings.stability, ws, query).margin;
+  const double m_patch = check_stability(problem, patch, ws, query).margin;
+  const double scale = m_corner / target_margin;
+  // Which contacts the QP's margin rests on: the margin at the scale without each one.
+  for (std::size_t e = 0; e < cand.profile.environment.size(); ++e) {
+    ContactProfile without = cand.profile;
+    without.environment.erase(without.environment.begin() + static_cast<long>(e));
+    const double m = check_stability(build_stability_problem(without, scene.object, g, op),
+                                     scene.settings.stability, ws, query).margin;
+    std::printf("  without environment contact %zu (object face %d, %zu vertices): margin %.3f\n",
+                e, cand.profile.environment[e].object_face,
+                cand.profile.environment[e].region_face_m.size(), m / scale);
+  }
+  for (std::size_t r = 0; r < cand.profile.robot.size(); ++r) {
+    ContactProfile frictionless = cand.profile;
+    frictionless.robot[r].mu = 0.0;
+    const double m = check_stability(build_stability_problem(frictionless, scene.object, g, op),
+                                     scene.settings.stability, ws, query).margin;
+    std::printf("  robot contact %zu with mu 0: margin %.3f\n", r, m / scale);
+  }
+  if (std::getenv("HOLDFAST_TRACE_QP_ONLY") != nullptr) return 0;
+  std::printf("%s cand %zu op %zu (%s) scale %.4f: margin corners %.3f patch %.3f at the scale\n",
+              kScenes[si], c, k, robot_summary(cand).c_str(), scale, m_corner / scale,
+              m_patch / scale);
+  auto run = [&](double s, double hold_s, const char* what) {
+    OperationCheckSettings check;
+    check.hold_s = hold_s;
+    CandidatePadSettings pads;
+    IntegratorSettings integrator;
+    // Knobs for the investigation: contact stiffness x factor, friction transition speed.
+    if (const char* v = std::getenv("HOLDFAST_TRACE_K_FACTOR")) {
+      const PhysicsScene base = physics_scene_from_candidate(scene.object, scene.environment, cand);
+      pads.contact.stiffness_N_per_m3 = std::atof(v) * resolve_contact(base).stiffness_N_per_m3;
+    }
+    if (const char* v = std::getenv("HOLDFAST_TRACE_PAD_PEN")) pads.pad_penetration_m = std::atof(v);
+    if (const char* v = std::getenv("HOLDFAST_TRACE_VT")) {
+      pads.contact.transition_speed_mps = std::atof(v);
+      integrator.absolute_tolerance_u = std::min(integrator.absolute_tolerance_u,
+                                                 pads.contact.transition_speed_mps / 100.0);
+    }
+    const OperationCheckResult r = check_candidate_operation(
+        scene.object, scene.environment, cand, op, s, pads, check, integrator,
+        scene.settings.stability);
+    std::printf("  %-22s scale x %.2f hold %.1f s: stable %d drift %8.3f mm rot %7.3f deg "
+                "speed %.2e steps %ld wall %.2f s %s\n",
+                what, s / scale, hold_s, r.stable, 1e3 * r.drift_m, r.rotation_rad * 180 / M_PI,
+                r.final_speed_mps, r.counts.steps, r.counts.wall_time_s,
+                r.status == SimulationStatus::Completed ? "" : r.message.c_str());
+    return r;
+  };
+  run(scale, 0.5, "as in the bench");
+  if (std::getenv("HOLDFAST_TRACE_SHORT") != nullptr) return 0;
+  run(scale, 1.5, "hold 3x");
+  for (double f : {0.9, 0.8, 0.6, 0.4}) run(f * scale, 0.5, "lower scale");
+  return 0;
+}
+
+// agreement_bench forces SCENE CAND OP MARGIN T: the simulated contact forces at time T (s) of
+// the check (limit press forces, the operation ramped as check_operation does), beside the
+// QP's min-norm distribution at the same scale (summed per environment contact / robot pad).
+int forces_pair(int si, std::size_t c, std::size_t k, double target_margin, double t_s) {
+  const Scene scene = load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" +
+                                 kScenes[si] + ".yaml");
+  const RobotModel robot = load_urdf_file(scene.urdf_path.string());
+  CandidateSamplerSettings ss;
+  ss.resolution = SamplerResolution::coarse;
+  ss.seed = 1;
+  ss.threads = 2;
+  const SampledCandidates sampled =
+      sample_candidates({scene.object, scene.environment, scene.task, &robot}, ss);
+  const Candidate& cand = sampled.candidates.at(c);
+  const Operation& op = scene.task.operations.at(k);
+  const double g = scene.environment.gravity_world_m_s2().norm();
+  StabilityQuery query;
+  query.want_margin = true;
+  const double m1 = check_stability(build_stability_problem(cand.profile, scene.object, g, op),
+                                    scene.settings.stability, query).margin;
+  const double scale = m1 / target_margin;
+  Operation scaled = op;
+  scaled.wrench_tool.force_N *= scale;
+  scaled.wrench_tool.torque_Nm *= scale;
+  StabilityQuery fq;
+  fq.want_forces = true;
+  const StabilityResult q = check_stability(
+      build_stability_problem(cand.profile, scene.object, g, scaled), scene.settings.stability, fq);
+  std::printf("scale %.4f, QP %s; min-norm forces (world):\n", scale, to_string(q.status));
+  const Eigen::Matrix3d R = cand.T_world_object.linear();
+  std::size_t i = 0;
+  for (std::size_t e = 0; e < cand.profile.environment.size(); ++e)
+    for (std::size_t v = 0; v < cand.profile.environment[e].region_face_m.size(); ++v, ++i) {
+      const Eigen::Vector3d p = cand.T_world_object *
+          scene.object.faces().at(cand.profile.environment[e].object_face).point_m(
+              cand.profile.environment[e].region_face_m[v]);
+      const Eigen::Vector3d f = q.forces.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(R * q.forces[i]);
+      std::printf("  env %zu at %.3f %.3f %.3f: %.3f %.3f %.3f\n", e, p.x(), p.y(), p.z(), f.x(), f.y(), f.z());
+    }
+  for (const RobotContact& rc : cand.profile.robot)
+    for (const PointContact& pc : rc.points_object) {
+      const Eigen::Vector3d p = cand.T_world_object * pc.position_m;
+      const Eigen::Vector3d f = q.forces.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(R * q.forces[i]);
+      ++i;
+      std::printf("  robot at %.3f %.3f %.3f: %.3f %.3f %.3f\n", p.x(), p.y(), p.z(), f.x(), f.y(), f.z());
+    }
+  CandidatePadSettings pads;
+  pads.press_force = PressForce::limit;
+  PhysicsScene ps = physics_scene_from_candidate(scene.object, scene.environment, cand, pads);
+  const OperationCheckSettings check;
+  ExternalLoad load;
+  load.T_object_tool = op.T_object_tool;
+  load.wrench_tool = [=](double t) {
+    const double t_up = check.settle_s, t_hold = t_up + check.ramp_up_s;
+    const double lambda = t < t_up ? 0.0 : t < t_hold ? (t - t_up) / check.ramp_up_s : 1.0;
+    Wrench w;
+    w.force_N = lambda * scaled.wrench_tool.force_N;
+    w.torque_Nm = lambda * scaled.wrench_tool.torque_Nm;
+    return w;
+  };
+  ps.loads.push_back(load);
+  const SimulationResult sim = simulate(ps, IntegratorSettings{}, t_s);
+  const Pose& T = sim.final_sample().T_world_object;
+  std::printf("simulated to %.3f s (%s): drift %.3f mm rot %.3f deg\n", t_s,
+              sim.status == SimulationStatus::Completed ? "completed" : sim.message.c_str(),
+              1e3 * (T.translation() - cand.T_world_object.translation()).norm(),
+              rotation_angle_between(cand.T_world_object, T) * 180 / M_PI);
+  for (const ContactSummary& cs : sim.final_contacts) {
+    if (!cs.touching) continue;
+    std::printf("  %-24s force %.3f %.3f %.3f (normal %.3f friction %.3f area %.2e pen %.2e slip %.1e)\n",
+                cs.other.c_str(), cs.force_on_object_world_N.x(), cs.force_on_object_world_N.y(),
+                cs.force_on_object_world_N.z(), cs.normal_force_N, cs.friction_force_N, cs.area_m2,
+                cs.max_penetration_m, cs.max_slip_speed_mps);
+  }
+  return 0;
+}
+
 const char* mode_name(PressForce mode) {
   switch (mode) {
     case PressForce::robust: return "robust";
@@ -240,6 +400,17 @@ int verify_modes(const std::string& plan_path, const std::string& scene_path) {
     }
   }
   if (std::getenv("HOLDFAST_BENCH_FORCES_ONLY") != nullptr) return 0;
+  if (std::getenv("HOLDFAST_BENCH_MOTIONS") != nullptr) {  // every motion step's cost (default pads)
+    PlanVerifySettings settings;
+    if (const char* v = std::getenv("HOLDFAST_BENCH_PAD_PEN")) settings.pads.pad_penetration_m = std::atof(v);
+    const PlanVerifyReport report = verify_plan(plan, scene, robot, settings);
+    for (const MotionVerdict& v : report.motions)
+      std::printf("  trajectory %d step %2d %-8s %s drift %10.3f mm: %8ld rhs %7ld steps %6.2f s wall\n",
+                  v.trajectory, v.step, to_string(v.kind), v.stable ? "stable  " : "UNSTABLE",
+                  1e3 * v.drift_m, v.counts.rhs_evaluations, v.counts.steps, v.counts.wall_time_s);
+    std::printf("# wall %.2f s\n", report.wall_s);
+    return 0;
+  }
   // Optional knobs for investigating one configuration: HOLDFAST_BENCH_CONFIG (keep only its
   // segments), HOLDFAST_BENCH_SCALE (force_scale), HOLDFAST_BENCH_FRACTION (force_fraction).
   Plan subset = plan;
@@ -254,6 +425,8 @@ int verify_modes(const std::string& plan_path, const std::string& scene_path) {
     settings.pads.press_force = mode;
     if (const char* v = std::getenv("HOLDFAST_BENCH_SCALE")) settings.force_scale = std::atof(v);
     if (const char* v = std::getenv("HOLDFAST_BENCH_FRACTION")) settings.pads.force_fraction = std::atof(v);
+    // HOLDFAST_BENCH_PAD_PEN: CandidatePadSettings::pad_penetration_m (0: the scene's k, before).
+    if (const char* v = std::getenv("HOLDFAST_BENCH_PAD_PEN")) settings.pads.pad_penetration_m = std::atof(v);
     const PlanVerifyReport report = verify_plan(subset, scene, robot, settings);
     int unstable = 0;
     for (const OperationVerdict& v : report.operations) unstable += !v.stable;
@@ -282,6 +455,12 @@ int main(int raw_argc, char** raw_argv) {
   char** argv = args.data();
   StabilitySettings patch_settings;  // the scene's settings with the patch model, set per scene
   if (argc > 3 && std::string(argv[1]) == "verify") return verify_modes(argv[2], argv[3]);
+  if (argc > 6 && std::string(argv[1]) == "forces")
+    return forces_pair(std::atoi(argv[2]), std::strtoul(argv[3], nullptr, 10),
+                       std::strtoul(argv[4], nullptr, 10), std::atof(argv[5]), std::atof(argv[6]));
+  if (argc > 5 && std::string(argv[1]) == "trace")
+    return trace_pair(std::atoi(argv[2]), std::strtoul(argv[3], nullptr, 10),
+                      std::strtoul(argv[4], nullptr, 10), std::atof(argv[5]));
   if (argc > 5 && std::string(argv[1]) == "debug")
     return debug_pair(std::atoi(argv[2]), std::strtoul(argv[3], nullptr, 10),
                       std::strtoul(argv[4], nullptr, 10), std::atof(argv[5]));
@@ -297,6 +476,9 @@ int main(int raw_argc, char** raw_argv) {
   if (argc > 4) pads.pad_face_m = std::atof(argv[4]);
   // "uncapped": the grasp model before the cap (candidate_check.hpp, cap_grasp_at_limit).
   if (argc > 5 && std::string(argv[5]) == "uncapped") pads.cap_grasp_at_limit = false;
+  // HOLDFAST_BENCH_PAD_PEN: CandidatePadSettings::pad_penetration_m (0: every pad with the
+  // scene's contact stiffness, the model before 2026-12-22).
+  if (const char* v = std::getenv("HOLDFAST_BENCH_PAD_PEN")) pads.pad_penetration_m = std::atof(v);
   std::mt19937_64 rng(seed);
   std::vector<std::vector<PairResult>> results_by_mode(modes.size());
   long infinite_margin = 0, nonpositive_margin = 0, pool_total = 0;

@@ -67,6 +67,8 @@ void validate_candidate_pad_settings(const CandidatePadSettings& p) {
   if (!(p.pad_face_m > 0.0)) fail("pad_face_m", p.pad_face_m, "> 0");
   if (!(p.pad_thickness_m > 0.0)) fail("pad_thickness_m", p.pad_thickness_m, "> 0");
   if (!(p.pad_mass_kg > 0.0)) fail("pad_mass_kg", p.pad_mass_kg, "> 0");
+  if (!(p.pad_penetration_m >= 0.0) || !std::isfinite(p.pad_penetration_m))
+    fail("pad_penetration_m", p.pad_penetration_m, "finite and >= 0");
   if (!(p.force_fraction > 0.0 && p.force_fraction <= 1.0))
     fail("force_fraction", p.force_fraction, "in (0, 1]");
   if (!(p.grasp_kp_N_per_m >= 0.0)) fail("grasp_kp_N_per_m", p.grasp_kp_N_per_m, ">= 0");
@@ -89,6 +91,7 @@ PhysicsScene physics_scene_from_candidate(
   }
   PhysicsScene scene = physics_scene_from(object, candidate.T_world_object, environment,
                                           pads.dynamic_over_static);
+  scene.contact = pads.contact;
   if (!pads.include_robot_contacts) return scene;
   // Pads start at their equilibrium penetration d = F / (k A) under the commanded force.
   const double k = resolve_contact(scene).stiffness_N_per_m3;
@@ -105,8 +108,13 @@ PhysicsScene physics_scene_from_candidate(
     const std::vector<PadFootprint> footprints = pad_footprints(contact, pads.pad_face_m);
     for (std::size_t i = 0; i < footprints.size(); ++i) {
       const PadFootprint& foot = footprints[i];
+      const double k_pad =
+          pads.pad_penetration_m > 0.0
+              ? std::max(k, contact.max_normal_force_N /
+                                (foot.size_x_m * foot.size_y_m * pads.pad_penetration_m))
+              : k;
       const double depth_m =
-          std::max(0.0, force(0.0)) / (k * foot.size_x_m * foot.size_y_m);
+          std::max(0.0, force(0.0)) / (k_pad * foot.size_x_m * foot.size_y_m);
       const Eigen::Vector3d n_world = (T_wo.linear() * foot.normal_object).normalized();  // into object
       const Eigen::Vector3d x_world = T_wo.linear() * foot.axis_x_object;
       const Eigen::Vector3d p_world = T_wo * foot.centre_object_m;
@@ -124,6 +132,7 @@ PhysicsScene physics_scene_from_candidate(
       pad.friction.mu_static = contact.mu;
       pad.friction.mu_dynamic = pads.dynamic_over_static * contact.mu;
       pad.force_N = force;
+      if (pads.pad_penetration_m > 0.0) pad.contact_stiffness_N_per_m3 = k_pad;
       if (contact.kind == RobotContactKind::grasp) {
         pad.kp_N_per_m = pads.grasp_kp_N_per_m;  // set point 0: where it started
         pad.kd_N_s_per_m = pads.grasp_kd_N_s_per_m;

@@ -56,6 +56,10 @@ void validate_physics_scene(const PhysicsScene& scene) {
       fail("pads[" + p.name + "].press_direction_world",
            "must be a unit vector, got norm " + str(p.press_direction_world.norm()));
     }
+    if (!(p.contact_stiffness_N_per_m3 >= 0.0) || !std::isfinite(p.contact_stiffness_N_per_m3)) {
+      fail("pads[" + p.name + "].contact_stiffness_N_per_m3",
+           "must be finite and >= 0, got " + str(p.contact_stiffness_N_per_m3));
+    }
     if (p.kp_N_per_m < 0.0 || p.kd_N_s_per_m < 0.0) {
       fail("pads[" + p.name + "].kp/kd", "gains must be >= 0, got kp " + str(p.kp_N_per_m) +
                                              ", kd " + str(p.kd_N_s_per_m));

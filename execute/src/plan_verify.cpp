@@ -701,8 +701,11 @@ struct Run {
         const bool is_closing = closing != nullptr && c + 1 == all.size();
         const bool is_opening = opening != nullptr && all[c].arm == step.arm;
         for (const PadFootprint& foot : pad_footprints(all[c], settings.pads.pad_face_m)) {
-          const double depth = F / (rc.stiffness_N_per_m3 * foot.size_x_m * foot.size_y_m);
           PhysicsFingerPad& p = physics.pads.at(pad++);
+          // (the pad's own contact stiffness when sized for its force limit, candidate_check.hpp)
+          const double k = p.contact_stiffness_N_per_m3 > 0.0 ? p.contact_stiffness_N_per_m3
+                                                              : rc.stiffness_N_per_m3;
+          const double depth = F / (k * foot.size_x_m * foot.size_y_m);
           if (is_closing) {
             p.position_m = [depth, t_close, change](double time) {
               return depth * std::clamp((time - t_close) / change, 0.0, 1.0);

@@ -309,6 +309,7 @@ Model::Model(const PhysicsScene& scene) {
     box.size_m = p.size_m;
     pad_boxes.push_back(box);
     pad_laws.push_back(make_law(rc, vt, o.friction, p.friction));
+    if (p.contact_stiffness_N_per_m3 > 0.0) pad_laws.back().stiffness_N_per_m3 = p.contact_stiffness_N_per_m3;
     pad_support_laws.emplace_back();
     if (p.touches_supports) {
       for (const PhysicsSupport& s : scene.supports) {

@@ -356,6 +356,50 @@ TEST(CandidateCheck, RejectsBadSettingsNamingTheField) {
   }
   EXPECT_THROW((void)check_candidate_operation(c.board, c.environment, c.candidate, c.push, -1.0),
                std::invalid_argument);
+  CandidatePadSettings negative_pen;
+  negative_pen.pad_penetration_m = -1e-6;
+  try {
+    (void)physics_scene_from_candidate(c.board, c.environment, c.candidate, negative_pen);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pad_penetration_m"), std::string::npos) << e.what();
+  }
+}
+
+// Issue 10 (agreement): each pad's contact stiffness is sized for its own force limit, so the
+// press (20 N on a 6 mm square) sinks pad_penetration_m = 5 um into the board, not the
+// 0.46 mm of the scene's k (sized for the board's weight on its largest face). Simulated: the
+// settled penetration is the sized one (fails if the simulation ignored the pad's k).
+TEST(CandidateCheck, PadStiffnessIsSizedForItsForceLimit) {
+  const OverhangCase c;
+  const PhysicsScene scene = physics_scene_from_candidate(c.board, c.environment, c.candidate);
+  ASSERT_EQ(scene.pads.size(), 1u);
+  const double k_scene = resolve_contact(scene).stiffness_N_per_m3;
+  const double area_m2 = 0.006 * 0.006;
+  const double k_pad = 20.0 / (area_m2 * 5e-6);
+  EXPECT_NEAR(scene.pads[0].contact_stiffness_N_per_m3, k_pad, 1e-9 * k_pad);
+  EXPECT_GT(scene.pads[0].contact_stiffness_N_per_m3, 50.0 * k_scene);  // about 90x
+  // The pad starts at its equilibrium depth: face 5 um below the board's top face (z = -0.09).
+  const Eigen::Vector3d face_centre = scene.pads[0].T_world_pad * Eigen::Vector3d(0.0, 0.0, 0.003);
+  EXPECT_NEAR(face_centre.z(), -0.09 - 5e-6, 1e-9);
+  const SimulationResult settled = simulate(scene, IntegratorSettings{}, 0.1);
+  ASSERT_EQ(settled.status, SimulationStatus::Completed) << settled.message;
+  bool found = false;
+  for (const ContactSummary& contact : settled.final_contacts) {
+    if (contact.other != "left_press_0" || !contact.touching) continue;
+    found = true;
+    EXPECT_NEAR(contact.max_penetration_m, 5e-6, 1e-6);
+    EXPECT_NEAR(contact.normal_force_N, 20.0, 0.2);
+  }
+  EXPECT_TRUE(found);
+  // 0: the scene's k, as before (20 N / (k A) deep, here about 0.46 mm).
+  CandidatePadSettings scene_k;
+  scene_k.pad_penetration_m = 0.0;
+  const PhysicsScene soft = physics_scene_from_candidate(c.board, c.environment, c.candidate, scene_k);
+  EXPECT_DOUBLE_EQ(soft.pads[0].contact_stiffness_N_per_m3, 0.0);
+  const Eigen::Vector3d soft_face = soft.pads[0].T_world_pad * Eigen::Vector3d(0.0, 0.0, 0.003);
+  EXPECT_NEAR(soft_face.z(), -0.09 - 20.0 / (k_scene * area_m2), 1e-9);
+  EXPECT_GT(-0.09 - soft_face.z(), 1e-4);
 }
 
 }  // namespace

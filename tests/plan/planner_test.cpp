@@ -131,7 +131,7 @@ void expect_check_plan_ok(const Plan& plan, const Scene& scene) {
   EXPECT_GT(report.waypoints_checked, 0);
 }
 
-// The stool task plans at the fine size (about 45 s in Release; left out of the sanitizer
+// The stool task plans at the fine size (20-45 s in Release; left out of the sanitizer
 // suite, scripts/test-sanitizers.sh). At the coarse size it ends no_feasible_sequence: the few
 // placements there all need lifts the arms cannot reach.
 TEST(PlanTask, StoolPlansAtTheFineSizeAndEveryTrajectoryPassesTheIndependentCheck) {

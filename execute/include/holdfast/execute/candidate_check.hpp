@@ -49,6 +49,12 @@
 //    clamp: measured, grasp-only candidates then held 2x their QP margin (e.g. rectangle_cut
 //    candidate 114, a grasp resisting tipping about a table edge; the QP bounds each grasp point
 //    by max_normal_force_N). With the cap the axial capacity is the QP's: F.
+// Pad stiffness: the QP is rigid-body statics (paper Sec. IV-A); the penalty contact stands in
+// for rigidity with a k sized so the object's weight on its largest face sinks 10 nm
+// (shared/notes/simbody-contact.md). With that one k a pad at its 20 N limit sank 29 um (grasp
+// pad) to 0.46 mm (press), and grasp-held boards tilted past the 1 degree tolerance with no slip
+// (bounded; stable at 10x the stiffness). So each pad's k is sized for its own force limit:
+// pad_penetration_m = 5 um (verdicts converged: the same at 1 um, which was up to 10x slower).
 // Relation to the QP: the QP lets each robot point's normal force be ANY value in
 // [0, max_normal_force_N]; a grasp in simulation squeezes with F (= the limit by default). The
 // squeeze is internal, so the friction capacity 2 mu F equals the QP's largest; axially the
@@ -101,6 +107,13 @@ struct CandidatePadSettings {
   /// true: each grasp pad pushes at most max_normal_force_N however far the object drives it
   /// back (see "grasp" above); false: the earlier model, a PD spring without a cap.
   bool cap_grasp_at_limit = true;
+  /// The scene's contact law (stiffness, dissipation, friction transition speed; defaults as in
+  /// physics_scene.hpp), copied into the PhysicsScene.
+  ContactSettings contact;
+  /// > 0: each pad's contact stiffness is sized so that the contact's force limit
+  /// (max_normal_force_N) over the pad's face penetrates this deep, k = F_max / (A pen), never
+  /// softer than the scene's k; 0: the scene's k for every pad (see "Pad stiffness" above).
+  double pad_penetration_m = 5e-6;
 };
 
 /// One simulated pad of a robot contact (object frame): a limit group of its points (centre of

@@ -91,6 +91,9 @@ struct PhysicsFingerPad {
   /// true: the pad also has contact with the supports (a fingertip dragged off the object's
   /// edge meets the table instead of falling through it); false: with the object only.
   bool touches_supports = false;
+  /// > 0: k of this pad's contact with the object (Pa/m) instead of the scene's
+  /// (ContactSettings::stiffness_N_per_m3, sized for the object's weight on its largest face).
+  double contact_stiffness_N_per_m3 = 0.0;
 };
 
 /// An external wrench on the object: wrench_tool(t) in the tool frame, applied at the tool
