@@ -26,6 +26,7 @@
 #include <cstdlib>
 #include <limits>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -107,18 +108,35 @@ void print_row(const char* label, const std::vector<const PairResult*>& rows) {
 
 }  // namespace
 
-// agreement_bench debug SCENE_INDEX CANDIDATE OPERATION SCALE: one pair in both press modes.
-int debug_pair(int si, std::size_t c, std::size_t k, double scale) {
-  const Scene scene = load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" +
-                                 kScenes[si] + ".yaml");
-  const RobotModel robot = load_urdf_file(scene.urdf_path.string());
+// The scene and candidates of one pair of the listing (the bench's sampling: coarse, seed 1).
+struct OnePair {
+  Scene scene;
+  SampledCandidates sampled;
+};
+
+OnePair one_pair(int si, std::size_t c, std::size_t k) {
+  OnePair pair{load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" + kScenes[si] +
+                          ".yaml"),
+               {}};
+  const RobotModel robot = load_urdf_file(pair.scene.urdf_path.string());
   CandidateSamplerSettings ss;
   ss.resolution = SamplerResolution::coarse;
   ss.seed = 1;
   ss.threads = 2;
-  const SampledCandidates sampled =
-      sample_candidates({scene.object, scene.environment, scene.task, &robot}, ss);
-  const Candidate& cand = sampled.candidates.at(c);
+  pair.sampled =
+      sample_candidates({pair.scene.object, pair.scene.environment, pair.scene.task, &robot}, ss);
+  if (c >= pair.sampled.candidates.size() || k >= pair.scene.task.operations.size()) {
+    throw std::out_of_range("agreement_bench: candidate " + std::to_string(c) + " or operation " +
+                            std::to_string(k) + " out of range for " + kScenes[si]);
+  }
+  return pair;
+}
+
+// agreement_bench debug SCENE_INDEX CANDIDATE OPERATION SCALE: one pair in both press modes.
+int debug_pair(int si, std::size_t c, std::size_t k, double scale) {
+  const OnePair pair = one_pair(si, c, k);
+  const Scene& scene = pair.scene;
+  const Candidate& cand = pair.sampled.candidates.at(c);
   const Operation& op = scene.task.operations.at(k);
   const PlannedPressForces p = planned_press_forces(scene.object, scene.environment, cand, op, scale);
   std::printf("margin %.4f ok %d\n", p.qp_margin, p.ok);
@@ -197,16 +215,9 @@ int debug_pair(int si, std::size_t c, std::size_t k, double scale) {
 // longer hold (bounded creep or an ongoing loss?) and at lower scales (where the simulation's
 // own limit lies, as a share of the QP's).
 int trace_pair(int si, std::size_t c, std::size_t k, double target_margin) {
-  const Scene scene = load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" +
-                                 kScenes[si] + ".yaml");
-  const RobotModel robot = load_urdf_file(scene.urdf_path.string());
-  CandidateSamplerSettings ss;
-  ss.resolution = SamplerResolution::coarse;
-  ss.seed = 1;
-  ss.threads = 2;
-  const SampledCandidates sampled =
-      sample_candidates({scene.object, scene.environment, scene.task, &robot}, ss);
-  const Candidate& cand = sampled.candidates.at(c);
+  const OnePair pair = one_pair(si, c, k);
+  const Scene& scene = pair.scene;
+  const Candidate& cand = pair.sampled.candidates.at(c);
   const Operation& op = scene.task.operations.at(k);
   const double g = scene.environment.gravity_world_m_s2().norm();
   StabilityWorkspace ws;
@@ -276,16 +287,9 @@ int trace_pair(int si, std::size_t c, std::size_t k, double target_margin) {
 // the check (limit press forces, the operation ramped as check_operation does), beside the
 // QP's min-norm distribution at the same scale (summed per environment contact / robot pad).
 int forces_pair(int si, std::size_t c, std::size_t k, double target_margin, double t_s) {
-  const Scene scene = load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" +
-                                 kScenes[si] + ".yaml");
-  const RobotModel robot = load_urdf_file(scene.urdf_path.string());
-  CandidateSamplerSettings ss;
-  ss.resolution = SamplerResolution::coarse;
-  ss.seed = 1;
-  ss.threads = 2;
-  const SampledCandidates sampled =
-      sample_candidates({scene.object, scene.environment, scene.task, &robot}, ss);
-  const Candidate& cand = sampled.candidates.at(c);
+  const OnePair pair = one_pair(si, c, k);
+  const Scene& scene = pair.scene;
+  const Candidate& cand = pair.sampled.candidates.at(c);
   const Operation& op = scene.task.operations.at(k);
   const double g = scene.environment.gravity_world_m_s2().norm();
   StabilityQuery query;

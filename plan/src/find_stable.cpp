@@ -259,23 +259,27 @@ NodeSet deciding_candidates(const NodeSet& stable, const ContainmentGraph& graph
     unstable.fill();
   }
   unstable.subtract(stable);
-  // Minimal stable classes: every stable candidate q contains is contained in q as well (its
-  // class), and q is the class's lowest index.
-  stable.for_each([&](int q) {
-    graph.contained_in(q, stable, relatives);
-    if (relatives.first() != q) return;
-    graph.containers_of(q, reverse);
-    relatives.subtract(reverse);
-    if (!relatives.any()) deciding.set(q);
-  });
-  // Maximal unstable classes, symmetrically.
-  unstable.for_each([&](int q) {
-    graph.containers_of(q, unstable, relatives);
-    if (relatives.first() != q) return;
-    graph.contained_in(q, reverse);
-    relatives.subtract(reverse);
-    if (!relatives.any()) deciding.set(q);
-  });
+  // Minimal stable classes (downward: every stable candidate q contains is contained in q as
+  // well, its class, and q is the class's lowest index); maximal unstable classes, upward.
+  auto add_extremes = [&](const NodeSet& side, bool downward) {
+    side.for_each([&](int q) {
+      if (downward) {
+        graph.contained_in(q, side, relatives);
+      } else {
+        graph.containers_of(q, side, relatives);
+      }
+      if (relatives.first() != q) return;
+      if (downward) {
+        graph.containers_of(q, reverse);
+      } else {
+        graph.contained_in(q, reverse);
+      }
+      relatives.subtract(reverse);
+      if (!relatives.any()) deciding.set(q);
+    });
+  };
+  add_extremes(stable, true);
+  add_extremes(unstable, false);
   return deciding;
 }
 

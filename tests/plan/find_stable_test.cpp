@@ -123,10 +123,11 @@ TEST(FindStableTest, AllStrategiesReturnTheSameSetsOnRandomOperations) {
   }
 }
 
-// A chain of nested candidates with a threshold: middle bisects (log2 n solves).
-TEST(FindStableTest, MiddleBisectsAChain) {
+// `count` candidates on one face whose regions nest: region i is [0, 0.01 (i + 1)] x [0, 0.1] m,
+// so candidate i is contained in every j >= i.
+std::vector<ContactProfile> nested_chain(int count) {
   std::vector<ContactProfile> chain;
-  for (int i = 0; i < 64; ++i) {
+  for (int i = 0; i < count; ++i) {
     ContactProfile p;
     EnvironmentContact e;
     e.object_face = 5;
@@ -136,6 +137,12 @@ TEST(FindStableTest, MiddleBisectsAChain) {
     p.environment = {e};
     chain.push_back(p);
   }
+  return chain;
+}
+
+// A chain of nested candidates with a threshold: middle bisects (log2 n solves).
+TEST(FindStableTest, MiddleBisectsAChain) {
+  const std::vector<ContactProfile> chain = nested_chain(64);
   const ContainmentGraph graph = ContainmentGraph::build(chain);
   for (int threshold : {0, 1, 17, 40, 63, 64}) {
     const VerdictFn verdict = [threshold](int q) {
@@ -156,16 +163,7 @@ TEST(FindStableTest, MiddleBisectsAChain) {
 // deciding_candidates on a chain with a threshold: the lowest stable link and the highest
 // unstable one.
 TEST(FindStableTest, TwoCandidatesDecideAChain) {
-  std::vector<ContactProfile> chain;
-  for (int i = 0; i < 16; ++i) {
-    ContactProfile p;
-    EnvironmentContact e;
-    e.object_face = 5;
-    const double hi = 0.01 * (i + 1);
-    e.region_face_m = {{0, 0}, {hi, 0}, {hi, 0.1}, {0, 0.1}};
-    p.environment = {e};
-    chain.push_back(p);
-  }
+  std::vector<ContactProfile> chain = nested_chain(16);
   chain.push_back(chain[3]);  // 16: equivalent to 3
   const ContainmentGraph graph = ContainmentGraph::build(chain);
   for (int threshold : {0, 3, 4, 9, 16}) {
@@ -242,16 +240,7 @@ TEST(FindStableTest, DecidingCandidatesBoundEveryPickOrderAndDecideTheColumn) {
 }
 
 TEST(FindStableTest, FailedSolvesPropagateNothing) {
-  std::vector<ContactProfile> chain;
-  for (int i = 0; i < 8; ++i) {
-    ContactProfile p;
-    EnvironmentContact e;
-    e.object_face = 5;
-    const double hi = 0.01 * (i + 1);
-    e.region_face_m = {{0, 0}, {hi, 0}, {hi, 0.1}, {0, 0.1}};
-    p.environment = {e};
-    chain.push_back(p);
-  }
+  const std::vector<ContactProfile> chain = nested_chain(8);
   const ContainmentGraph graph = ContainmentGraph::build(chain);
   const VerdictFn verdict = [](int) { return Verdict::failed; };
   FindStableWorkspace ws;
