@@ -40,7 +40,6 @@
 
 namespace holdfast {
 
-
 const char* to_string(ConfigChangeStatus status) {
   switch (status) {
     case ConfigChangeStatus::planned: return "planned";

@@ -87,7 +87,8 @@
 //  - Seeds: each motion and IK call derives its seed from motion.seed and a call counter
 //    (an IK target farther than the arm's chain length is not solved, its count still taken).
 //
-// Thread-safety: the context is only read; calls may run in parallel threads.
+// Thread-safety: the context is only read (its spare_threads counter and placement_cache are
+// thread-safe); calls may run in parallel threads.
 
 #include <atomic>
 #include <cstdint>
