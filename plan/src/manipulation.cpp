@@ -112,7 +112,8 @@ void append_pose(const Pose& T, std::vector<double>& key) {
   }
 }
 
-// A seed from the bits of a key (FNV-1a over the doubles, then splitmix).
+// A seed from the bits of a key (FNV-1a over the doubles' bytes; callers mix it further with
+// mix_seed).
 std::uint64_t key_seed(const std::vector<double>& key) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
   for (double v : key) {
@@ -2133,7 +2134,8 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
     ConfigChangeResult result;
     std::string why;
   };
-  const auto plan_route = [&](const Route& route, std::vector<PlannedLeg>& planned_legs, RouteOutcome& outcome) {
+  const auto plan_route = [&](std::size_t index, std::vector<PlannedLeg>& planned_legs, RouteOutcome& outcome) {
+    const Route& route = routes[index];
     const std::vector<Candidate>& mids = route.mids;
     ConfigChangeResult& out = outcome.result;
     out.status = ConfigChangeStatus::planned;
@@ -2157,7 +2159,7 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
       out.stability_solves += leg->stability_solves;  // as if planned again (thread-independent)
       ok = leg->ok();
       if (!ok) {
-        outcome.why = "route 1 of " + std::to_string(routes.size()) + " (" + std::to_string(mids.size()) +
+        outcome.why = "route " + std::to_string(index + 1) + " of " + std::to_string(routes.size()) + " (" + std::to_string(mids.size()) +
                       " rest placement" + (mids.size() == 1 ? "" : "s") + "): leg " + std::to_string(k + 1) +
                       " of " + std::to_string(mids.size() + 1) + ": " + to_string(leg->status) + ": " +
                       leg->message;
@@ -2180,7 +2182,7 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
     for (;;) {
       const std::size_t i = next_route.fetch_add(1);
       if (i >= routes.size() || i > first_ok.load()) break;
-      plan_route(routes[i], planned_legs, outcomes[i]);
+      plan_route(i, planned_legs, outcomes[i]);
       if (outcomes[i].ok) {
         std::size_t best = first_ok.load();
         while (i < best && !first_ok.compare_exchange_weak(best, i)) {
