@@ -135,7 +135,7 @@ IkResult solve_ik(const ArmChain& arm, const Pose& T_world_target, const IkSetti
       for (int pass = 0; pass < 2; ++pass) {
         Matrix6 A = J_free * J_free.transpose();
         A.diagonal().array() += damping;
-        dq = J_free.transpose() * A.ldlt().solve(current.error);
+        dq = J_free.transpose() * A.llt().solve(current.error);  // A is SPD (damping > 0)
         bool froze = false;
         for (int i = 0; i < ArmChain::kDof; ++i) {
           const bool out_low = q(i) <= arm.lower(i) && dq(i) < 0.0;

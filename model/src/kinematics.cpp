@@ -2,6 +2,7 @@
 
 #include "holdfast/model/kinematics.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -150,34 +151,53 @@ const Eigen::VectorXd& gravity_torques(const RobotModel& model, KinematicsWorksp
   return ws.gravity_torque;
 }
 
-Pose arm_tip_pose(const ArmChain& arm, const ArmVector& q_arm) {
+namespace {
+
+// R p += R Z_pre t; R = R Z_pre R_z(q): one sincos and a 2-column update per joint (the chain
+// is z-aligned, robot_model.hpp).
+inline void step_joint(const Pose& Z_pre, double q, Eigen::Matrix3d& R, Eigen::Vector3d& p) {
+  p += R * Z_pre.translation();
+  R = R * Z_pre.linear();
+  const double c = std::cos(q);
+  const double s = std::sin(q);
+  const Eigen::Vector3d x = R.col(0);
+  R.col(0) = c * x + s * R.col(1);
+  R.col(1) = c * R.col(1) - s * x;
+}
+
+Pose tip_pose(const ArmChain& arm, const Eigen::Matrix3d& R, const Eigen::Vector3d& p) {
   Pose T = Pose::Identity();
+  T.linear() = R * arm.Z_post.linear();
+  T.translation() = p + R * arm.Z_post.translation();
+  return T;
+}
+
+}  // namespace
+
+Pose arm_tip_pose(const ArmChain& arm, const ArmVector& q_arm) {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (int i = 0; i < ArmChain::kDof; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    T = T * arm.T_pre[k];
-    T.rotate(Eigen::AngleAxisd(q_arm(i), arm.axis[k]));
+    step_joint(arm.Z_pre[static_cast<std::size_t>(i)], q_arm(i), R, p);
   }
-  return T * arm.T_post;
+  return tip_pose(arm, R, p);
 }
 
 void arm_tip_pose_and_jacobian(const ArmChain& arm, const ArmVector& q_arm, Pose& T_world_tip,
                                ArmJacobian& J_world) {
-  Eigen::Matrix<double, 3, ArmChain::kDof> axes_world;
   Eigen::Matrix<double, 3, ArmChain::kDof> origins_world;
-  Pose T = Pose::Identity();
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (int i = 0; i < ArmChain::kDof; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    T = T * arm.T_pre[k];
-    axes_world.col(i) = T.linear() * arm.axis[k];
-    origins_world.col(i) = T.translation();
-    T.rotate(Eigen::AngleAxisd(q_arm(i), arm.axis[k]));
+    step_joint(arm.Z_pre[static_cast<std::size_t>(i)], q_arm(i), R, p);
+    J_world.col(i).tail<3>() = R.col(2);  // the joint's axis: z, unchanged by its own rotation
+    origins_world.col(i) = p;
   }
-  T_world_tip = T * arm.T_post;
+  T_world_tip = tip_pose(arm, R, p);
   const Eigen::Vector3d p_tip = T_world_tip.translation();
   for (int i = 0; i < ArmChain::kDof; ++i) {
-    const Eigen::Vector3d a = axes_world.col(i);
+    const Eigen::Vector3d a = J_world.col(i).tail<3>();
     J_world.col(i).head<3>() = a.cross(p_tip - origins_world.col(i));
-    J_world.col(i).tail<3>() = a;
   }
 }
 

@@ -274,6 +274,18 @@ class RobotModelBuilder {
     }
     if (next != ArmChain::kDof) return "not all seven arm joints lie between the root and the tip";
     arm.T_post = T;
+    Eigen::Matrix3d A_previous = Eigen::Matrix3d::Identity();
+    for (std::size_t i = 0; i < static_cast<std::size_t>(ArmChain::kDof); ++i) {
+      const Eigen::Matrix3d A =
+          Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), arm.axis[i]).toRotationMatrix();
+      arm.Z_pre[i] = Pose::Identity();
+      arm.Z_pre[i].linear() = A_previous.transpose() * arm.T_pre[i].linear() * A;
+      arm.Z_pre[i].translation() = A_previous.transpose() * arm.T_pre[i].translation();
+      A_previous = A;
+    }
+    arm.Z_post = Pose::Identity();
+    arm.Z_post.linear() = A_previous.transpose() * arm.T_post.linear();
+    arm.Z_post.translation() = A_previous.transpose() * arm.T_post.translation();
     // Baxter SDK neutral pose (baxter_interface limb.py move_to_neutral).
     Eigen::Matrix<double, ArmChain::kDof, 1> neutral;
     neutral << 0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0;

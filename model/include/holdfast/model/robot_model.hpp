@@ -102,6 +102,11 @@ struct ArmChain {
   std::array<Pose, kDof> T_pre;
   std::array<Eigen::Vector3d, kDof> axis;
   Pose T_post = Pose::Identity();
+  // The same product with every joint axis turned onto its frame's z (kinematics.cpp's fast
+  // path): T_root_tip(q) = Z_pre[0] Rz(q0) Z_pre[1] Rz(q1) ... Z_pre[6] Rz(q6) Z_post, where
+  // Z_pre[i] = A[i-1]^T T_pre[i] A[i], Z_post = A[6]^T T_post, A[i] z = axis[i] (A[-1] = I).
+  std::array<Pose, kDof> Z_pre;
+  Pose Z_post = Pose::Identity();
   Eigen::Matrix<double, kDof, 1> lower;   ///< joint limits of the seven joints
   Eigen::Matrix<double, kDof, 1> upper;
   /// The "neutral" arm configuration of the Baxter SDK (facts section 9, S5 limb.py):
