@@ -6,9 +6,11 @@
 // --json FILE writes the report atomically:
 //   {"schema_version":1, "plan": s, "force_scale": k, "all_stable": b,
 //    "operations": [{"configuration", "operation", "label", "planned_margin", "drift_m",
-//                    "rotation_rad", "final_speed_mps", "stable"}],
+//                    "rotation_rad", "final_speed_mps", "stable", "message"}],
 //    "motions": [{"trajectory", "step", "kind", "arm", "slide", "drift_m", "rotation_rad",
-//                 "max_drift_m", "max_rotation_rad", "stable", "replayed"}],
+//                 "max_drift_m", "max_rotation_rad", "stable", "replayed", "message"}],
+//   ("message": why an entry is not stable, empty when it is; the same text the table's
+//   "why" lines print)
 //   (a slide: drift_m / rotation_rad are the deviation from the planned object pose at the
 //   step's end, max_* the largest along it; other steps: the largest drift, max_* the same)
 //    "simulated_s": t, "wall_s": t, "counts": {"rhs_evaluations": n, "steps": n}}
@@ -82,6 +84,7 @@ std::string report_json(const VerifyOptions& o, const Plan& plan, const PlanVeri
     e["rotation_rad"] = v.rotation_rad;
     e["final_speed_mps"] = v.final_speed_mps;
     e["stable"] = v.stable;
+    e["message"] = v.message;
     out["operations"].push_back(e);
   }
   out["motions"] = nlohmann::ordered_json::array();
@@ -98,6 +101,7 @@ std::string report_json(const VerifyOptions& o, const Plan& plan, const PlanVeri
     e["max_rotation_rad"] = v.max_rotation_rad;
     e["stable"] = v.stable;
     e["replayed"] = v.replayed;
+    e["message"] = v.message;
     out["motions"].push_back(e);
   }
   out["simulated_s"] = r.simulated_s;
@@ -124,6 +128,21 @@ void print_tables(const Plan& plan, const PlanVerifyReport& r) {
                   v.slide ? "slide" : to_string(v.kind), to_string(v.arm), 1e3 * v.drift_m,
                   kDeg * v.rotation_rad,
                   !v.replayed ? "NOT REPLAYED" : v.stable ? "stable" : "UNSTABLE");
+    }
+  }
+  bool why_header = false;
+  const auto why = [&why_header](const std::string& what, const std::string& message) {
+    if (message.empty()) return;
+    if (!why_header) std::printf("\nwhy:\n");
+    why_header = true;
+    std::printf("  %s: %s\n", what.c_str(), message.c_str());
+  };
+  for (const OperationVerdict& v : r.operations) {
+    if (!v.stable) why("operation " + std::to_string(v.operation), v.message);
+  }
+  for (const MotionVerdict& v : r.motions) {
+    if (!v.stable) {
+      why("trajectory " + std::to_string(v.trajectory) + " step " + std::to_string(v.step), v.message);
     }
   }
   int bad_ops = 0, bad_motions = 0;

@@ -252,17 +252,33 @@ void check_plan_fits(const Plan& plan, const Scene& scene) {
 }
 
 // The message of an unstable verdict: the integrator's failure, or how far the object moved
-// (drift in mm, rotation in deg) followed by `detail`.
-void describe_instability(bool completed, const std::string& integrator_message, double drift_m,
-                          double rotation_rad, const std::string& detail, std::string& message) {
-  if (!completed) {
-    message = "integrator failed: " + integrator_message;
+// (drift in mm, rotation in deg) followed by `detail` (and where a lost object was given up).
+void describe_instability(const SimulationResult& sim, double drift_m, double rotation_rad,
+                          const std::string& detail, std::string& message) {
+  if (sim.status == SimulationStatus::IntegratorFailed) {
+    message = "integrator failed: " + sim.message;
     return;
   }
   std::ostringstream m;
   m << "drift " << 1e3 * drift_m << " mm, rotation " << rotation_rad * 180.0 / M_PI << " deg"
     << detail;
+  if (sim.status == SimulationStatus::Stopped) {
+    m << "; object lost at t = " << sim.final_sample().time_s
+      << " s (beyond motion_lost_m / motion_lost_rad), the rest of the step not simulated";
+  }
   message = m.str();
+}
+
+// A motion's stop condition (PlanVerifySettings::motion_lost_m): the object farther than the
+// limits from T_expected(t), where it should be at simulated time t. Empty when off.
+StopCondition lost_object(const PlanVerifySettings& s, std::function<Pose(double)> T_expected) {
+  if (!(s.motion_lost_m > 0.0)) return {};
+  return [lost_m = s.motion_lost_m, lost_rad = s.motion_lost_rad,
+          T_expected = std::move(T_expected)](const ObjectSample& sample) {
+    const Pose T = T_expected(sample.time_s);
+    return (sample.T_world_object.translation() - T.translation()).norm() > lost_m ||
+           rotation_angle_between(T, sample.T_world_object) > lost_rad;
+  };
 }
 
 }  // namespace
@@ -294,6 +310,12 @@ void validate(const PlanVerifySettings& s) {
   if (!(s.contact_change_s > 0.0)) fail_setting("contact_change_s", s.contact_change_s, "must be > 0");
   if (!(s.release_backoff_m >= 0.0)) fail_setting("release_backoff_m", s.release_backoff_m, "must be >= 0");
   if (!(s.max_motion_s >= 0.0)) fail_setting("max_motion_s", s.max_motion_s, "must be >= 0");
+  if (s.motion_lost_m != 0.0 && !(s.motion_lost_m >= s.motion_drift_tolerance_m)) {
+    fail_setting("motion_lost_m", s.motion_lost_m, "must be 0 (off) or >= motion_drift_tolerance_m");
+  }
+  if (s.motion_lost_m != 0.0 && !(s.motion_lost_rad >= s.motion_rotation_tolerance_rad)) {
+    fail_setting("motion_lost_rad", s.motion_lost_rad, "must be >= motion_rotation_tolerance_rad");
+  }
   if (!(s.slide_blend_s >= 0.0) || s.slide_blend_s > 2.0 * s.motion_settle_s) {
     fail_setting("slide_blend_s", s.slide_blend_s,
                  "must be in [0, 2 x motion_settle_s = " + str(2.0 * s.motion_settle_s) + "]");
@@ -402,7 +424,6 @@ struct Run {
     }
     const SimulationResult sim = simulate(physics, integ, duration);
     const Pose T_settled = sample_at(sim, op.settle_s).T_world_object;
-    const bool completed = sim.status == SimulationStatus::Completed;
     std::vector<OperationVerdict> verdicts;
     for (std::size_t j = 0; j < windows.size(); ++j) {
       OperationVerdict v;
@@ -425,8 +446,7 @@ struct Run {
       if (!v.stable) {
         std::ostringstream speed;
         speed << ", final speed " << v.final_speed_mps << " m/s";
-        describe_instability(completed, sim.message, v.drift_m, v.rotation_rad, speed.str(),
-                             v.message);
+        describe_instability(sim, v.drift_m, v.rotation_rad, speed.str(), v.message);
       }
       verdicts.push_back(v);
     }
@@ -552,7 +572,11 @@ struct Run {
     IntegratorSettings integ = integrator();
     const double n = std::max(1.0, std::round(settle / integ.output_interval_s));
     integ.output_interval_s = settle / n;
-    const SimulationResult sim = simulate(physics, integ, duration);
+    const SimulationResult sim =
+        simulate(physics, integ, duration, lost_object(settings, [&step, path_time](double time) {
+                   return interpolate(step, path_time(time)).T_world_object;
+                 }));
+    const double simulated_to_s = sim.final_sample().time_s;  // duration unless lost or failed
     const Pose T_settled = sample_at(sim, settle).T_world_object;
     // Deviation from the planned pose: where the planned motion (the plan's own path, not the
     // rounded one) takes the settled object.
@@ -572,15 +596,16 @@ struct Run {
     deviation(sim.final_sample(), v.drift_m, v.rotation_rad);
     const bool completed = sim.status == SimulationStatus::Completed;
     v.slide = true;
-    v.stable = completed && sim.final_sample().time_s >= duration - 1e-9 &&
+    v.stable = completed && simulated_to_s >= duration - 1e-9 &&
                v.drift_m <= settings.motion_drift_tolerance_m &&
                v.rotation_rad <= settings.motion_rotation_tolerance_rad;
     if (!v.stable) {
       std::ostringstream detail;
-      detail << " from the planned pose at the end of the slide (largest along it "
+      detail << " from the planned pose "
+             << (sim.status == SimulationStatus::Stopped ? "there" : "at the end of the slide")
+             << " (largest along it "
              << 1e3 * v.max_drift_m << " mm, " << v.max_rotation_rad * 180.0 / M_PI << " deg)";
-      describe_instability(completed, sim.message, v.drift_m, v.rotation_rad, detail.str(),
-                           v.message);
+      describe_instability(sim, v.drift_m, v.rotation_rad, detail.str(), v.message);
     }
     emit_samples(sim, time_offset_s, settings.state_rate_hz, next_emit_s, on_sample,
                  [&](const ObjectSample& s, ExecutionSample& e) {
@@ -590,13 +615,13 @@ struct Run {
                    e.gripper_left_m = p.gripper_left_m;
                    e.gripper_right_m = p.gripper_right_m;
                    deviation(s, e.drift_m, e.drift_rad);
-                   e.verdict = s.time_s >= duration - 1e-9
+                   e.verdict = s.time_s >= simulated_to_s - 1e-9
                                    ? (v.stable ? ExecutionVerdict::stable : ExecutionVerdict::unstable)
                                    : ExecutionVerdict::pending;
                  });
-    v.simulated_s = duration;
+    v.simulated_s = simulated_to_s;
     v.counts = sim.counts;
-    finish(sim, duration);
+    finish(sim, simulated_to_s);
     report.motions.push_back(std::move(v));
   }
 
@@ -726,17 +751,22 @@ struct Run {
     IntegratorSettings integ = integrator();
     const double n = std::max(1.0, std::round(settle / integ.output_interval_s));
     integ.output_interval_s = settle / n;
-    const SimulationResult sim = simulate(physics, integ, duration);
+    // (the object should stay where it started: on its supports, or in the carrying gripper's
+    // frame for a transfer)
+    const SimulationResult sim = simulate(
+        physics, integ, duration,
+        lost_object(settings, [T_world_object0](double) { return T_world_object0; }));
+    const double simulated_to_s = sim.final_sample().time_s;  // duration unless lost or failed
     const Pose T_settled = sample_at(sim, settle).T_world_object;
     drift_over(sim, T_settled, settle, duration, v.drift_m, v.rotation_rad);
     v.max_drift_m = v.drift_m;  // already the largest over the step
     v.max_rotation_rad = v.rotation_rad;
     const bool completed = sim.status == SimulationStatus::Completed;
-    v.stable = completed && sim.final_sample().time_s >= duration - 1e-9 &&
+    v.stable = completed && simulated_to_s >= duration - 1e-9 &&
                v.drift_m <= settings.motion_drift_tolerance_m &&
                v.rotation_rad <= settings.motion_rotation_tolerance_rad;
     if (!v.stable) {
-      describe_instability(completed, sim.message, v.drift_m, v.rotation_rad,
+      describe_instability(sim, v.drift_m, v.rotation_rad,
                            step.kind == StepKind::transfer ? " relative to the gripper" : "",
                            v.message);
     }
@@ -753,13 +783,13 @@ struct Run {
                    e.angular_velocity_world_radps = T_wf.linear() * s.angular_velocity_world_rad_s;
                    e.drift_m = (s.T_world_object.translation() - T_settled.translation()).norm();
                    e.drift_rad = rotation_angle_between(T_settled, s.T_world_object);
-                   e.verdict = s.time_s >= duration - 1e-9
+                   e.verdict = s.time_s >= simulated_to_s - 1e-9
                                    ? (v.stable ? ExecutionVerdict::stable : ExecutionVerdict::unstable)
                                    : ExecutionVerdict::pending;
                  });
-    v.simulated_s = duration;
+    v.simulated_s = simulated_to_s;
     v.counts = sim.counts;
-    finish(sim, duration);
+    finish(sim, simulated_to_s);
     report.motions.push_back(std::move(v));
   }
 

@@ -388,7 +388,7 @@ void validate_integrator_settings(const IntegratorSettings& s, const ContactSett
 }
 
 SimulationResult simulate(const PhysicsScene& scene, const IntegratorSettings& settings,
-                          double duration_s) {
+                          double duration_s, const StopCondition& stop) {
   validate_physics_scene(scene);
   validate_integrator_settings(settings, scene.contact);
   if (!(duration_s > 0.0)) {
@@ -411,15 +411,21 @@ SimulationResult simulate(const PhysicsScene& scene, const IntegratorSettings& s
 
   SimulationResult result;
   const Pose T_initial = scene.object.T_world_object;
+  // Records a sample; false when `stop` holds there (status and message set).
   auto record = [&](const SimTK::State& s) {
     result.trajectory.push_back(sample_of(model, s));
-    const Pose& T = result.trajectory.back().T_world_object;
+    const ObjectSample& sample = result.trajectory.back();
+    const Pose& T = sample.T_world_object;
     result.max_translation_drift_m = std::max(
         result.max_translation_drift_m, (T.translation() - T_initial.translation()).norm());
     result.max_rotation_drift_rad =
         std::max(result.max_rotation_drift_rad, rotation_angle_between(T_initial, T));
+    if (!stop || !stop(sample)) return true;
+    result.status = SimulationStatus::Stopped;
+    result.message = "stopped at t = " + str(sample.time_s) + " s by the caller's condition";
+    return false;
   };
-  record(state);
+  const bool go_on = record(state);
 
   const long n_out = std::max(1L, static_cast<long>(std::ceil(duration_s / settings.output_interval_s - 1e-9)));
   auto output_time = [&](long k) { return k == n_out ? duration_s : k * settings.output_interval_s; };
@@ -427,14 +433,15 @@ SimulationResult simulate(const PhysicsScene& scene, const IntegratorSettings& s
 
   if (settings.kind == IntegratorKind::Cvode) {
     detail::CvodeSimbodyIntegrator integrator(model.system, state, settings);
-    for (long k = 1; k <= n_out; ++k) {
+    for (long k = 1; k <= n_out && go_on; ++k) {
       const bool ok = integrator.advance_to(output_time(k));
-      record(integrator.state());
       if (!ok) {
+        record(integrator.state());
         result.status = SimulationStatus::IntegratorFailed;
         result.message = integrator.message();
         break;
       }
+      if (!record(integrator.state())) break;
     }
     result.counts = integrator.counts();
     final_state = integrator.state();
@@ -452,11 +459,11 @@ SimulationResult simulate(const PhysicsScene& scene, const IntegratorSettings& s
     SimTK::TimeStepper stepper(model.system, *integrator);
     stepper.initialize(state);
     try {
-      for (long k = 1; k <= n_out; ++k) {
+      for (long k = 1; k <= n_out && go_on; ++k) {
         stepper.stepTo(output_time(k));
         SimTK::State s = integrator->getState();
         model.system.realize(s, SimTK::Stage::Velocity);
-        record(s);
+        if (!record(s)) break;
       }
     } catch (const std::exception& e) {
       // Simbody reports an integrator failure by throwing; here it is an expected result.

@@ -231,8 +231,19 @@ TEST(PlanVerify, ATransferHoldsWithItsGraspAndDropsWithout) {
   c.plan.trajectories[0].steps[0].holding.clear();  // the grasp is missing
   const PlanVerifyReport dropped = verify_plan(c.plan, c.scene, c.robot, only_motions);
   EXPECT_FALSE(dropped.motions[0].stable);
-  EXPECT_GT(dropped.motions[0].drift_m, 0.5);  // free fall for 1 s: about 4.9 m
   EXPECT_NE(dropped.motions[0].message.find("relative to the gripper"), std::string::npos);
+  // Given up once 5 cm away (motion_lost_m): about 0.1 s of the 1.05 s simulated.
+  EXPECT_NE(dropped.motions[0].message.find("object lost"), std::string::npos)
+      << dropped.motions[0].message;
+  EXPECT_LT(dropped.motions[0].simulated_s, 0.2);
+  EXPECT_GT(dropped.motions[0].drift_m, only_motions.motion_drift_tolerance_m);
+
+  PlanVerifySettings to_the_end = only_motions;
+  to_the_end.motion_lost_m = 0.0;
+  const PlanVerifyReport fallen = verify_plan(c.plan, c.scene, c.robot, to_the_end);
+  EXPECT_FALSE(fallen.motions[0].stable);
+  EXPECT_GT(fallen.motions[0].drift_m, 0.5);  // free fall for 1 s: about 4.9 m
+  EXPECT_EQ(fallen.motions[0].message.find("object lost"), std::string::npos);
 }
 
 TEST(PlanVerify, ReleaseTransitAndGraspStepsLeaveTheRestingBoardInPlace) {
@@ -295,6 +306,14 @@ TEST(PlanVerify, RejectsBadSettingsAndPlansThatDoNotFit) {
   bad = {};
   bad.operation.hold_s = 0.0;
   EXPECT_THROW((void)verify_plan(c.plan, c.scene, c.robot, bad), std::invalid_argument);
+  bad = {};
+  bad.motion_lost_m = 0.5 * bad.motion_drift_tolerance_m;  // lost before it is even unstable
+  try {
+    (void)verify_plan(c.plan, c.scene, c.robot, bad);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("motion_lost_m = 0.0025"), std::string::npos) << e.what();
+  }
 
   Plan wrong = c.plan;
   wrong.segments[0].configuration = 5;

@@ -72,6 +72,32 @@ TEST(Simulation, FreeFallMatchesTheAnalyticSolution) {
   EXPECT_NEAR(r.final_sample().linear_velocity_world_mps.z(), -kG * 0.5, 1e-6);
 }
 
+TEST(Simulation, AStopConditionEndsItAtTheFirstSampleWhereItHolds) {
+  // Free fall from z = 1 m, stopped once 0.1 m down (t = sqrt(0.2 / g) = 0.143 s), with
+  // both integrators: the trajectory ends at the first 5 ms sample past that.
+  PhysicsScene scene;
+  scene.object = board(0.0);
+  scene.object.T_world_object.translation() = Eigen::Vector3d(0.0, 0.0, 1.0);
+  const StopCondition fallen = [](const ObjectSample& s) {
+    return s.T_world_object.translation().z() < 0.9;
+  };
+  for (const IntegratorKind kind : {IntegratorKind::Cvode, IntegratorKind::SimbodyCPodes}) {
+    IntegratorSettings settings;
+    settings.kind = kind;
+    const SimulationResult r = simulate(scene, settings, 1.0, fallen);
+    EXPECT_EQ(r.status, SimulationStatus::Stopped) << r.message;
+    EXPECT_NE(r.message.find("stopped at t = 0.145"), std::string::npos) << r.message;
+    EXPECT_NEAR(r.final_sample().time_s, 0.145, 1e-9);
+    EXPECT_LT(r.final_sample().T_world_object.translation().z(), 0.9);
+    EXPECT_GT(r.trajectory[r.trajectory.size() - 2].T_world_object.translation().z(), 0.9);
+  }
+  // Holding at t = 0: nothing integrated.
+  const SimulationResult at_once =
+      simulate(scene, IntegratorSettings{}, 1.0, [](const ObjectSample&) { return true; });
+  EXPECT_EQ(at_once.status, SimulationStatus::Stopped);
+  EXPECT_EQ(at_once.trajectory.size(), 1u);
+}
+
 // Horizontal push through the COM line at the board's -x end: slides at mu_s m g.
 class HorizontalPush : public ::testing::TestWithParam<double> {};
 

@@ -91,6 +91,11 @@ struct PlanVerifySettings {
   /// rested (other steps) must stay within these.
   double motion_drift_tolerance_m = 5e-3;
   double motion_rotation_tolerance_rad = 0.03490658503988659;  // 2 degrees
+  /// A motion step whose object strays this far from where it should be (10x the tolerances)
+  /// is lost: unstable, and the rest of the step is not simulated (a lost object falling or
+  /// tumbling against the pads is the costliest thing to integrate). 0: simulate to the end.
+  double motion_lost_m = 0.05;
+  double motion_lost_rad = 0.3490658503988659;  // 20 degrees
   double state_rate_hz = 100.0;      ///< ExecutionState samples per simulated second (callback)
   CandidatePadSettings pads;         ///< how robot contacts become pads (candidate_check.hpp)
   double motion_settle_s = 0.05;     ///< settle before each motion step

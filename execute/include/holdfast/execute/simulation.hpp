@@ -4,6 +4,7 @@
 // own integrators are available only as a cross-check. Simbody and SUNDIALS stay behind this
 // header (other modules compile with -DNDEBUG; see shared/notes/dependencies.md, trap 1).
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,7 @@ void validate_integrator_settings(const IntegratorSettings& settings,
 enum class SimulationStatus {
   Completed,
   IntegratorFailed,  ///< the integrator gave up (message says why); trajectory up to that time
+  Stopped,           ///< the caller's stop condition held at a sample; trajectory up to it
 };
 
 struct ObjectSample {
@@ -80,10 +82,16 @@ struct SimulationResult {
   [[nodiscard]] const ObjectSample& final_sample() const { return trajectory.back(); }
 };
 
-/// Simulates the scene from t = 0 to duration_s. Invalid scenes or settings throw
-/// std::invalid_argument; an integrator failure is a result (status IntegratorFailed).
+/// Evaluated at every recorded sample; true ends the simulation there (e.g. the object is lost,
+/// so the rest cannot change a verdict).
+using StopCondition = std::function<bool(const ObjectSample&)>;
+
+/// Simulates the scene from t = 0 to duration_s, or until `stop` holds at a sample (status
+/// Stopped). Invalid scenes or settings throw std::invalid_argument; an integrator failure is a
+/// result (status IntegratorFailed).
 [[nodiscard]] SimulationResult simulate(const PhysicsScene& scene,
-                                        const IntegratorSettings& settings, double duration_s);
+                                        const IntegratorSettings& settings, double duration_s,
+                                        const StopCondition& stop = {});
 
 /// Rotation angle (rad) of R_a^T R_b.
 [[nodiscard]] double rotation_angle_between(const Pose& T_a, const Pose& T_b);
