@@ -37,6 +37,7 @@
 #include "holdfast/model/kinematics.hpp"
 #include "holdfast/model/scene_collision.hpp"
 #include "holdfast/plan/stability.hpp"
+#include "seeds.hpp"
 
 namespace holdfast {
 
@@ -131,13 +132,7 @@ constexpr double kDeg = kPi / 180.0;
 constexpr double kSameJointsRad = 1e-9;
 constexpr double kSamePoseM = 1e-9;
 
-// splitmix64: per-motion / per-IK seeds from (seed, index).
-std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t index) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (index + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
+using detail::mix_seed;
 
 bool same_pose(const Pose& a, const Pose& b, double tol_m = kSamePoseM) {
   return (a.translation() - b.translation()).norm() <= tol_m &&
@@ -501,16 +496,24 @@ class Planner {
     return (T_world_tip.translation() - ch.T_pre[0].translation()).norm() > length_m + 1e-3;
   }
 
+  // The settings of the next IK call of stream `stream` (its seed from the per-change call
+  // counter); nullopt, with the counter advanced as if it had been solved and failed, for a
+  // target out of the arm's reach.
+  std::optional<IkSettings> next_ik(Arm arm, const Pose& T_world_tip, std::uint64_t stream,
+                                    bool allow_restarts) {
+    const std::uint64_t call = ik_calls_++;
+    if (out_of_reach(arm, T_world_tip)) return std::nullopt;
+    IkSettings ik;
+    ik.seed = mix_seed(s_.motion.seed ^ stream, call);
+    ik.max_restarts = allow_restarts ? s_.ik_attempts - 1 : 0;
+    return ik;
+  }
+
   std::optional<ArmVector> ik(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
                               bool allow_restarts) {
-    if (out_of_reach(arm, T_world_tip)) {
-      ++ik_calls_;  // the seed counter as if it had been solved (and failed)
-      return std::nullopt;
-    }
-    IkSettings ik;
-    ik.seed = mix_seed(s_.motion.seed ^ 0x1CEULL, ik_calls_++);
-    ik.max_restarts = allow_restarts ? s_.ik_attempts - 1 : 0;
-    const IkResult r = solve_ik(chain(arm), T_world_tip, ik, seed_q);
+    const std::optional<IkSettings> ik = next_ik(arm, T_world_tip, 0x1CEULL, allow_restarts);
+    if (!ik) return std::nullopt;
+    const IkResult r = solve_ik(chain(arm), T_world_tip, *ik, seed_q);
     if (!r.solved()) return std::nullopt;
     return r.q;
   }
@@ -1399,17 +1402,12 @@ class Planner {
   // frames (plan_check's match tolerance, 1e-6), so each arm's tip error must be far below it.
   std::optional<ArmVector> ik_tight(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
                                     bool allow_restarts) {
-    if (out_of_reach(arm, T_world_tip)) {
-      ++ik_calls_;  // the seed counter as if it had been solved (and failed)
-      return std::nullopt;
-    }
-    IkSettings ik;
-    ik.seed = mix_seed(s_.motion.seed ^ 0xD0A1ULL, ik_calls_++);
-    ik.max_restarts = allow_restarts ? s_.ik_attempts - 1 : 0;
-    const IkResult coarse = solve_ik(chain(arm), T_world_tip, ik, seed_q);
+    const std::optional<IkSettings> ik = next_ik(arm, T_world_tip, 0xD0A1ULL, allow_restarts);
+    if (!ik) return std::nullopt;
+    const IkResult coarse = solve_ik(chain(arm), T_world_tip, *ik, seed_q);
     if (!coarse.solved()) return std::nullopt;
     // Refined from the solution (no restarts: the same branch).
-    IkSettings fine = ik;
+    IkSettings fine = *ik;
     fine.max_restarts = 0;
     fine.position_tolerance_m = 1e-9;
     fine.orientation_tolerance_rad = 1e-9;

@@ -26,6 +26,7 @@
 #include "holdfast/model/kinematics.hpp"
 #include "holdfast/model/scene_collision.hpp"
 #include "holdfast/plan/stability.hpp"
+#include "seeds.hpp"
 
 namespace holdfast {
 namespace {
@@ -37,13 +38,7 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// splitmix64: a per-item seed from (seed, index), independent of threads.
-std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t index) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * (index + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
+using detail::mix_seed;
 
 // A robot choice for one arm: none, or a site of a kind.
 struct SiteRef {
