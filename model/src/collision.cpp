@@ -54,6 +54,10 @@ struct CollisionWorkspaceImpl {
   std::vector<ShapeSlot> shapes;      // grouped by body
   std::vector<int> body_begin;        // shapes of body b: [body_begin[b], body_begin[b+1])
   std::vector<Eigen::Vector3d> body_lo, body_hi;
+  // The body poses body_lo / body_hi and the shapes' world poses were computed for (a body
+  // whose pose is bit-identical next time keeps them: the environment, the arm not moving).
+  std::vector<Pose> placed_at;
+  std::vector<unsigned char> placed;
   std::vector<int> order;             // bodies with shapes, sorted by (body_lo[axis], index)
   int axis = 0;                       // sweep axis: largest spread of the body centres
   std::vector<PairRule> base_rules;   // the model's rules, num_bodies x num_bodies
@@ -163,10 +167,18 @@ PairRule rule_of(const CollisionWorkspaceImpl& w, int a, int b) {
 void update_poses(CollisionWorkspaceImpl& w, const std::vector<Pose>& T_world_bodies) {
   const double inf = std::numeric_limits<double>::infinity();
   for (int b = 0; b < w.num_bodies; ++b) {
+    const Pose& T = T_world_bodies[static_cast<std::size_t>(b)];
+    if (w.placed[b] && w.placed_at[b].matrix() == T.matrix()) {
+      w.placed[b] = 2;  // unchanged: its shapes keep their world poses and boxes
+      continue;
+    }
+    w.placed[b] = 1;
+    w.placed_at[b] = T;
     w.body_lo[b].setConstant(inf);
     w.body_hi[b].setConstant(-inf);
   }
   for (ShapeSlot& s : w.shapes) {
+    if (w.placed[s.body] == 2) continue;
     s.T_world_shape = T_world_bodies[static_cast<std::size_t>(s.body)] * s.T_body_shape;
     const Eigen::Matrix3d& R = s.T_world_shape.linear();
     Eigen::Vector3d extent = Eigen::Vector3d::Zero();
@@ -503,6 +515,8 @@ CollisionWorkspace::CollisionWorkspace(const CollisionModel& model)
   w.body_begin[w.num_bodies] = static_cast<int>(w.shapes.size());
   w.body_lo.assign(static_cast<std::size_t>(w.num_bodies), Eigen::Vector3d::Zero());
   w.body_hi.assign(static_cast<std::size_t>(w.num_bodies), Eigen::Vector3d::Zero());
+  w.placed_at.assign(static_cast<std::size_t>(w.num_bodies), Pose::Identity());
+  w.placed.assign(static_cast<std::size_t>(w.num_bodies), 0);
   for (int b = 0; b < w.num_bodies; ++b) {
     if (w.body_begin[b + 1] > w.body_begin[b]) w.order.push_back(b);
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -88,7 +89,9 @@ IkResult solve_ik(const ArmChain& arm, const Pose& T_world_target, const IkSetti
         ", " + std::to_string(settings.initial_damping) + ")");
   }
   const bool frame_is_tip = T_tip_frame.matrix().isIdentity(0.0);
-  std::mt19937_64 rng(settings.seed);
+  // Seeded at the first restart: most calls converge from q_start, and seeding the 312-word
+  // state was 16 % of solve_ik's own time in a stool plan (3.5 % of the run).
+  std::optional<std::mt19937_64> rng;
 
   IkResult best;
   best.position_error_m = std::numeric_limits<double>::infinity();
@@ -96,8 +99,9 @@ IkResult solve_ik(const ArmChain& arm, const Pose& T_world_target, const IkSetti
   double best_cost = std::numeric_limits<double>::infinity();
   int total_iterations = 0;
 
-  Evaluation current;
-  Evaluation trial;
+  Evaluation evaluations[2];  // the current and the trial evaluation, swapped by pointer
+  Evaluation* current = &evaluations[0];
+  Evaluation* trial = &evaluations[1];
   for (int attempt = 0; attempt <= settings.max_restarts; ++attempt) {
     ArmVector q;
     if (attempt == 0) {
@@ -106,41 +110,47 @@ IkResult solve_ik(const ArmChain& arm, const Pose& T_world_target, const IkSetti
         if (!std::isfinite(q(i))) q(i) = 0.0;  // continuous joints without a start value
       }
     } else {
+      if (!rng) rng.emplace(settings.seed);
       for (int i = 0; i < ArmChain::kDof; ++i) {
         std::uniform_real_distribution<double> dist(sample_bound(arm.lower(i), -kPi),
                                                     sample_bound(arm.upper(i), kPi));
-        q(i) = dist(rng);
+        q(i) = dist(*rng);
       }
     }
-    evaluate(arm, q, T_world_target, T_tip_frame, frame_is_tip, current);
+    evaluate(arm, q, T_world_target, T_tip_frame, frame_is_tip, *current);
     double damping = settings.initial_damping;
     bool solved = false;
-    double cost_window_start = current.cost;
+    double cost_window_start = current->cost;
     for (int it = 0;; ++it) {
-      solved = current.position_error_m <= settings.position_tolerance_m &&
-               current.orientation_error_rad <= settings.orientation_tolerance_rad;
+      solved = current->position_error_m <= settings.position_tolerance_m &&
+               current->orientation_error_rad <= settings.orientation_tolerance_rad;
       if (solved || it >= settings.max_iterations) break;
       // A converging attempt at least halves its cost every kProgressWindow iterations; one
       // that does not sits in a local minimum or against limits: restart instead.
       if (it > 0 && it % kProgressWindow == 0) {
-        if (current.cost > 0.5 * cost_window_start) break;
-        cost_window_start = current.cost;
+        if (current->cost > 0.5 * cost_window_start) break;
+        cost_window_start = current->cost;
       }
       ++total_iterations;
       // LM step: dq = J^T (J J^T + lambda I)^-1 e. Joints resting on a limit that the step
       // would push further out are frozen (their column removed) and the step is recomputed,
       // so the other joints do the work; the result is projected into the limits.
-      ArmJacobian J_free = current.J;
+      const ArmJacobian* J = &current->J;  // J_free once a joint is frozen
+      ArmJacobian J_free;
       ArmVector dq;
       for (int pass = 0; pass < 2; ++pass) {
-        Matrix6 A = J_free * J_free.transpose();
+        Matrix6 A = *J * J->transpose();
         A.diagonal().array() += damping;
-        dq = J_free.transpose() * A.llt().solve(current.error);  // A is SPD (damping > 0)
+        dq = J->transpose() * A.llt().solve(current->error);  // A is SPD (damping > 0)
         bool froze = false;
         for (int i = 0; i < ArmChain::kDof; ++i) {
           const bool out_low = q(i) <= arm.lower(i) && dq(i) < 0.0;
           const bool out_high = q(i) >= arm.upper(i) && dq(i) > 0.0;
-          if ((out_low || out_high) && !J_free.col(i).isZero(0.0)) {
+          if ((out_low || out_high) && !J->col(i).isZero(0.0)) {
+            if (J != &J_free) {
+              J_free = *J;
+              J = &J_free;
+            }
             J_free.col(i).setZero();
             froze = true;
           }
@@ -148,8 +158,8 @@ IkResult solve_ik(const ArmChain& arm, const Pose& T_world_target, const IkSetti
         if (!froze) break;
       }
       const ArmVector q_trial = clamp_to_limits(arm, q + dq);
-      evaluate(arm, q_trial, T_world_target, T_tip_frame, frame_is_tip, trial);
-      if (trial.cost < current.cost) {
+      evaluate(arm, q_trial, T_world_target, T_tip_frame, frame_is_tip, *trial);
+      if (trial->cost < current->cost) {
         q = q_trial;
         std::swap(current, trial);
         damping = std::max(damping * 0.3, kMinDamping);
@@ -158,11 +168,11 @@ IkResult solve_ik(const ArmChain& arm, const Pose& T_world_target, const IkSetti
         if (damping > kMaxDamping) break;  // stalled (a limit or a local minimum)
       }
     }
-    if (current.cost < best_cost || solved) {
-      best_cost = current.cost;
+    if (current->cost < best_cost || solved) {
+      best_cost = current->cost;
       best.q = q;
-      best.position_error_m = current.position_error_m;
-      best.orientation_error_rad = current.orientation_error_rad;
+      best.position_error_m = current->position_error_m;
+      best.orientation_error_rad = current->orientation_error_rad;
     }
     best.attempts = attempt + 1;
     if (solved) {
