@@ -1272,15 +1272,20 @@ class Planner {
         return s <= 0.5 ? interpolate(T_a, v.via, 2.0 * s) : interpolate(v.via, T_b, 2.0 * s - 1.0);
       };
       const std::string label = what + " (" + v.name + ")";
-      // Stable under gravity along the whole slide (1 cm / 1 degree samples), the supports
-      // recomputed from geometry at each sample.
+      // Out of the structures and stable under gravity along the whole slide (1 cm / 1 degree
+      // samples), the supports recomputed from geometry at each sample: the object's own path,
+      // before any IK for the arm that drags it.
       const int samples = std::max(1, static_cast<int>(std::ceil(std::max(distance_m / 0.01, angle_rad / kDeg)))) *
                           (v.direct ? 1 : 2);
       bool stable_all = true;
       for (int k = 0; k <= samples && stable_all; ++k) {
         const double s = static_cast<double>(k) / samples;
         const Pose T = T_object(s);
-        if (!stable(environment_contacts_at(ctx_.object, ctx_.environment, T), {&o.contact}, T)) {
+        if (shapes_penetrate_environment(ctx_.object.boxes(), T, ctx_.environment, 1e-6)) {
+          note(ConfigChangeStatus::motion_failed,
+               label + ": the object enters a structure at " + std::to_string(s) + " of the slide");
+          stable_all = false;
+        } else if (!stable(environment_contacts_at(ctx_.object, ctx_.environment, T), {&o.contact}, T)) {
           note(ConfigChangeStatus::no_transfer_grasp,
                label + ": the object is not stable under gravity at " + std::to_string(s) +
                    " of the slide");
