@@ -264,18 +264,20 @@ void describe_instability(const SimulationResult& sim, double drift_m, double ro
     << detail;
   if (sim.status == SimulationStatus::Stopped) {
     m << "; object lost at t = " << sim.final_sample().time_s
-      << " s (beyond motion_lost_m / motion_lost_rad), the rest of the step not simulated";
+      << " s (beyond lost_drift_m / lost_rotation_rad), not simulated further";
   }
   message = m.str();
 }
 
-// A motion's stop condition (PlanVerifySettings::motion_lost_m): the object farther than the
-// limits from T_expected(t), where it should be at simulated time t. Empty when off.
-StopCondition lost_object(const PlanVerifySettings& s, std::function<Pose(double)> T_expected) {
-  if (!(s.motion_lost_m > 0.0)) return {};
-  return [lost_m = s.motion_lost_m, lost_rad = s.motion_lost_rad,
+// The stop condition of PlanVerifySettings::lost_drift_m: the object farther than the limits
+// from T_expected(sample), where it should be at that sample (called on the samples in time
+// order). Empty when off.
+StopCondition lost_object(const PlanVerifySettings& s,
+                          std::function<Pose(const ObjectSample&)> T_expected) {
+  if (!(s.lost_drift_m > 0.0)) return {};
+  return [lost_m = s.lost_drift_m, lost_rad = s.lost_rotation_rad,
           T_expected = std::move(T_expected)](const ObjectSample& sample) {
-    const Pose T = T_expected(sample.time_s);
+    const Pose T = T_expected(sample);
     return (sample.T_world_object.translation() - T.translation()).norm() > lost_m ||
            rotation_angle_between(T, sample.T_world_object) > lost_rad;
   };
@@ -310,11 +312,11 @@ void validate(const PlanVerifySettings& s) {
   if (!(s.contact_change_s > 0.0)) fail_setting("contact_change_s", s.contact_change_s, "must be > 0");
   if (!(s.release_backoff_m >= 0.0)) fail_setting("release_backoff_m", s.release_backoff_m, "must be >= 0");
   if (!(s.max_motion_s >= 0.0)) fail_setting("max_motion_s", s.max_motion_s, "must be >= 0");
-  if (s.motion_lost_m != 0.0 && !(s.motion_lost_m >= s.motion_drift_tolerance_m)) {
-    fail_setting("motion_lost_m", s.motion_lost_m, "must be 0 (off) or >= motion_drift_tolerance_m");
+  if (s.lost_drift_m != 0.0 && !(s.lost_drift_m >= s.motion_drift_tolerance_m)) {
+    fail_setting("lost_drift_m", s.lost_drift_m, "must be 0 (off) or >= motion_drift_tolerance_m");
   }
-  if (s.motion_lost_m != 0.0 && !(s.motion_lost_rad >= s.motion_rotation_tolerance_rad)) {
-    fail_setting("motion_lost_rad", s.motion_lost_rad, "must be >= motion_rotation_tolerance_rad");
+  if (s.lost_drift_m != 0.0 && !(s.lost_rotation_rad >= s.motion_rotation_tolerance_rad)) {
+    fail_setting("lost_rotation_rad", s.lost_rotation_rad, "must be >= motion_rotation_tolerance_rad");
   }
   if (!(s.slide_blend_s >= 0.0) || s.slide_blend_s > 2.0 * s.motion_settle_s) {
     fail_setting("slide_blend_s", s.slide_blend_s,
@@ -422,7 +424,23 @@ struct Run {
       const double n = std::max(1.0, std::round(op.settle_s / integ.output_interval_s));
       integ.output_interval_s = op.settle_s / n;
     }
-    const SimulationResult sim = simulate(physics, integ, duration);
+    // Lost under an operation: measured from the pose at the start of its window (the planned
+    // pose while settling), so drifts within tolerance do not add up to a loss.
+    struct WindowStart {
+      std::size_t window = 0;
+      Pose T = Pose::Identity();
+    };
+    const auto start = std::make_shared<WindowStart>(WindowStart{0, cand.T_world_object});
+    const SimulationResult sim = simulate(
+        physics, integ, duration,
+        lost_object(settings, [start, &windows](const ObjectSample& s) {
+          while (start->window < windows.size() && s.time_s >= windows[start->window].t_up - 1e-9) {
+            start->T = s.T_world_object;
+            ++start->window;
+          }
+          return start->T;
+        }));
+    const double simulated_to_s = sim.final_sample().time_s;  // duration unless lost or failed
     const Pose T_settled = sample_at(sim, op.settle_s).T_world_object;
     std::vector<OperationVerdict> verdicts;
     for (std::size_t j = 0; j < windows.size(); ++j) {
@@ -443,7 +461,14 @@ struct Run {
       v.stable = reached && v.drift_m <= op.drift_tolerance_m &&
                  v.rotation_rad <= op.rotation_tolerance_rad &&
                  v.final_speed_mps <= op.speed_tolerance_mps;
-      if (!v.stable) {
+      if (!v.stable && !reached && sim.status == SimulationStatus::Stopped &&
+          sim.final_sample().time_s < windows[j].t_up) {
+        std::ostringstream m;
+        m << "not reached: the object was lost at t = " << sim.final_sample().time_s << " s, "
+          << (sim.final_sample().time_s < windows[0].t_up ? "while settling"
+                                                          : "under an earlier operation of this configuration");
+        v.message = m.str();
+      } else if (!v.stable) {
         std::ostringstream speed;
         speed << ", final speed " << v.final_speed_mps << " m/s";
         describe_instability(sim, v.drift_m, v.rotation_rad, speed.str(), v.message);
@@ -462,14 +487,15 @@ struct Run {
                    for (std::size_t j = 0; j < windows.size(); ++j) {
                      if (s.time_s >= windows[j].t_up - 1e-9 && s.time_s <= windows[j].t_end + 1e-9) {
                        e.operation = verdicts[j].operation;
-                       e.verdict = s.time_s >= windows[j].t_end - 1e-9
+                       // (decided at its window's end, or where the simulation ended)
+                       e.verdict = s.time_s >= std::min(windows[j].t_end, simulated_to_s) - 1e-9
                                        ? (verdicts[j].stable ? ExecutionVerdict::stable
                                                              : ExecutionVerdict::unstable)
                                        : ExecutionVerdict::pending;
                      }
                    }
                  });
-    finish(sim, duration);
+    finish(sim, simulated_to_s);
     for (OperationVerdict& v : verdicts) report.operations.push_back(std::move(v));
   }
 
@@ -573,8 +599,8 @@ struct Run {
     const double n = std::max(1.0, std::round(settle / integ.output_interval_s));
     integ.output_interval_s = settle / n;
     const SimulationResult sim =
-        simulate(physics, integ, duration, lost_object(settings, [&step, path_time](double time) {
-                   return interpolate(step, path_time(time)).T_world_object;
+        simulate(physics, integ, duration, lost_object(settings, [&step, path_time](const ObjectSample& s) {
+                   return interpolate(step, path_time(s.time_s)).T_world_object;
                  }));
     const double simulated_to_s = sim.final_sample().time_s;  // duration unless lost or failed
     const Pose T_settled = sample_at(sim, settle).T_world_object;
@@ -755,7 +781,7 @@ struct Run {
     // frame for a transfer)
     const SimulationResult sim = simulate(
         physics, integ, duration,
-        lost_object(settings, [T_world_object0](double) { return T_world_object0; }));
+        lost_object(settings, [T_world_object0](const ObjectSample&) { return T_world_object0; }));
     const double simulated_to_s = sim.final_sample().time_s;  // duration unless lost or failed
     const Pose T_settled = sample_at(sim, settle).T_world_object;
     drift_over(sim, T_settled, settle, duration, v.drift_m, v.rotation_rad);

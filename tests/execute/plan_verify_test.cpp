@@ -1,6 +1,7 @@
 #include "holdfast/execute/plan_verify.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -137,6 +138,40 @@ TEST(PlanVerify, MarginAbove1_3IsStableAndTwiceTheMarginIsNot) {
 // verify_plan's presses push with the robust force of candidate_check.hpp by default: a press
 // beyond the table edge (world x = 1.28) holding a light push down inside the edge holds; the
 // limit (20 N) tips the board about the edge.
+TEST(PlanVerify, AnObjectLostUnderAnOperationLeavesTheLaterOnesUnreached) {
+  // Three times the push's margin tips the board off the table's edge; a 1 N push follows.
+  OverhangPlan c;
+  const double margin = c.plan.segments[0].margins[0];
+  c.plan.operations[0].wrench_tool.force_N *= 3.0 * margin;
+  Operation nudge = c.plan.operations[0];
+  nudge.label = "nudge";
+  nudge.wrench_tool.force_N = Eigen::Vector3d(0.0, 0.0, 1.0);
+  c.plan.operations.push_back(nudge);
+  c.scene.task.operations = c.plan.operations;
+  c.plan.segments[0].last_operation = 1;
+  c.plan.segments[0].margins = {margin / (3.0 * margin), 10.0};
+  const PlanVerifyReport lost = verify_plan(c.plan, c.scene, c.robot);
+  ASSERT_EQ(lost.operations.size(), 2u);
+  EXPECT_FALSE(lost.operations[0].stable);
+  EXPECT_NE(lost.operations[0].message.find("object lost"), std::string::npos)
+      << lost.operations[0].message;
+  EXPECT_FALSE(lost.operations[1].stable);
+  EXPECT_NE(lost.operations[1].message.find("not reached"), std::string::npos)
+      << lost.operations[1].message;
+  const double window_s = 0.1 + 0.5 + 0.1 + 0.05;
+  EXPECT_LT(lost.simulated_s, 0.2 + window_s);  // stopped within the first window
+
+  PlanVerifySettings to_the_end;
+  to_the_end.lost_drift_m = 0.0;
+  const PlanVerifyReport whole = verify_plan(c.plan, c.scene, c.robot, to_the_end);
+  EXPECT_FALSE(whole.operations[0].stable);
+  EXPECT_NEAR(whole.simulated_s, 0.2 + 2.0 * window_s, 1e-9);
+  EXPECT_EQ(whole.operations[1].message.find("not reached"), std::string::npos);
+  std::printf("    lost: operation 0 %s | operation 1 %s | without the stop, operation 1: %s %s\n",
+              lost.operations[0].message.c_str(), lost.operations[1].message.c_str(),
+              whole.operations[1].stable ? "stable" : "unstable", whole.operations[1].message.c_str());
+}
+
 TEST(PlanVerify, RobustPressBeyondTheEdgeHoldsWhereTheLimitTips) {
   OverhangPlan c;
   PressSite site;
@@ -159,7 +194,15 @@ TEST(PlanVerify, RobustPressBeyondTheEdgeHoldsWhereTheLimitTips) {
   settings.pads.press_force = PressForce::limit;
   const PlanVerifyReport limit = verify_plan(c.plan, c.scene, c.robot, settings);
   EXPECT_FALSE(limit.operations[0].stable);
-  EXPECT_GT(limit.operations[0].rotation_rad, 5.0 * M_PI / 180.0);
+  // The full press beyond the edge tips the board before the push begins.
+  EXPECT_NE(limit.operations[0].message.find("lost at t = "), std::string::npos)
+      << limit.operations[0].message;
+  EXPECT_NE(limit.operations[0].message.find("while settling"), std::string::npos)
+      << limit.operations[0].message;
+  settings.lost_drift_m = 0.0;
+  const PlanVerifyReport tipped = verify_plan(c.plan, c.scene, c.robot, settings);
+  EXPECT_FALSE(tipped.operations[0].stable);
+  EXPECT_GT(tipped.operations[0].rotation_rad, 5.0 * M_PI / 180.0);
 }
 
 TEST(PlanVerify, RemovingTheNeededPressMakesItUnstable) {
@@ -232,14 +275,14 @@ TEST(PlanVerify, ATransferHoldsWithItsGraspAndDropsWithout) {
   const PlanVerifyReport dropped = verify_plan(c.plan, c.scene, c.robot, only_motions);
   EXPECT_FALSE(dropped.motions[0].stable);
   EXPECT_NE(dropped.motions[0].message.find("relative to the gripper"), std::string::npos);
-  // Given up once 5 cm away (motion_lost_m): about 0.1 s of the 1.05 s simulated.
+  // Given up once 5 cm away (lost_drift_m): about 0.1 s of the 1.05 s simulated.
   EXPECT_NE(dropped.motions[0].message.find("object lost"), std::string::npos)
       << dropped.motions[0].message;
   EXPECT_LT(dropped.motions[0].simulated_s, 0.2);
   EXPECT_GT(dropped.motions[0].drift_m, only_motions.motion_drift_tolerance_m);
 
   PlanVerifySettings to_the_end = only_motions;
-  to_the_end.motion_lost_m = 0.0;
+  to_the_end.lost_drift_m = 0.0;
   const PlanVerifyReport fallen = verify_plan(c.plan, c.scene, c.robot, to_the_end);
   EXPECT_FALSE(fallen.motions[0].stable);
   EXPECT_GT(fallen.motions[0].drift_m, 0.5);  // free fall for 1 s: about 4.9 m
@@ -307,12 +350,12 @@ TEST(PlanVerify, RejectsBadSettingsAndPlansThatDoNotFit) {
   bad.operation.hold_s = 0.0;
   EXPECT_THROW((void)verify_plan(c.plan, c.scene, c.robot, bad), std::invalid_argument);
   bad = {};
-  bad.motion_lost_m = 0.5 * bad.motion_drift_tolerance_m;  // lost before it is even unstable
+  bad.lost_drift_m = 0.5 * bad.motion_drift_tolerance_m;  // lost before it is even unstable
   try {
     (void)verify_plan(c.plan, c.scene, c.robot, bad);
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("motion_lost_m = 0.0025"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lost_drift_m = 0.0025"), std::string::npos) << e.what();
   }
 
   Plan wrong = c.plan;

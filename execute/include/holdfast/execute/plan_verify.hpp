@@ -91,11 +91,13 @@ struct PlanVerifySettings {
   /// rested (other steps) must stay within these.
   double motion_drift_tolerance_m = 5e-3;
   double motion_rotation_tolerance_rad = 0.03490658503988659;  // 2 degrees
-  /// A motion step whose object strays this far from where it should be (10x the tolerances)
-  /// is lost: unstable, and the rest of the step is not simulated (a lost object falling or
-  /// tumbling against the pads is the costliest thing to integrate). 0: simulate to the end.
-  double motion_lost_m = 0.05;
-  double motion_lost_rad = 0.3490658503988659;  // 20 degrees
+  /// An object that strays this far from where it should be (10x the motion tolerances) is
+  /// lost: a motion step is unstable and not simulated further; under an operation (measured
+  /// from the pose at its start) that operation is unstable and the configuration's later ones
+  /// are not reached (unstable). A lost object falling or tumbling against the pads is the
+  /// costliest thing to integrate, and nothing after it can change a verdict. 0: off.
+  double lost_drift_m = 0.05;
+  double lost_rotation_rad = 0.3490658503988659;  // 20 degrees
   double state_rate_hz = 100.0;      ///< ExecutionState samples per simulated second (callback)
   CandidatePadSettings pads;         ///< how robot contacts become pads (candidate_check.hpp)
   double motion_settle_s = 0.05;     ///< settle before each motion step
