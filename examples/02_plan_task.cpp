@@ -1,6 +1,9 @@
 // Example 2: plan a whole task and write plan.json.
 //
-//   02_plan_task [SCENE.yaml [plan.json]]     (default: the paper's stool task, coarse size)
+//   02_plan_task [SCENE.yaml [plan.json]]
+//
+// Without arguments: the paper's stool task at the coarse size (quick); a scene given plans at
+// its own settings.sampler resolution.
 //
 // plan_task() runs Alg. 1: it samples the candidate configurations, builds and searches the
 // operation graph for the fewest configuration changes, and plans every change as arm motions
@@ -23,7 +26,7 @@ int main(int argc, char** argv) {
   try {
     const holdfast::Scene scene = holdfast::load_scene(scene_path);
     holdfast::PlannerOptions options;
-    options.resolution = holdfast::SamplerResolution::coarse;  // about 144 candidates: quick
+    if (argc <= 1) options.resolution = holdfast::SamplerResolution::coarse;  // ~144: quick
     options.budgets.total_s = 60.0;                            // never wait for ever
     const holdfast::PlanResult result = holdfast::plan_task(scene, options);
     if (!result.ok()) {

@@ -407,12 +407,33 @@ bool object_penetrates(const ObjectModel& object, const EnvironmentModel& enviro
   return shapes_penetrate_environment(object.boxes(), T_world_object, environment, tol);
 }
 
-double resting_area(const std::vector<EnvironmentContact>& contacts, int face) {
-  double area = 0.0;
+// Area of the support polygon of `face`: the convex hull of its contact regions (face
+// coordinates), so a board bridging two supports counts the span between them (Andrew's
+// monotone chain).
+double support_polygon_area(const std::vector<EnvironmentContact>& contacts, int face) {
+  std::vector<Eigen::Vector2d> points;
   for (const EnvironmentContact& c : contacts) {
-    if (c.object_face == face) area += polygon_signed_area(c.region_face_m);
+    if (c.object_face == face) points.insert(points.end(), c.region_face_m.begin(), c.region_face_m.end());
   }
-  return area;
+  if (points.size() < 3) return 0.0;
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {  // lower hull
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {  // upper hull
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);
+  return polygon_signed_area(hull);
 }
 
 }  // namespace
@@ -470,7 +491,7 @@ std::vector<Placement> enumerate_placements(const ObjectModel& object,
   auto accept = [&](const Pose& T, int resting_face, bool leaning, int wall_face) {
     std::vector<EnvironmentContact> contacts = environment_contacts_at(object, environment, T);
     const BoxFace& rf = faces[static_cast<std::size_t>(resting_face)];
-    if (resting_area(contacts, resting_face) < settings.min_support_fraction * face_area(rf)) {
+    if (support_polygon_area(contacts, resting_face) < settings.min_support_fraction * face_area(rf)) {
       ++dropped;
       return;
     }

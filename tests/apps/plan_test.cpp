@@ -47,11 +47,11 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
   const fs::path dir = scratch("ok");
   const fs::path plan = dir / "walled.json";
   const fs::path stats = dir / "stats.json";
-  const ProgramRun r = run_holdfast("plan " + kWalled + " --resolution coarse -o '" +
+  const ProgramRun r = run_holdfast("plan " + kWalled + " --resolution medium -o '" +
                                     plan.string() + "' --stats '" + stats.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.all;
   for (const char* line :
-       {"status: planned", "candidates: 144", "operations: 1\n",
+       {"status: planned", "candidates: 510", "operations: 1\n",
         "configuration changes: 1 proposed, baseline ",
         "removed links: ", "motions: ", "trajectory duration: ", "time per stage: sample ",
         "stability solves: ", "sequence:\n  q1 (candidate ", "plan written to "}) {
@@ -73,7 +73,7 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
   // plan.json holds no wall-clock figures: a second run writes the same bytes.
   const std::string first = read_text(plan);
   const ProgramRun again = run_holdfast(
-      "plan " + kWalled + " --resolution coarse --threads 1 -o '" + plan.string() + "'");
+      "plan " + kWalled + " --resolution medium --threads 1 -o '" + plan.string() + "'");
   ASSERT_EQ(again.exit_code, 0) << again.all;
   EXPECT_EQ(read_text(plan), first);
 
@@ -83,7 +83,7 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
   for (const char* stage : {"sample", "graph", "search", "motion"}) {
     EXPECT_TRUE(s.at("stage_s").contains(stage)) << stage;
   }
-  EXPECT_EQ(s.at("candidates"), 144);
+  EXPECT_EQ(s.at("candidates"), 510);
   EXPECT_GT(s.at("removed_links").get<int>(), 0);
   fs::remove_all(dir);
 }

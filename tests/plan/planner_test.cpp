@@ -48,6 +48,14 @@ PlannerOptions small(std::size_t candidates, int threads = 2) {
   return options;
 }
 
+// The walled-off scene at the medium size (coarse keeps too few stop-block placements for the
+// scenario to be robust against changes of the sampler).
+PlannerOptions walled_options(int threads = 2) {
+  PlannerOptions options = small(0, threads);
+  options.resolution = SamplerResolution::medium;
+  return options;
+}
+
 bool same_joints(const ArmVector& a, const Eigen::Matrix<double, 7, 1>& b, double tol = 1e-9) {
   return (a - b).cwiseAbs().maxCoeff() <= tol;
 }
@@ -172,8 +180,8 @@ TEST(PlanTask, ThePlanFileIsIdenticalAcrossRunsAndThreadCounts) {
 
   // A plan with removed links and re-searches (the walled-off scene): the same too.
   const Scene& walled = example_scene("plan_scenes/walled_off");
-  const PlanResult w1 = plan_task(walled, baxter(), small(0, 1));
-  const PlanResult w2 = plan_task(walled, baxter(), small(0, 2));
+  const PlanResult w1 = plan_task(walled, baxter(), walled_options(1));
+  const PlanResult w2 = plan_task(walled, baxter(), walled_options(2));
   EXPECT_TRUE(w1.ok()) << w1.message;
   EXPECT_GT(w1.plan.statistics.removed_links, 0);
   EXPECT_FALSE(w1.plan.trajectories.empty());
@@ -182,9 +190,9 @@ TEST(PlanTask, ThePlanFileIsIdenticalAcrossRunsAndThreadCounts) {
 
 TEST(PlanTask, NaiveAndContainmentGiveTheSameSequence) {
   const Scene& scene = example_scene("plan_scenes/walled_off");
-  PlannerOptions naive = small(0);
+  PlannerOptions naive = walled_options();
   naive.strategy = FindStableMethod::naive;
-  const PlanResult a = plan_task(scene, baxter(), small(0));
+  const PlanResult a = plan_task(scene, baxter(), walled_options());
   const PlanResult b = plan_task(scene, baxter(), naive);
   ASSERT_TRUE(a.ok() && b.ok()) << a.message << " / " << b.message;
   ASSERT_EQ(a.plan.configurations.size(), b.plan.configurations.size());
@@ -253,7 +261,7 @@ TEST(PlanTask, AnImpossibleOperationIsNamedWithItsBestMargin) {
 // finds the stop block on the side table instead.
 TEST(PlanTask, AWalledOffPlacementIsRemovedAndAnotherSequenceFound) {
   const Scene& scene = example_scene("plan_scenes/walled_off");
-  const PlanResult result = plan_task(scene, baxter(), small(0));
+  const PlanResult result = plan_task(scene, baxter(), walled_options());
   ASSERT_EQ(result.status, PlanStatus::planned) << result.message;
   const PlanStatistics& s = result.plan.statistics;
   EXPECT_GT(s.removed_links, 0);
@@ -266,7 +274,7 @@ TEST(PlanTask, AWalledOffPlacementIsRemovedAndAnotherSequenceFound) {
 
 TEST(PlanTask, TheWalledOffPlanPassesTheIndependentCheck) {
   const Scene& scene = example_scene("plan_scenes/walled_off");
-  const PlanResult result = plan_task(scene, baxter(), small(0));
+  const PlanResult result = plan_task(scene, baxter(), walled_options());
   ASSERT_TRUE(result.ok()) << result.message;
   expect_check_plan_ok(result.plan, scene);
 }
@@ -321,36 +329,37 @@ TEST(PlanTask, RectangleCutPlansAndEveryTrajectoryPassesTheIndependentCheck) {
   expect_check_plan_ok(result.plan, scene);
 }
 
-// DISABLED while issue 6 is open: chair_assembly and wave_cut end no_feasible_sequence (their
-// sequences need lifts between supports or turning the object over that the arms cannot reach
-// yet: see the closing notes). The acceptance test of that work; run it with
-// --gtest_also_run_disabled_tests to see where it stands.
-TEST(PlanTask, DISABLED_TheOtherExampleTasksPassTheIndependentCheck) {
-  // The smallest sizes at which each task is possible (Table I: wave_cut about 300
-  // candidates).
-  struct Case {
-    const char* name;
-    SamplerResolution resolution;
-    std::size_t candidates;
-  };
-  const Case cases[] = {{"chair_assembly", SamplerResolution::coarse, 60},
-                        {"wave_cut", SamplerResolution::coarse, 300}};
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.name);
-    const Scene& scene = example_scene(c.name);
-    PlannerOptions options = small(c.candidates);
-    options.resolution = c.resolution;
-    const PlanResult result = plan_task(scene, baxter(), options);
-    ASSERT_EQ(result.status, PlanStatus::planned) << result.message;
-    expect_well_formed(result.plan, scene);
-    expect_check_plan_ok(result.plan, scene);
-  }
+// wave_cut: the board across the U's two wall tops (the support polygon spans the gap) is in
+// Q_s, and the cuts are made there.
+TEST(PlanTask, TheWaveCutTaskPlansAndPassesTheIndependentCheck) {
+  const Scene& scene = example_scene("wave_cut");
+  PlannerOptions options = small(0);
+  options.resolution = SamplerResolution::medium;
+  const PlanResult result = plan_task(scene, baxter(), options);
+  ASSERT_EQ(result.status, PlanStatus::planned) << result.message;
+  EXPECT_LT(result.plan.statistics.configuration_changes, result.plan.statistics.baseline_changes);
+  expect_well_formed(result.plan, scene);
+  expect_check_plan_ok(result.plan, scene);
+}
+
+// DISABLED while issue 6 is open: chair_assembly ends no_feasible_sequence (the seat on the
+// table can only be pinched where it overhangs an edge, one pinch cannot lift it, and the edges
+// two arms could share are out of reach: see the closing notes). The acceptance test of that
+// work; run it with --gtest_also_run_disabled_tests to see where it stands.
+TEST(PlanTask, DISABLED_TheChairTaskPassesTheIndependentCheck) {
+  const Scene& scene = example_scene("chair_assembly");
+  PlannerOptions options = small(60);
+  options.resolution = SamplerResolution::coarse;
+  const PlanResult result = plan_task(scene, baxter(), options);
+  ASSERT_EQ(result.status, PlanStatus::planned) << result.message;
+  expect_well_formed(result.plan, scene);
+  expect_check_plan_ok(result.plan, scene);
 }
 
 TEST(PlanTask, ProgressReportsEveryStageInOrder) {
   const Scene& scene = example_scene("plan_scenes/walled_off");
   std::vector<std::string> stages;
-  const PlanResult result = plan_task(scene, baxter(), small(0), [&](const PlanProgress& p) {
+  const PlanResult result = plan_task(scene, baxter(), walled_options(), [&](const PlanProgress& p) {
     EXPECT_GE(p.fraction, 0.0);
     EXPECT_LE(p.fraction, 1.0);
     if (stages.empty() || stages.back() != p.stage) stages.push_back(p.stage);

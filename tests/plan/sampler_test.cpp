@@ -218,6 +218,38 @@ TEST(ContactRegions, BridgingAGapGivesTwoRegionsOfOneFace) {
   EXPECT_GT(bridging, 5);
 }
 
+TEST(ContactRegions, ABoardAcrossTwoNarrowRailsRestsOnTheSpanBetweenThem) {
+  // Rails 4 cm wide with centres 26 cm apart: the board (0.30 x 0.20 m) across them touches them
+  // on 27 % of its face, under min_support_fraction (30 %), but its support polygon (the hull
+  // of both regions) spans the face. On one rail alone it would rest on 13 %: not a placement.
+  const ObjectModel board = make_board();
+  const Structure rails{"rails",
+                        {"plywood", 0.4},
+                        {box("a", {0.40, 0.04, 0.05}, {0.70, 0.13, -0.125}),
+                         box("b", {0.40, 0.04, 0.05}, {0.70, -0.13, -0.125})}};
+  const EnvironmentModel env({rails});
+  const CandidateSamplerSettings settings;
+  const auto placements = enumerate_placements(board, env, settings, {0.05, 4, 0.05, 100});
+  int across = 0;
+  for (const Placement& p : placements) {
+    std::set<int> supports;
+    double area = 0.0;
+    for (const EnvironmentContact& c : p.environment) {
+      if (c.object_face != p.resting_face) continue;
+      supports.insert(c.support_face);
+      area += polygon_signed_area(c.region_face_m);
+    }
+    const BoxFace& rf = board.faces()[static_cast<std::size_t>(p.resting_face)];
+    const double face_area = 4.0 * rf.half_extents_m.prod();
+    if (supports.size() == 1) {
+      EXPECT_GE(area, settings.min_support_fraction * face_area - 1e-9);
+    } else if (area < settings.min_support_fraction * face_area) {
+      ++across;
+    }
+  }
+  EXPECT_GT(across, 0);
+}
+
 TEST(Sites, GraspSitesRespectTheGripperOpening) {
   GripperGeometry g;
   const SiteTable thin = make_sites(make_board(0.01), g, 0.05, 0.02);

@@ -65,4 +65,4 @@ initial:
 
 settings:
   stability: {friction_edges: 8}
-  sampler: {resolution: coarse, seed: 1}
+  sampler: {resolution: medium, seed: 1}

@@ -222,7 +222,8 @@ struct CandidateSamplerSettings {
   /// A face is a resting face only if the object on it would tip over only beyond this angle
   /// (static tipping margin; excludes a thin board standing on its edge).
   double min_tipping_angle_rad = 0.1745;  // 10 degrees
-  /// Smallest share of the resting face that must overlap its primary support.
+  /// Smallest share of the resting face its support polygon must cover (the convex hull of its
+  /// contact regions: a board bridging two supports counts the span between them).
   double min_support_fraction = 0.3;
   /// Robot choices (none / left site / right site / both) kept per placement at most.
   int max_choices_per_placement = 48;
