@@ -316,30 +316,33 @@ TEST(PlanTask, AWalledInTaskFailsWithTheChangesThatCouldNotBePlanned) {
   EXPECT_TRUE(result.plan.trajectories.empty());
 }
 
+// Plans an example task and checks the plan: planned, well formed, every trajectory through the
+// independent re-check.
+PlanResult plan_and_check(const char* task, SamplerResolution resolution, std::size_t candidates = 0) {
+  const Scene& scene = example_scene(task);
+  PlannerOptions options = small(candidates);
+  options.resolution = resolution;
+  PlanResult result = plan_task(scene, baxter(), options);
+  EXPECT_EQ(result.status, PlanStatus::planned) << result.message;
+  if (result.status == PlanStatus::planned) {
+    expect_well_formed(result.plan, scene);
+    expect_check_plan_ok(result.plan, scene);
+  }
+  return result;
+}
+
 // The paper's first task plans at the fine size (Table I: it needs the fine set): long slides
 // go through rest placements in legs, the arms taking turns.
 TEST(PlanTask, RectangleCutPlansAndEveryTrajectoryPassesTheIndependentCheck) {
-  const Scene& scene = example_scene("rectangle_cut");
-  PlannerOptions options = small(0);
-  options.resolution = SamplerResolution::fine;
-  const PlanResult result = plan_task(scene, baxter(), options);
-  ASSERT_EQ(result.status, PlanStatus::planned) << result.message;
+  const PlanResult result = plan_and_check("rectangle_cut", SamplerResolution::fine);
   EXPECT_LE(result.plan.statistics.configuration_changes, result.plan.statistics.baseline_changes);
-  expect_well_formed(result.plan, scene);
-  expect_check_plan_ok(result.plan, scene);
 }
 
 // wave_cut: the board across the U's two wall tops (the support polygon spans the gap) is in
 // Q_s, and the cuts are made there.
 TEST(PlanTask, TheWaveCutTaskPlansAndPassesTheIndependentCheck) {
-  const Scene& scene = example_scene("wave_cut");
-  PlannerOptions options = small(0);
-  options.resolution = SamplerResolution::medium;
-  const PlanResult result = plan_task(scene, baxter(), options);
-  ASSERT_EQ(result.status, PlanStatus::planned) << result.message;
+  const PlanResult result = plan_and_check("wave_cut", SamplerResolution::medium);
   EXPECT_LT(result.plan.statistics.configuration_changes, result.plan.statistics.baseline_changes);
-  expect_well_formed(result.plan, scene);
-  expect_check_plan_ok(result.plan, scene);
 }
 
 // DISABLED while issue 6 is open: chair_assembly ends no_feasible_sequence (the seat on the
@@ -347,13 +350,7 @@ TEST(PlanTask, TheWaveCutTaskPlansAndPassesTheIndependentCheck) {
 // two arms could share are out of reach: see the closing notes). The acceptance test of that
 // work; run it with --gtest_also_run_disabled_tests to see where it stands.
 TEST(PlanTask, DISABLED_TheChairTaskPassesTheIndependentCheck) {
-  const Scene& scene = example_scene("chair_assembly");
-  PlannerOptions options = small(60);
-  options.resolution = SamplerResolution::coarse;
-  const PlanResult result = plan_task(scene, baxter(), options);
-  ASSERT_EQ(result.status, PlanStatus::planned) << result.message;
-  expect_well_formed(result.plan, scene);
-  expect_check_plan_ok(result.plan, scene);
+  (void)plan_and_check("chair_assembly", SamplerResolution::coarse, 60);
 }
 
 TEST(PlanTask, ProgressReportsEveryStageInOrder) {
