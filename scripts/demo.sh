@@ -53,7 +53,7 @@ plan_and_verify() {
 }
 plan_and_verify "$scene" "$task"
 # The stool's 28 operations with the board on a narrow stand (under a second to plan; the
-# paper's stool scene plans too, in about 45 s: README, "Status").
+# paper's stool scene plans too, in 16-45 s: README, "Status").
 plan_and_verify "$root/examples/scenes/stool_on_stand.yaml" stool_on_stand
 
 echo
