@@ -1,8 +1,8 @@
 # The stool task (Task 2 of the paper: cut four legs, drill four holes, insert four legs; 28
 # operations) on a narrow stand instead of the paper's table and L-shaped structure: the board
-# overhangs the stand on both sides. Not one of the paper's four scenes: holdfast plans this one
-# end to end today (the paper's stool scene does not plan yet, see README), so the main command
-# plans, verifies and draws it. Format: docs/scene-format.md. World frame = Baxter's base frame
+# overhangs the stand on both sides. Not one of the paper's four scenes: it plans in under a
+# second (the paper's stool scene takes 16-45 s, see README), so the main command plans,
+# verifies and draws it. Format: docs/scene-format.md. World frame = Baxter's base frame
 # (z up, x forward).
 robot:
   urdf: ../../robots/baxter/baxter.urdf
