@@ -73,15 +73,17 @@ TEST(Simulation, FreeFallMatchesTheAnalyticSolution) {
 }
 
 TEST(Simulation, AStopConditionEndsItAtTheFirstSampleWhereItHolds) {
-  // Free fall from z = 1 m, stopped once 0.1 m down (t = sqrt(0.2 / g) = 0.143 s), with
-  // both integrators: the trajectory ends at the first 5 ms sample past that.
+  // Free fall from z = 1 m, stopped once 0.1 m down (t = sqrt(0.2 / g) = 0.143 s), with CVODE
+  // and with a Simbody integrator (the other branch of simulate(); Runge-Kutta-Merson: CPodes
+  // trips an assertion inside Simbody on this case in the sanitizer build): the trajectory
+  // ends at the first 5 ms sample past that.
   PhysicsScene scene;
   scene.object = board(0.0);
   scene.object.T_world_object.translation() = Eigen::Vector3d(0.0, 0.0, 1.0);
   const StopCondition fallen = [](const ObjectSample& s) {
     return s.T_world_object.translation().z() < 0.9;
   };
-  for (const IntegratorKind kind : {IntegratorKind::Cvode, IntegratorKind::SimbodyCPodes}) {
+  for (const IntegratorKind kind : {IntegratorKind::Cvode, IntegratorKind::SimbodyRungeKuttaMerson}) {
     IntegratorSettings settings;
     settings.kind = kind;
     const SimulationResult r = simulate(scene, settings, 1.0, fallen);
