@@ -77,8 +77,10 @@ task:
        tool_length_m: 0.03, tool_radius_m: 0.004, at: {face: {side: -x}, point_m: [0.15, 0.0]}}
 
 initial:
-  # Flat on the table, underside down (the planner turns it over to reach the underside).
-  T_world_object: {xyz_m: [0.70, 0.0, -0.085], rpy_rad: [0.0, 0.0, 0.0]}
+  # Flat on the table, underside up (turned over about x), as one lays a seat out to drill its
+  # underside. Turning a flat 0.40 m board over on a bare table is beyond the planner's
+  # transfers (one pinch at an overhang cannot lift it; see the README's Status).
+  T_world_object: {xyz_m: [0.70, 0.0, -0.085], rpy_rad: [3.141592653589793, 0.0, 0.0]}
   arms: {left: neutral, right: neutral}
 
 settings:

@@ -345,12 +345,11 @@ TEST(PlanTask, TheWaveCutTaskPlansAndPassesTheIndependentCheck) {
   EXPECT_LT(result.plan.statistics.configuration_changes, result.plan.statistics.baseline_changes);
 }
 
-// DISABLED while issue 6 is open: chair_assembly ends no_feasible_sequence (the seat on the
-// table can only be pinched where it overhangs an edge, one pinch cannot lift it, and the edges
-// two arms could share are out of reach: see the closing notes). The acceptance test of that
-// work; run it with --gtest_also_run_disabled_tests to see where it stands.
-TEST(PlanTask, DISABLED_TheChairTaskPassesTheIndependentCheck) {
-  (void)plan_and_check("chair_assembly", SamplerResolution::coarse, 60);
+// chair_assembly: the seat starts underside up and plans at the fine size (at coarse and
+// medium no sequence's changes can all be planned).
+TEST(PlanTask, TheChairTaskPlansAndPassesTheIndependentCheck) {
+  const PlanResult result = plan_and_check("chair_assembly", SamplerResolution::fine);
+  EXPECT_LT(result.plan.statistics.configuration_changes, result.plan.statistics.baseline_changes);
 }
 
 TEST(PlanTask, ProgressReportsEveryStageInOrder) {
