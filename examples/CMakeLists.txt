@@ -14,9 +14,9 @@ function(holdfast_example name)
 endfunction()
 
 holdfast_example(01_load_scene LIBS holdfast::model)
-# Without arguments it plans the stool; the smoke test plans a small scene that plans end to end
-# (one operation; a placement walled off by a cage, so Alg. 1 removes links and searches again)
-# while the example tasks do not yet (issue 6).
+# Without arguments it plans the stool at the coarse size; the smoke test plans a small scene
+# end to end in well under a second (one operation; a placement walled off by a cage, so Alg. 1
+# removes links and searches again).
 holdfast_example(02_plan_task LIBS holdfast::plan
   TEST_ARGS ${PROJECT_SOURCE_DIR}/tests/data/plan_scenes/walled_off.yaml
             ${CMAKE_CURRENT_BINARY_DIR}/walled_off.plan.json)

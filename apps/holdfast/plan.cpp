@@ -35,6 +35,7 @@
 #include "holdfast/model/output_file.hpp"
 #include "holdfast/model/robot_model.hpp"
 #include "holdfast/model/scene_loader.hpp"
+#include "holdfast/plan/plan_check.hpp"
 #include "holdfast/plan/plan_io.hpp"
 #include "holdfast/plan/planner.hpp"
 #include "holdfast/view/render.hpp"
@@ -153,6 +154,17 @@ void print_summary(const Scene& scene, const PlanResult& result, std::ostream& o
   os << line;
   os << "stability solves: " << s.stability_solves << "\n";
   if (!plan.segments.empty()) os << "sequence:\n" << describe_sequence(scene, plan);
+  const std::vector<TurningPressSlide> turning = turning_press_slides(plan);
+  if (!turning.empty()) {
+    os << "warning: " << turning.size() << (turning.size() == 1 ? " slide turns" : " slides turn")
+       << " the object under a fingertip press, which applies no torque to turn it: expect the "
+          "object not to follow (holdfast verify replays every slide)\n";
+    for (const TurningPressSlide& slide : turning) {
+      std::snprintf(line, sizeof(line), "  trajectory %d step %d: turns %.1f deg\n",
+                    slide.trajectory, slide.step, slide.turn_rad * 180.0 / M_PI);
+      os << line;
+    }
+  }
 }
 
 // The plan's pictures and viewer beside it (issue 8). A plan that was planned and written is the

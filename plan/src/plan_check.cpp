@@ -670,4 +670,33 @@ PlanCheckReport check_plan(const Plan& plan, const Scene& scene, const RobotMode
   return checker.run();
 }
 
+std::vector<TurningPressSlide> turning_press_slides(const Plan& plan, double min_turn_rad) {
+  if (!std::isfinite(min_turn_rad) || min_turn_rad < 0.0) {
+    throw std::invalid_argument("turning_press_slides: min_turn_rad must be finite and >= 0, got " +
+                                std::to_string(min_turn_rad));
+  }
+  const auto is_press = [](const RobotContact& c) { return c.kind == RobotContactKind::press; };
+  std::vector<TurningPressSlide> slides;
+  for (std::size_t t = 0; t < plan.trajectories.size(); ++t) {
+    const std::vector<TrajectoryStep>& steps = plan.trajectories[t].steps;
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+      const TrajectoryStep& step = steps[k];
+      if (step.kind != StepKind::transfer || step.holding.empty() || step.points.empty() ||
+          !std::all_of(step.holding.begin(), step.holding.end(), is_press)) {
+        continue;
+      }
+      const Eigen::Matrix3d R_object_world = step.points.front().T_world_object.linear().transpose();
+      double turn_rad = 0.0;
+      for (const TrajectoryPoint& p : step.points) {
+        const Eigen::AngleAxisd turn(R_object_world * p.T_world_object.linear());
+        turn_rad = std::max(turn_rad, turn.angle());
+      }
+      if (turn_rad > min_turn_rad) {
+        slides.push_back({static_cast<int>(t), static_cast<int>(k), turn_rad});
+      }
+    }
+  }
+  return slides;
+}
+
 }  // namespace holdfast

@@ -394,5 +394,47 @@ TEST_F(PlanCheck, RejectsBadSettings) {
                std::invalid_argument);
 }
 
+// A press transfer (slide) that turns the object is listed; one that only translates it, a
+// grasp slide that turns it and a turn within the threshold are not.
+TEST(TurningPressSlides, ListsOnlyPressSlidesThatTurnTheObject) {
+  const double deg = M_PI / 180.0;
+  const auto at = [](double x_m, double y_m, double yaw_rad) {
+    return pose_from_xyz_rpy({x_m, y_m, 0.0}, {0.0, 0.0, yaw_rad});
+  };
+  // From (0.6, 0, yaw 0.3) to T_middle and back: a turn that comes back counts at its largest.
+  const auto slide = [&](RobotContactKind kind, const Pose& T_middle) {
+    TrajectoryStep step;
+    step.kind = StepKind::transfer;
+    step.holding.emplace_back().kind = kind;
+    TrajectoryPoint start;
+    start.T_world_object = at(0.6, 0.0, 0.3);
+    TrajectoryPoint middle = start;
+    middle.t_s = 1.0;
+    middle.T_world_object = T_middle;
+    TrajectoryPoint back = start;
+    back.t_s = 2.0;
+    step.points = {start, middle, back};
+    return step;
+  };
+  Plan plan;
+  plan.trajectories.resize(2);
+  plan.trajectories[0].steps = {slide(RobotContactKind::press, at(0.7, 0.1, 0.3)),
+                                slide(RobotContactKind::press, at(0.7, 0.1, 0.3 + 30 * deg))};
+  plan.trajectories[1].steps = {slide(RobotContactKind::grasp, at(0.6, 0.0, 1.0)),
+                                slide(RobotContactKind::press, at(0.6, 0.0, 0.3 + 0.5 * deg)),
+                                slide(RobotContactKind::press, at(0.6, 0.0, 0.3 - 45 * deg))};
+  const std::vector<TurningPressSlide> turning = turning_press_slides(plan);
+  ASSERT_EQ(turning.size(), 2u);
+  EXPECT_EQ(turning[0].trajectory, 0);
+  EXPECT_EQ(turning[0].step, 1);
+  EXPECT_NEAR(turning[0].turn_rad, 30 * deg, 1e-9);
+  EXPECT_EQ(turning[1].trajectory, 1);
+  EXPECT_EQ(turning[1].step, 2);
+  EXPECT_NEAR(turning[1].turn_rad, 45 * deg, 1e-9);
+  // With no threshold the half-degree turn counts too; a bad threshold is refused.
+  EXPECT_EQ(turning_press_slides(plan, 0.0).size(), 3u);
+  EXPECT_THROW((void)turning_press_slides(plan, -1.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace holdfast

@@ -82,4 +82,21 @@ struct PlanCheckReport {
                                          const RobotModel& robot,
                                          const PlanCheckSettings& settings = {});
 
+/// A slide that a fingertip cannot make as planned. A press is a point contact: it applies no
+/// torque about its normal, so it cannot turn the object it drags (the supports' friction
+/// resists the turn and nothing balances it). The planner's slide check is static (Eq. 2 under
+/// gravity at every 1 cm / 1 degree sample), so it does plan such slides; `holdfast plan` lists
+/// them and `holdfast verify` replays them.
+struct TurningPressSlide {
+  int trajectory = 0;     ///< index into Plan::trajectories
+  int step = 0;           ///< index into that trajectory's steps
+  double turn_rad = 0.0;  ///< largest rotation of the object along the step from its first waypoint
+};
+
+/// Every transfer step held by presses only (no grasp) along which the object turns by more
+/// than min_turn_rad from its first waypoint, in plan order. Throws std::invalid_argument for a
+/// negative or non-finite min_turn_rad.
+[[nodiscard]] std::vector<TurningPressSlide> turning_press_slides(
+    const Plan& plan, double min_turn_rad = 0.017453292519943295);  // 1 degree
+
 }  // namespace holdfast
