@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <variant>
 
 #include "holdfast/plan/sampler.hpp"
@@ -88,6 +89,28 @@ double polygon_signed_area(const Polygon2& polygon) {
     twice += a.x() * b.y() - a.y() * b.x();
   }
   return 0.5 * twice;
+}
+
+Polygon2 convex_hull(Polygon2 points) {
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (points.size() < 3) return points;
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  Polygon2 hull(2 * points.size());
+  std::size_t k = 0;
+  for (const Eigen::Vector2d& p : points) {  // lower hull
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0.0) --k;
+    hull[k++] = p;
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {  // upper hull
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k > 1 ? k - 1 : k);
+  return hull;
 }
 
 Polygon2 clip_convex_polygon(const Polygon2& subject_in, const Polygon2& clip_in) {
@@ -408,32 +431,13 @@ bool object_penetrates(const ObjectModel& object, const EnvironmentModel& enviro
 }
 
 // Area of the support polygon of `face`: the convex hull of its contact regions (face
-// coordinates), so a board bridging two supports counts the span between them (Andrew's
-// monotone chain).
+// coordinates), so a board bridging two supports counts the span between them.
 double support_polygon_area(const std::vector<EnvironmentContact>& contacts, int face) {
-  std::vector<Eigen::Vector2d> points;
+  Polygon2 points;
   for (const EnvironmentContact& c : contacts) {
     if (c.object_face == face) points.insert(points.end(), c.region_face_m.begin(), c.region_face_m.end());
   }
-  if (points.size() < 3) return 0.0;
-  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  std::vector<Eigen::Vector2d> hull(2 * points.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < points.size(); ++i) {  // lower hull
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
-    hull[k++] = points[i];
-  }
-  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {  // upper hull
-    while (k >= lower && cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);
-  return polygon_signed_area(hull);
+  return polygon_signed_area(convex_hull(std::move(points)));
 }
 
 }  // namespace

@@ -685,11 +685,10 @@ std::vector<TurningPressSlide> turning_press_slides(const Plan& plan, double min
           !std::all_of(step.holding.begin(), step.holding.end(), is_press)) {
         continue;
       }
-      const Eigen::Matrix3d R_object_world = step.points.front().T_world_object.linear().transpose();
+      const Eigen::Matrix3d R_world_start = step.points.front().T_world_object.linear();
       double turn_rad = 0.0;
       for (const TrajectoryPoint& p : step.points) {
-        const Eigen::AngleAxisd turn(R_object_world * p.T_world_object.linear());
-        turn_rad = std::max(turn_rad, turn.angle());
+        turn_rad = std::max(turn_rad, rotation_angle(R_world_start, p.T_world_object.linear()));
       }
       if (turn_rad > min_turn_rad) {
         slides.push_back({static_cast<int>(t), static_cast<int>(k), turn_rad});

@@ -318,9 +318,9 @@ TEST(PlanTask, AWalledInTaskFailsWithTheChangesThatCouldNotBePlanned) {
 
 // Plans an example task and checks the plan: planned, well formed, every trajectory through the
 // independent re-check.
-PlanResult plan_and_check(const char* task, SamplerResolution resolution, std::size_t candidates = 0) {
+PlanResult plan_and_check(const char* task, SamplerResolution resolution) {
   const Scene& scene = example_scene(task);
-  PlannerOptions options = small(candidates);
+  PlannerOptions options = small(0);
   options.resolution = resolution;
   PlanResult result = plan_task(scene, baxter(), options);
   EXPECT_EQ(result.status, PlanStatus::planned) << result.message;

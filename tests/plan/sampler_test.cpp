@@ -112,6 +112,20 @@ TEST(ContactRegions, ClipSquares) {
   EXPECT_GT(polygon_signed_area(clip_convex_polygon(cw, b)), 0.0);
 }
 
+TEST(ContactRegions, ConvexHullKeepsTheCornersCounterClockwise) {
+  // Two separated squares, an interior point and a point on an edge: the hull is their span.
+  const Polygon2 points{{2, 0}, {0, 0}, {0, 1}, {1, 0.5}, {3, 1}, {3, 0}, {2, 1}, {1.5, 0}};
+  const Polygon2 hull = convex_hull(points);
+  const Polygon2 expected{{0, 0}, {3, 0}, {3, 1}, {0, 1}};
+  ASSERT_EQ(hull.size(), expected.size());
+  for (std::size_t i = 0; i < hull.size(); ++i) EXPECT_TRUE(hull[i].isApprox(expected[i])) << i;
+  EXPECT_NEAR(polygon_signed_area(hull), 3.0, 1e-12);
+  // Fewer than three points: sorted, nothing dropped.
+  const Polygon2 two = convex_hull({{1, 0}, {0, 0}});
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_TRUE(two[0].isApprox(Eigen::Vector2d(0, 0)));
+}
+
 TEST(ContactRegions, OverhangingBoardTouchesWithPartOfItsFace) {
   const ObjectModel board = make_board();
   const EnvironmentModel env = flat_table();

@@ -10,6 +10,7 @@
 
 #include <Eigen/Geometry>
 
+#include "holdfast/plan/sampler.hpp"
 #include "holdfast/view/render.hpp"
 #include "holdfast/view/svg.hpp"
 #include "view_detail.hpp"
@@ -33,29 +34,6 @@ constexpr std::array<View, 2> kViews = {{
 
 Point2 project(const View& view, const Eigen::Vector3d& p_world) {
   return {p_world[view.axis_a], p_world[view.axis_b]};
-}
-
-// Andrew's monotone chain: the convex hull, counter-clockwise, of 2-D points.
-std::vector<Point2> convex_hull(std::vector<Point2> points) {
-  std::sort(points.begin(), points.end(), [](const Point2& a, const Point2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  if (points.size() < 3) return points;
-  std::vector<Point2> hull(2 * points.size());
-  std::size_t k = 0;
-  const auto cross = [](const Point2& o, const Point2& a, const Point2& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  for (const Point2& p : points) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
-    hull[k++] = p;
-  }
-  for (std::size_t i = points.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k > 1 ? k - 1 : k);
-  return hull;
 }
 
 std::vector<Eigen::Vector3d> box_corners_world(const PlacedShape& box, const Pose& T_world_parent) {

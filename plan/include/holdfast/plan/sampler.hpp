@@ -154,6 +154,10 @@ using Polygon2 = std::vector<Eigen::Vector2d>;
 /// Signed area (m², > 0 for counter-clockwise).
 [[nodiscard]] double polygon_signed_area(const Polygon2& polygon);
 
+/// Convex hull of 2-D points, counter-clockwise, collinear points dropped (Andrew's monotone
+/// chain). Fewer than 3 points come back sorted by x, then y.
+[[nodiscard]] Polygon2 convex_hull(Polygon2 points);
+
 /// Intersection of two convex polygons (Sutherland-Hodgman): counter-clockwise, with
 /// near-duplicate vertices (closer than 1e-9 m) merged; empty when they do not overlap.
 [[nodiscard]] Polygon2 clip_convex_polygon(const Polygon2& subject, const Polygon2& clip);
