@@ -154,15 +154,24 @@ void print_summary(const Scene& scene, const PlanResult& result, std::ostream& o
   os << line;
   os << "stability solves: " << s.stability_solves << "\n";
   if (!plan.segments.empty()) os << "sequence:\n" << describe_sequence(scene, plan);
-  const std::vector<TurningPressSlide> turning = turning_press_slides(plan);
-  if (!turning.empty()) {
-    os << "warning: " << turning.size() << (turning.size() == 1 ? " slide turns" : " slides turn")
-       << " the object under a fingertip press, which applies no torque to turn it: expect the "
-          "object not to follow (holdfast verify replays every slide)\n";
-    for (const TurningPressSlide& slide : turning) {
-      std::snprintf(line, sizeof(line), "  trajectory %d step %d: turns %.1f deg\n",
-                    slide.trajectory, slide.step, slide.turn_rad * 180.0 / M_PI);
+  const std::vector<RiskyPressSlide> risky =
+      risky_press_slides(plan, scene.object.com_object_m());
+  if (!risky.empty()) {
+    os << "warning: " << risky.size()
+       << (risky.size() == 1 ? " slide is" : " slides are")
+       << " held by one fingertip press, which applies no torque, and turn the object or drag "
+          "it off the line through its centre of mass: expect the object not to follow "
+          "(holdfast verify replays every slide)\n";
+    for (const RiskyPressSlide& slide : risky) {
+      std::snprintf(line, sizeof(line), "  trajectory %d step %d: turns %.1f deg", slide.trajectory,
+                    slide.step, slide.turn_rad * 180.0 / M_PI);
       os << line;
+      if (std::isfinite(slide.off_line_rad)) {
+        std::snprintf(line, sizeof(line), ", drags %.1f deg off the line", 
+                      slide.off_line_rad * 180.0 / M_PI);
+        os << line;
+      }
+      os << "\n";
     }
   }
 }

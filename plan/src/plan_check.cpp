@@ -670,28 +670,53 @@ PlanCheckReport check_plan(const Plan& plan, const Scene& scene, const RobotMode
   return checker.run();
 }
 
-std::vector<TurningPressSlide> turning_press_slides(const Plan& plan, double min_turn_rad) {
-  if (!std::isfinite(min_turn_rad) || min_turn_rad < 0.0) {
-    throw std::invalid_argument("turning_press_slides: min_turn_rad must be finite and >= 0, got " +
-                                std::to_string(min_turn_rad));
-  }
-  const auto is_press = [](const RobotContact& c) { return c.kind == RobotContactKind::press; };
-  std::vector<TurningPressSlide> slides;
+std::vector<RiskyPressSlide> risky_press_slides(const Plan& plan,
+                                                const Eigen::Vector3d& com_object_m,
+                                                const PressSlideLimits& limits) {
+  const auto check = [](double v, const char* name) {
+    if (!std::isfinite(v) || v < 0.0) {
+      throw std::invalid_argument(std::string("PressSlideLimits::") + name +
+                                  " must be finite and >= 0, got " + std::to_string(v));
+    }
+  };
+  check(limits.max_turn_rad, "max_turn_rad");
+  check(limits.max_off_line_rad, "max_off_line_rad");
+  check(limits.min_translation_m, "min_translation_m");
+  constexpr double kPressOverComM = 1e-3;
+  std::vector<RiskyPressSlide> slides;
   for (std::size_t t = 0; t < plan.trajectories.size(); ++t) {
     const std::vector<TrajectoryStep>& steps = plan.trajectories[t].steps;
     for (std::size_t k = 0; k < steps.size(); ++k) {
       const TrajectoryStep& step = steps[k];
-      if (step.kind != StepKind::transfer || step.holding.empty() || step.points.empty() ||
-          !std::all_of(step.holding.begin(), step.holding.end(), is_press)) {
+      if (step.kind != StepKind::transfer || step.holding.size() != 1 ||
+          step.holding.front().kind != RobotContactKind::press || step.points.empty()) {
         continue;
       }
-      const Eigen::Matrix3d R_world_start = step.points.front().T_world_object.linear();
-      double turn_rad = 0.0;
+      const Pose& T_first = step.points.front().T_world_object;
+      const Pose& T_last = step.points.back().T_world_object;
+      RiskyPressSlide slide{static_cast<int>(t), static_cast<int>(k), 0.0,
+                            std::numeric_limits<double>::quiet_NaN()};
       for (const TrajectoryPoint& p : step.points) {
-        turn_rad = std::max(turn_rad, rotation_angle(R_world_start, p.T_world_object.linear()));
+        slide.turn_rad = std::max(
+            slide.turn_rad, rotation_angle(T_first.linear(), p.T_world_object.linear()));
       }
-      if (turn_rad > min_turn_rad) {
-        slides.push_back({static_cast<int>(t), static_cast<int>(k), turn_rad});
+      // Horizontal (world xy) displacement of the centre of mass, and centre of mass to press.
+      const Eigen::Vector2d d = (T_last * com_object_m - T_first * com_object_m).head<2>();
+      if (d.norm() >= limits.min_translation_m) {
+        const std::vector<PointContact>& points = step.holding.front().points_object;
+        Eigen::Vector3d press_object = Eigen::Vector3d::Zero();
+        for (const PointContact& c : points) press_object += c.position_m;
+        if (!points.empty()) press_object /= static_cast<double>(points.size());
+        const Eigen::Vector2d to_press =
+            (T_first * press_object - T_first * com_object_m).head<2>();
+        slide.off_line_rad =
+            to_press.norm() < kPressOverComM
+                ? 0.0
+                : std::acos(std::clamp(d.dot(to_press) / (d.norm() * to_press.norm()), -1.0, 1.0));
+      }
+      if (slide.turn_rad > limits.max_turn_rad ||
+          (std::isfinite(slide.off_line_rad) && slide.off_line_rad > limits.max_off_line_rad)) {
+        slides.push_back(slide);
       }
     }
   }

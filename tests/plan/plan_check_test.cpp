@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -394,46 +395,87 @@ TEST_F(PlanCheck, RejectsBadSettings) {
                std::invalid_argument);
 }
 
-// A press transfer (slide) that turns the object is listed; one that only translates it, a
-// grasp slide that turns it and a turn within the threshold are not.
-TEST(TurningPressSlides, ListsOnlyPressSlidesThatTurnTheObject) {
+// Slides held by one press: a turn, a drag off the line through the centre of mass and a push
+// are listed; a pull through the centre of mass (also with the object turned, so frames matter),
+// a drag with the press above the centre of mass, a grasp slide, a two-press slide and a turn
+// within the threshold are not.
+TEST(RiskyPressSlides, ListsTurnsAndDragsOffTheLineThroughTheCentreOfMass) {
   const double deg = M_PI / 180.0;
   const auto at = [](double x_m, double y_m, double yaw_rad) {
     return pose_from_xyz_rpy({x_m, y_m, 0.0}, {0.0, 0.0, yaw_rad});
   };
-  // From (0.6, 0, yaw 0.3) to T_middle and back: a turn that comes back counts at its largest.
-  const auto slide = [&](RobotContactKind kind, const Pose& T_middle) {
+  const auto press_at = [](double x_m, double y_m) {
+    RobotContact press;
+    press.kind = RobotContactKind::press;
+    PointContact point;
+    point.position_m = {x_m, y_m, 0.01};
+    point.normal = -Eigen::Vector3d::UnitZ();
+    press.points_object = {point};
+    return press;
+  };
+  // From `T_start` through `T_middle` to `T_end`, held by `holding`.
+  const auto slide = [](std::vector<RobotContact> holding, const Pose& T_start,
+                        const Pose& T_middle, const Pose& T_end) {
     TrajectoryStep step;
     step.kind = StepKind::transfer;
-    step.holding.emplace_back().kind = kind;
+    step.holding = std::move(holding);
     TrajectoryPoint start;
-    start.T_world_object = at(0.6, 0.0, 0.3);
+    start.T_world_object = T_start;
     TrajectoryPoint middle = start;
     middle.t_s = 1.0;
     middle.T_world_object = T_middle;
-    TrajectoryPoint back = start;
-    back.t_s = 2.0;
-    step.points = {start, middle, back};
+    TrajectoryPoint end = start;
+    end.t_s = 2.0;
+    end.T_world_object = T_end;
+    step.points = {start, middle, end};
     return step;
   };
+  const Eigen::Vector3d com_object_m(0.02, 0.0, 0.0);
+  const RobotContact ahead = press_at(0.12, 0.0);  // 0.1 m ahead of the centre of mass along x
   Plan plan;
   plan.trajectories.resize(2);
-  plan.trajectories[0].steps = {slide(RobotContactKind::press, at(0.7, 0.1, 0.3)),
-                                slide(RobotContactKind::press, at(0.7, 0.1, 0.3 + 30 * deg))};
-  plan.trajectories[1].steps = {slide(RobotContactKind::grasp, at(0.6, 0.0, 1.0)),
-                                slide(RobotContactKind::press, at(0.6, 0.0, 0.3 + 0.5 * deg)),
-                                slide(RobotContactKind::press, at(0.6, 0.0, 0.3 - 45 * deg))};
-  const std::vector<TurningPressSlide> turning = turning_press_slides(plan);
-  ASSERT_EQ(turning.size(), 2u);
-  EXPECT_EQ(turning[0].trajectory, 0);
-  EXPECT_EQ(turning[0].step, 1);
-  EXPECT_NEAR(turning[0].turn_rad, 30 * deg, 1e-9);
-  EXPECT_EQ(turning[1].trajectory, 1);
-  EXPECT_EQ(turning[1].step, 2);
-  EXPECT_NEAR(turning[1].turn_rad, 45 * deg, 1e-9);
-  // With no threshold the half-degree turn counts too; a bad threshold is refused.
-  EXPECT_EQ(turning_press_slides(plan, 0.0).size(), 3u);
-  EXPECT_THROW((void)turning_press_slides(plan, -1.0), std::invalid_argument);
+  plan.trajectories[0].steps = {
+      slide({ahead}, at(0.6, 0.0, 0.0), at(0.65, 0.0, 0.0), at(0.7, 0.0, 0.0)),    // pull: fine
+      slide({ahead}, at(0.6, 0.0, 0.0), at(0.6, 0.05, 0.0), at(0.6, 0.1, 0.0)),    // 90 deg off
+      slide({ahead}, at(0.6, 0.0, 0.0), at(0.55, 0.0, 0.0), at(0.5, 0.0, 0.0)),    // a push
+      slide({press_at(0.02, 0.0)}, at(0.6, 0.0, 0.0), at(0.6, 0.05, 0.0),          // above the
+            at(0.6, 0.1, 0.0)),                                                    // com: fine
+      slide({ahead}, at(0.6, 0.0, 90 * deg), at(0.6, 0.05, 90 * deg),              // turned
+            at(0.6, 0.1, 90 * deg))};                                              // pull: fine
+  RobotContact grasp;
+  grasp.kind = RobotContactKind::grasp;
+  plan.trajectories[1].steps = {
+      slide({ahead}, at(0.6, 0.0, 0.3), at(0.6, 0.0, 0.3 + 30 * deg), at(0.6, 0.0, 0.3)),
+      slide({grasp}, at(0.6, 0.0, 0.3), at(0.6, 0.0, 1.0), at(0.6, 0.0, 0.3)),
+      slide({ahead, press_at(-0.1, 0.0)}, at(0.6, 0.0, 0.3), at(0.6, 0.0, 1.0),
+            at(0.6, 0.0, 0.3)),
+      slide({ahead}, at(0.6, 0.0, 0.3), at(0.6, 0.0, 0.3 + 0.5 * deg), at(0.6, 0.0, 0.3))};
+
+  const std::vector<RiskyPressSlide> risky = risky_press_slides(plan, com_object_m);
+  ASSERT_EQ(risky.size(), 3u);
+  EXPECT_EQ(risky[0].trajectory, 0);
+  EXPECT_EQ(risky[0].step, 1);
+  EXPECT_NEAR(risky[0].off_line_rad, 90 * deg, 1e-9);
+  EXPECT_NEAR(risky[0].turn_rad, 0.0, 1e-9);
+  EXPECT_EQ(risky[1].step, 2);
+  EXPECT_NEAR(risky[1].off_line_rad, 180 * deg, 1e-6);
+  // The turn that comes back counts at its largest; the object does not translate.
+  EXPECT_EQ(risky[2].trajectory, 1);
+  EXPECT_EQ(risky[2].step, 0);
+  EXPECT_NEAR(risky[2].turn_rad, 30 * deg, 1e-9);
+  EXPECT_TRUE(std::isnan(risky[2].off_line_rad));
+  // Without thresholds the half-degree turn counts too (the pulls stay fine: exactly on the
+  // line); bad limits are refused.
+  PressSlideLimits strict;
+  strict.max_turn_rad = 0.0;
+  strict.max_off_line_rad = 1e-6;
+  EXPECT_EQ(risky_press_slides(plan, com_object_m, strict).size(), 4u);
+  PressSlideLimits bad;
+  bad.max_off_line_rad = -1.0;
+  EXPECT_THROW((void)risky_press_slides(plan, com_object_m, bad), std::invalid_argument);
+  bad = {};
+  bad.min_translation_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW((void)risky_press_slides(plan, com_object_m, bad), std::invalid_argument);
 }
 
 }  // namespace

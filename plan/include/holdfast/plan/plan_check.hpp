@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "holdfast/model/robot_model.hpp"
 #include "holdfast/model/scene.hpp"
 #include "holdfast/plan/plan.hpp"
@@ -82,21 +84,47 @@ struct PlanCheckReport {
                                          const RobotModel& robot,
                                          const PlanCheckSettings& settings = {});
 
-/// A slide that a fingertip cannot make as planned. A press is a point contact: it applies no
-/// torque about its normal, so it cannot turn the object it drags (the supports' friction
-/// resists the turn and nothing balances it). The planner's slide check is static (Eq. 2 under
-/// gravity at every 1 cm / 1 degree sample), so it does plan such slides; `holdfast plan` lists
-/// them and `holdfast verify` replays them.
-struct TurningPressSlide {
+/// A slide that one fingertip press cannot make as planned (quasi-static pushing; the planner's
+/// slide check is static, Eq. 2 under gravity at every 1 cm / 1 degree sample, so it does plan
+/// such slides; `holdfast plan` lists them and `holdfast verify` replays them). A press is a point
+/// contact: it applies no torque about its normal.
+///  - A turn: the supports' friction resists it and nothing balances it.
+///  - A drag off the line through the centre of mass. With the press at P, pushing down with F,
+///    and the weight W at G (horizontal projections), the supports' friction in a translation
+///    acts at the centre of pressure C = (W G + F P) / (W + F), on the line PG. A drag along d has
+///    a moment about C unless d lies along PG, so the object swings round towards trailing behind
+///    the press (a pull; by up to the angle between d and PG) or away from it (a push, unstable).
+///    The nearer P is to G, the smaller that moment: the list says where to look, the turn a
+///    simulation shows is `holdfast verify`'s (on the example plans every slide listed lost its
+///    object, and no slide it left out).
+/// Steps held by two presses (which can apply a couple) or by a grasp are not judged.
+struct RiskyPressSlide {
   int trajectory = 0;     ///< index into Plan::trajectories
   int step = 0;           ///< index into that trajectory's steps
   double turn_rad = 0.0;  ///< largest rotation of the object along the step from its first waypoint
+  /// Angle between the centre of mass's horizontal displacement (first to last waypoint) and the
+  /// horizontal direction from the centre of mass to the press point, at the first waypoint: 0
+  /// pulls straight through the centre of mass, pi pushes straight at it. NaN when the object
+  /// does not translate (less than PressSlideLimits::min_translation_m).
+  double off_line_rad = 0.0;
 };
 
-/// Every transfer step held by presses only (no grasp) along which the object turns by more
-/// than min_turn_rad from its first waypoint, in plan order. Throws std::invalid_argument for a
-/// negative or non-finite min_turn_rad.
-[[nodiscard]] std::vector<TurningPressSlide> turning_press_slides(
-    const Plan& plan, double min_turn_rad = 0.017453292519943295);  // 1 degree
+struct PressSlideLimits {
+  double max_turn_rad = 0.017453292519943295;  ///< 1 degree
+  /// Off the line by more than this: expect the object to turn by about as much. Default
+  /// `holdfast verify`'s motion rotation tolerance (2 degrees).
+  double max_off_line_rad = 0.03490658503988659;
+  /// A smaller displacement of the centre of mass is not a translation (m).
+  double min_translation_m = 1e-3;
+};
+
+/// Every transfer step held by exactly one press whose slide turns the object by more than
+/// limits.max_turn_rad or drags it more than limits.max_off_line_rad off the line through its
+/// centre of mass (`com_object_m`, object frame), in plan order. A press right above the centre
+/// of mass (within 1 mm) drags it without a moment. Throws std::invalid_argument for a limit
+/// that is negative or not finite.
+[[nodiscard]] std::vector<RiskyPressSlide> risky_press_slides(const Plan& plan,
+                                                              const Eigen::Vector3d& com_object_m,
+                                                              const PressSlideLimits& limits = {});
 
 }  // namespace holdfast
