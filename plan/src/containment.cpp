@@ -1,6 +1,7 @@
 #include "holdfast/plan/containment.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -507,9 +508,8 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
   //  - every vertex of a lies within tol of some region of b (polygon_contains), so the box of
   //    all of a's vertices lies inside the box of all of b's vertices grown by tol;
   //  - every (object face, material) of a is one of b's (bitmask subset, bit = a hash mod 64).
-  // Members of a class are sorted by box lo.x, so the possible containers b of a are a prefix
-  // (B.lo.x <= A.lo.x + tol), scanned over flat arrays. Pairs passing go to the exact test,
-  // per contact: same face/material/mu, contact box inside, then the half-planes of b's edges
+  // Pairs that pass them (found without a quadratic scan, below) go to the exact test, per
+  // contact: same face/material/mu, contact box inside, then the half-planes of b's edges
   // precomputed (the same arithmetic as polygon_contains, a few multiply-adds per vertex).
   std::vector<std::vector<std::size_t>> class_envs(class_rep.size());
   for (std::size_t e = 0; e < n_env; ++e) {
@@ -701,111 +701,219 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
   };
   std::vector<std::vector<std::pair<int, int>>> env_runs(n_env);
   for (std::size_t e = 0; e < n_env; ++e) env_runs[e] = runs_of(env_nodes[e]);
-  std::vector<std::pair<int, int>> contained_pairs;  // (container, contained)
-  std::vector<std::size_t> sorted;
   // Extents along the diagonals (1,1) and (1,-1) of all of a profile's vertices: a vertex within
   // tol of b projects within sqrt(2) tol of b's extent (an 8-sided hull instead of the box).
   // Slack 2 tol + 1e-12 m covers that and the rounding of x +- y.
-  struct Diag {
-    double lo_p = kInf, hi_p = -kInf, lo_m = kInf, hi_m = -kInf;
-  };
-  std::vector<Diag> env_diag(n_env);
+  const double diag_slack = 2.0 * tol + 1e-12;
+  // Per profile, 8 extents: box lo x, lo y, diagonal lo (x+y), lo (x-y), then the his. a ⊆ b
+  // needs every lo of b <= a's lo + slack and every hi of b >= a's hi - slack.
+  constexpr int kKeys = 8;
+  std::vector<std::array<double, kKeys>> extents(n_env);
   for (std::size_t e = 0; e < n_env; ++e) {
+    double lo_p = kInf, hi_p = -kInf, lo_m = kInf, hi_m = -kInf;
     for (std::size_t k = contact_begin[e]; k < contact_begin[e + 1]; ++k) {
       for (std::size_t i = prepared[k].vert_begin; i < prepared[k].vert_end; ++i) {
         const double sp = verts[i].x() + verts[i].y(), sm = verts[i].x() - verts[i].y();
-        Diag& d = env_diag[e];
-        d.lo_p = std::min(d.lo_p, sp);
-        d.hi_p = std::max(d.hi_p, sp);
-        d.lo_m = std::min(d.lo_m, sm);
-        d.hi_m = std::max(d.hi_m, sm);
+        lo_p = std::min(lo_p, sp);
+        hi_p = std::max(hi_p, sp);
+        lo_m = std::min(lo_m, sm);
+        hi_m = std::max(hi_m, sm);
       }
     }
+    const Box2& b = env_box[e];
+    extents[e] = {b.lo_x, b.lo_y, lo_p, lo_m, b.hi_x, b.hi_y, hi_p, hi_m};
   }
-  const double diag_slack = 2.0 * tol + 1e-12;
-  std::vector<double> s_lo_x, s_lo_y, s_hi_x, s_hi_y;
-  std::vector<Diag> s_diag;
-  std::vector<std::uint64_t> s_faces;
-  for (const std::vector<std::size_t>& members : class_envs) {
-    sorted = members;
-    std::sort(sorted.begin(), sorted.end(), [&](std::size_t x, std::size_t y) {
-      return env_box[x].lo_x < env_box[y].lo_x || (env_box[x].lo_x == env_box[y].lo_x && x < y);
-    });
-    const std::size_t m = sorted.size();
-    s_lo_x.resize(m);
-    s_lo_y.resize(m);
-    s_hi_x.resize(m);
-    s_hi_y.resize(m);
-    s_faces.resize(m);
-    s_diag.resize(m);
-    for (std::size_t k = 0; k < m; ++k) {
-      s_diag[k] = env_diag[sorted[k]];
-      const Box2& b = env_box[sorted[k]];
-      s_lo_x[k] = b.lo_x;
-      s_lo_y[k] = b.lo_y;
-      s_hi_x[k] = b.hi_x;
-      s_hi_y[k] = b.hi_y;
-      s_faces[k] = env_faces[sorted[k]];
+  const std::array<double, kKeys> slack = {tol, tol, diag_slack, diag_slack,
+                                           tol, tol, diag_slack, diag_slack};
+  // The remaining necessary conditions, then the exact test: a ⊆ b.
+  auto env_pair_contained = [&](std::size_t ia, std::size_t ib) {
+    if ((env_faces[ia] & ~env_faces[ib]) != 0) return false;
+    const bool several =
+        face_begin[ia + 1] - face_begin[ia] > 1 || face_begin[ib + 1] - face_begin[ib] > 1;
+    if (several && !face_boxes_fit(ia, ib)) return false;
+    ++g.stats_.environment_pair_tests;
+    if (env_single[ia] && env_rect[ib] && !equal_regions) {
+      // b's region is its box and a's box lies inside it (the extents): a ⊆ b, given the same
+      // face and material; the polygon test would say the same.
+      const PreparedContact& ca = prepared[contact_begin[ia]];
+      const PreparedContact& cb = prepared[contact_begin[ib]];
+      return ca.face == cb.face && ca.material == cb.material &&
+             near(ca.mu, cb.mu, settings.value_tolerance);
     }
-    for (std::size_t ia : members) {
-      const Box2& A = env_box[ia];
-      const std::uint64_t faces_a = env_faces[ia];
-      const Diag& DA = env_diag[ia];
-      // Containers b need B.lo.x - tol <= A.lo.x: a prefix of the sorted order.
-      const std::size_t end = static_cast<std::size_t>(
-          std::upper_bound(s_lo_x.begin(), s_lo_x.end(), A.lo_x + tol) - s_lo_x.begin());
-      for (std::size_t k = 0; k < end; ++k) {
-        if (A.lo_x < s_lo_x[k] - tol || A.lo_y < s_lo_y[k] - tol || A.hi_x > s_hi_x[k] + tol ||
-            A.hi_y > s_hi_y[k] + tol || (faces_a & ~s_faces[k]) != 0) {
-          continue;
-        }
-        const Diag& DB = s_diag[k];
-        if (DA.lo_p < DB.lo_p - diag_slack || DA.hi_p > DB.hi_p + diag_slack ||
-            DA.lo_m < DB.lo_m - diag_slack || DA.hi_m > DB.hi_m + diag_slack) {
-          continue;
-        }
-        const std::size_t ib = sorted[k];
-        const bool several = face_begin[ia + 1] - face_begin[ia] > 1 ||
-                             face_begin[ib + 1] - face_begin[ib] > 1;
-        if (several && !face_boxes_fit(ia, ib)) continue;
-        bool contained = false;
-        if (ia == ib) {
-          contained = true;
-        } else {
-          ++g.stats_.environment_pair_tests;
-          if (env_single[ia] && env_rect[ib] && !equal_regions) {
-            // b's region is its box and a's box lies inside it (tested above): a ⊆ b, given
-            // the same face and material — the polygon test would say the same.
-            const PreparedContact& ca = prepared[contact_begin[ia]];
-            const PreparedContact& cb = prepared[contact_begin[ib]];
-            contained = ca.face == cb.face && ca.material == cb.material &&
-                        near(ca.mu, cb.mu, settings.value_tolerance);
+    return env_contained(ia, ib);
+  };
+
+  // The relation inside each orientation class, without a quadratic scan and with few exact
+  // tests, closed by transitivity (a ⊆ b ⊆ c => a ⊆ c: region inclusion and contact equality are
+  // transitive, Def. 1):
+  //  - Candidate containers of a: per extent, the members sorted by it give them as a prefix
+  //    (lo) or a suffix (hi) of that order; each prefix is a bitset over the class's members
+  //    (stored every 64 ranks, the rest added bit by bit) and the candidates are the AND of the
+  //    eight.
+  //  - Members are taken by decreasing box area, so a container b with a larger box is done
+  //    before a: once b ⊇ a is tested, a takes b's containers untested. Candidates are tried
+  //    smallest box first (the nearest containers pass on the most). Only done members pass
+  //    their sets on, so ties in area and the order of trial do not change the result.
+  //  - The contained ones are the transpose (64 x 64 blocks), and both relations are spread to
+  //    the candidates of each profile (env_runs).
+  std::vector<NodeSet> prefix_block;
+  std::vector<std::vector<double>> key_sorted(kKeys);
+  std::vector<std::vector<int>> member_at(kKeys);
+  std::vector<NodeSet> up, down;  // per member (local index), the members containing / contained
+  NodeSet candidates, scratch;
+  std::vector<char> done;
+  for (const std::vector<std::size_t>& unordered : class_envs) {
+    const int m = static_cast<int>(unordered.size());
+    if (m == 0) continue;
+    const auto um = static_cast<std::size_t>(m);
+    // Local index = order of profile id, which is the order of each profile's first candidate:
+    // consecutive members tend to hold consecutive candidates. Processed by decreasing box area
+    // (profiles without vertices last), ties by id.
+    const std::vector<std::size_t>& members = unordered;
+    auto area = [&](std::size_t e) {
+      const Box2& b = env_box[e];
+      return b.lo_x <= b.hi_x ? (b.hi_x - b.lo_x) * (b.hi_y - b.lo_y) : -1.0;
+    };
+    std::vector<int> by_area(um);
+    for (int i = 0; i < m; ++i) by_area[static_cast<std::size_t>(i)] = i;
+    std::sort(by_area.begin(), by_area.end(), [&](int x, int y) {
+      const double ax = area(members[static_cast<std::size_t>(x)]);
+      const double ay = area(members[static_cast<std::size_t>(y)]);
+      return ax > ay || (ax == ay && x < y);
+    });
+    const int blocks = m / 64 + 1;
+    prefix_block.assign(static_cast<std::size_t>(kKeys * blocks), NodeSet(m));
+    for (int j = 0; j < kKeys; ++j) {
+      const auto uj = static_cast<std::size_t>(j);
+      std::vector<int>& at = member_at[uj];
+      at.resize(um);
+      for (int i = 0; i < m; ++i) at[static_cast<std::size_t>(i)] = i;
+      std::sort(at.begin(), at.end(), [&](int x, int y) {
+        const double kx = extents[members[static_cast<std::size_t>(x)]][uj];
+        const double ky = extents[members[static_cast<std::size_t>(y)]][uj];
+        return kx < ky || (kx == ky && x < y);
+      });
+      std::vector<double>& ks = key_sorted[uj];
+      ks.resize(um);
+      NodeSet running(m);
+      for (int r = 0; r < m; ++r) {
+        if (r % 64 == 0) prefix_block[static_cast<std::size_t>(j * blocks + r / 64)] = running;
+        const int member = at[static_cast<std::size_t>(r)];
+        ks[static_cast<std::size_t>(r)] = extents[members[static_cast<std::size_t>(member)]][uj];
+        running.set(member);
+      }
+      if (m % 64 == 0) prefix_block[static_cast<std::size_t>(j * blocks + m / 64)] = running;
+    }
+    // out &= the members whose extent j is <= v (j a lo) or >= v (j a hi).
+    auto restrict_to = [&](int j, double v, NodeSet& out) {
+      const auto uj = static_cast<std::size_t>(j);
+      const std::vector<double>& ks = key_sorted[uj];
+      const bool lo = j < kKeys / 2;
+      const int r = static_cast<int>(
+          (lo ? std::upper_bound(ks.begin(), ks.end(), v) : std::lower_bound(ks.begin(), ks.end(), v)) -
+          ks.begin());
+      scratch = prefix_block[static_cast<std::size_t>(j * blocks + r / 64)];
+      for (int k = r - r % 64; k < r; ++k) scratch.set(member_at[uj][static_cast<std::size_t>(k)]);
+      if (lo) {
+        out &= scratch;  // rank < r: extent <= v
+      } else {
+        out.subtract(scratch);  // rank >= r: extent >= v
+      }
+    };
+    up.assign(um, NodeSet(m));
+    candidates.reset_size(m);
+    done.assign(um, 0);
+    for (const int x : by_area) {
+      const std::size_t ex = members[static_cast<std::size_t>(x)];
+      const std::array<double, kKeys>& X = extents[ex];
+      candidates.fill();
+      for (int j = 0; j < kKeys; ++j) {
+        const auto uj = static_cast<std::size_t>(j);
+        restrict_to(j, j < kKeys / 2 ? X[uj] + slack[uj] : X[uj] - slack[uj], candidates);
+      }
+      NodeSet& own = up[static_cast<std::size_t>(x)];
+      own.set(x);
+      const std::vector<std::uint64_t>& cw = candidates.words();
+      const std::vector<std::uint64_t>& ow = own.words();
+      for (std::size_t w = 0; w < cw.size(); ++w) {
+        for (std::uint64_t bits = cw[w] & ~ow[w]; bits != 0; bits &= ~ow[w]) {
+          const int bit = __builtin_ctzll(bits);
+          bits &= bits - 1;
+          const int y = static_cast<int>(w * 64) + bit;
+          if (!env_pair_contained(ex, members[static_cast<std::size_t>(y)])) continue;
+          if (done[static_cast<std::size_t>(y)]) {
+            own |= up[static_cast<std::size_t>(y)];
           } else {
-            contained = env_contained(ia, ib);
+            own.set(y);
           }
         }
-        if (!contained) continue;
-        for (const auto& [lo, hi] : env_runs[ib]) g.env_up_[ia].set_range(lo, hi);
-        contained_pairs.emplace_back(static_cast<int>(ib), static_cast<int>(ia));
       }
+      done[static_cast<std::size_t>(x)] = 1;
     }
-  }
-  // env_down in a second pass grouped by container (writes stay within one bitset at a time).
-  {
-    std::vector<int> start(n_env + 1, 0);  // counting sort by container
-    for (const auto& pr : contained_pairs) ++start[static_cast<std::size_t>(pr.first) + 1];
-    for (std::size_t e = 0; e < n_env; ++e) start[e + 1] += start[e];
-    std::vector<int> contained_by(contained_pairs.size());
-    std::vector<int> fill = start;
-    for (const auto& [ib, ia] : contained_pairs) {
-      contained_by[static_cast<std::size_t>(fill[static_cast<std::size_t>(ib)]++)] = ia;
-    }
-    for (std::size_t ib = 0; ib < n_env; ++ib) {
-      for (int k = start[ib]; k < start[ib + 1]; ++k) {
-        for (const auto& [lo, hi] : env_runs[static_cast<std::size_t>(contained_by[static_cast<std::size_t>(k)])]) {
-          g.env_down_[ib].set_range(lo, hi);
+    // down = the transpose of up, 64 x 64 bits at a time.
+    down.assign(um, NodeSet(m));
+    std::array<std::uint64_t, 64> tile{};
+    for (int rb = 0; rb < m; rb += 64) {
+      for (int cb = 0; cb < m; cb += 64) {
+        bool any = false;
+        for (int i = 0; i < 64; ++i) {
+          tile[static_cast<std::size_t>(i)] =
+              rb + i < m ? up[static_cast<std::size_t>(rb + i)].words()[static_cast<std::size_t>(cb / 64)] : 0;
+          any = any || tile[static_cast<std::size_t>(i)] != 0;
+        }
+        if (!any) continue;
+        for (int i = 0; i < 64 && rb + i < m; ++i) {
+          for (std::uint64_t bits = tile[static_cast<std::size_t>(i)]; bits != 0; bits &= bits - 1) {
+            down[static_cast<std::size_t>(cb + __builtin_ctzll(bits))].set(rb + i);
+          }
         }
       }
+    }
+    // Spread to the candidates: env_up_[a] holds every candidate of every profile containing a.
+    // Runs that continue one another are merged first, and a full word of members whose
+    // candidates are one run is one range.
+    std::vector<char> word_is_run((um + 63) / 64, 0);
+    std::vector<std::pair<int, int>> word_range((um + 63) / 64);
+    for (std::size_t w = 0; w * 64 + 63 < um; ++w) {
+      bool run = true;
+      for (std::size_t y = w * 64; y < w * 64 + 64 && run; ++y) {
+        const auto& runs = env_runs[members[y]];
+        run = runs.size() == 1 &&
+              (y == w * 64 || env_runs[members[y - 1]].front().second == runs.front().first);
+      }
+      word_is_run[w] = run ? 1 : 0;
+      word_range[w] = {env_runs[members[w * 64]].front().first,
+                       env_runs[members[w * 64 + 63]].back().second};
+    }
+    auto spread = [&](const NodeSet& local, NodeSet& out) {
+      int cur_lo = 0, cur_hi = -1;
+      auto emit = [&](int lo, int hi) {
+        if (lo == cur_hi) {
+          cur_hi = hi;
+          return;
+        }
+        if (cur_hi > cur_lo) out.set_range(cur_lo, cur_hi);
+        cur_lo = lo;
+        cur_hi = hi;
+      };
+      const std::vector<std::uint64_t>& words = local.words();
+      for (std::size_t w = 0; w < words.size(); ++w) {
+        std::uint64_t bits = words[w];
+        if (bits == ~std::uint64_t{0} && word_is_run[w]) {
+          emit(word_range[w].first, word_range[w].second);
+          continue;
+        }
+        for (; bits != 0; bits &= bits - 1) {
+          const std::size_t y = w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits));
+          for (const auto& [lo, hi] : env_runs[members[y]]) emit(lo, hi);
+        }
+      }
+      if (cur_hi > cur_lo) out.set_range(cur_lo, cur_hi);
+    };
+    for (int x = 0; x < m; ++x) {
+      const std::size_t ex = members[static_cast<std::size_t>(x)];
+      spread(up[static_cast<std::size_t>(x)], g.env_up_[ex]);
+      spread(down[static_cast<std::size_t>(x)], g.env_down_[ex]);
     }
   }
 

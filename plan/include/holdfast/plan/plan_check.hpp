@@ -95,8 +95,8 @@ struct PlanCheckReport {
 ///    a moment about C unless d lies along PG, so the object swings round towards trailing behind
 ///    the press (a pull; by up to the angle between d and PG) or away from it (a push, unstable).
 ///    The nearer P is to G, the smaller that moment: the list says where to look, the turn a
-///    simulation shows is `holdfast verify`'s (on the example plans every slide listed lost its
-///    object, and no slide it left out).
+///    simulation shows is `holdfast verify`'s (on the five example plans every press slide listed
+///    lost its object and every one left out held).
 /// Steps held by two presses (which can apply a couple) or by a grasp are not judged.
 struct RiskyPressSlide {
   int trajectory = 0;     ///< index into Plan::trajectories
