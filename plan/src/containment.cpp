@@ -751,11 +751,12 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
   //    (stored every 64 ranks, the rest added bit by bit) and the candidates are the AND of the
   //    eight.
   //  - Members are taken by decreasing box area, so a container b with a larger box is done
-  //    before a: once b ⊇ a is tested, a takes b's containers untested. Candidates are tried
-  //    smallest box first (the nearest containers pass on the most). Only done members pass
-  //    their sets on, so ties in area and the order of trial do not change the result.
+  //    before a: once b ⊇ a is tested, a takes b's containers untested. Only done members pass
+  //    their sets on, so ties in area and the order of trial do not change the result (up to
+  //    chains of inclusions each within region_tolerance_m of a boundary, which count).
   //  - The contained ones are the transpose (64 x 64 blocks), and both relations are spread to
   //    the candidates of each profile (env_runs).
+  // Transient memory: two bitsets of m x m bits for a class of m profiles.
   std::vector<NodeSet> prefix_block;
   std::vector<std::vector<double>> key_sorted(kKeys);
   std::vector<std::vector<int>> member_at(kKeys);
