@@ -386,8 +386,8 @@ TEST(ContainmentTest, GraphAgreesWithPairwiseDefinition) {
   EXPECT_GT(relations, 300);  // the instance has real structure
 }
 
-// The fast build (sorted box sweep, per-face boxes, face/material masks, precomputed
-// half-planes) against the brute-force pairwise Def. 1 on a set built to stress it: many equal
+// The fast build (candidate pairs from extent bitsets, containers passed on by transitivity,
+// per-face boxes, face/material masks, precomputed half-planes, merged runs) against the brute-force pairwise Def. 1 on a set built to stress it: many equal
 // and nested regions, 0-3 contacts per profile, polygons of 3-6 vertices, degenerate regions
 // (points, segments, empty), face ids 4 and 68 (equal modulo 64), near-equal mu, two materials,
 // vertices nudged just inside / outside the tolerance.
@@ -462,11 +462,55 @@ TEST(ContainmentTest, FastBuildMatchesBruteForceOnNestedRegions) {
   }
   EXPECT_EQ(g.count_relations(), relations);
   // The instance has real structure: many relations, also between multi-contact profiles, and
-  // the sweep skips most pairs.
+  // the build tests fewer pairs than there are.
   EXPECT_GT(relations, 2000);
   EXPECT_GT(multi_contact_relations, 200);
   const std::int64_t env = g.stats().environment_profiles;
   EXPECT_LT(g.stats().environment_pair_tests, env * (env - 1) / 2);
+}
+
+// A long chain of nested squares in order, one or two candidates each (whole words of the
+// relation are set and their candidates form one run), then a second, shifted chain interleaved
+// with it and a repeat of an early square (a profile on two runs): the build matches the
+// pairwise definition.
+TEST(ContainmentTest, LongNestedChainsMatchThePairwiseDefinition) {
+  std::vector<ContactProfile> profiles;
+  const auto add = [&](double centre_m, double half_m, int copies) {
+    ContactProfile p;
+    EnvironmentContact e;
+    e.object_face = 4;
+    e.material = "wood";
+    e.mu = 0.5;
+    e.region_face_m = square(centre_m - half_m, centre_m + half_m);
+    p.environment.push_back(e);
+    for (int k = 0; k < copies; ++k) profiles.push_back(p);
+  };
+  for (int i = 0; i < 300; ++i) {
+    add(0.0, 0.001 * (i + 1), i % 5 == 0 ? 2 : 1);
+    if (i >= 200 && i % 3 == 0) add(0.5, 0.001 * (i + 1), 1);
+  }
+  add(0.0, 0.001 * 11, 1);
+  const ContainmentGraph g = ContainmentGraph::build(profiles);
+  const int n = g.size();
+  NodeSet up, down;
+  std::int64_t relations = 0;
+  for (int a = 0; a < n; ++a) {
+    g.containers_of(a, up);
+    g.contained_in(a, down);
+    for (int b = 0; b < n; ++b) {
+      const bool expected = is_contained(profiles[static_cast<std::size_t>(a)],
+                                         profiles[static_cast<std::size_t>(b)]);
+      ASSERT_EQ(up.test(b), expected) << "a " << a << " b " << b;
+      ASSERT_EQ(down.test(b), is_contained(profiles[static_cast<std::size_t>(b)],
+                                           profiles[static_cast<std::size_t>(a)]))
+          << "a " << a << " b " << b;
+      if (a != b && expected) ++relations;
+    }
+  }
+  EXPECT_EQ(g.count_relations(), relations);
+  EXPECT_GT(relations, 40000);
+  // Transitivity passes most containers on: far fewer tests than related pairs.
+  EXPECT_LT(g.stats().environment_pair_tests, relations / 10);
 }
 
 TEST(ContainmentTest, BadRegionsAndGravityAreReported) {
