@@ -24,6 +24,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -33,6 +34,7 @@
 #include "holdfast/model/output_file.hpp"
 #include "holdfast/model/robot_model.hpp"
 #include "holdfast/model/scene_loader.hpp"
+#include "holdfast/plan/plan_check.hpp"
 #include "holdfast/plan/plan_io.hpp"
 
 namespace holdfast::app {
@@ -110,7 +112,10 @@ std::string report_json(const VerifyOptions& o, const Plan& plan, const PlanVeri
   return out.dump(2) + "\n";
 }
 
-void print_tables(const Plan& plan, const PlanVerifyReport& r) {
+// `risky`: the plan's slides one fingertip press cannot make (risky_press_slides), named under
+// the simulation's verdict of each that comes out unstable.
+void print_tables(const Plan& plan, const PlanVerifyReport& r,
+                  const std::vector<RiskyPressSlide>& risky) {
   constexpr double kDeg = 180.0 / M_PI;
   std::printf("%-6s %-4s %-24s %8s %9s %8s %s\n", "config", "op", "label", "margin", "drift_mm",
               "rot_deg", "verdict");
@@ -143,6 +148,16 @@ void print_tables(const Plan& plan, const PlanVerifyReport& r) {
   for (const MotionVerdict& v : r.motions) {
     if (!v.stable) {
       why("trajectory " + std::to_string(v.trajectory) + " step " + std::to_string(v.step), v.message);
+      for (const RiskyPressSlide& slide : risky) {
+        if (slide.trajectory != v.trajectory || slide.step != v.step) continue;
+        std::printf("    planned with one fingertip press, which cannot make it: turns %.1f deg",
+                    kDeg * slide.turn_rad);
+        if (std::isfinite(slide.off_line_rad)) {
+          std::printf(", drags %.1f deg off the line through the centre of mass",
+                      kDeg * slide.off_line_rad);
+        }
+        std::printf("\n");
+      }
     }
   }
   int bad_ops = 0, bad_motions = 0;
@@ -180,7 +195,7 @@ int run_verify(const VerifyOptions& o) {
     // A plan that does not fit the scene is bad input.
     throw InputError(o.plan_path, "plan", std::string(e.what()) + " (scene " + scene_path.string() + ")");
   }
-  print_tables(plan, report);
+  print_tables(plan, report, risky_press_slides(plan, scene.object.com_object_m()));
   if (!o.json_path.empty()) write_file_atomically(o.json_path, report_json(o, plan, report));
   return report.all_stable() ? static_cast<int>(kOk) : static_cast<int>(kFailed);
 }
