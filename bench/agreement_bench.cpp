@@ -483,6 +483,11 @@ int main(int raw_argc, char** raw_argv) {
   // HOLDFAST_BENCH_PAD_PEN: CandidatePadSettings::pad_penetration_m (0: every pad with the
   // scene's contact stiffness, the model before 2026-12-22).
   if (const char* v = std::getenv("HOLDFAST_BENCH_PAD_PEN")) pads.pad_penetration_m = std::atof(v);
+  // HOLDFAST_BENCH_VT: the checks' friction transition speed (default candidate_check_contact():
+  // 1e-5 m/s; the integrator's velocity tolerance, 1e-7, must stay <= vt / 100).
+  if (const char* v = std::getenv("HOLDFAST_BENCH_VT")) pads.contact.transition_speed_mps = std::atof(v);
+  std::printf("# check: vt %.1e m/s, pad penetration %.1e m\n", pads.contact.transition_speed_mps,
+              pads.pad_penetration_m);
   std::mt19937_64 rng(seed);
   std::vector<std::vector<PairResult>> results_by_mode(modes.size());
   long infinite_margin = 0, nonpositive_margin = 0, pool_total = 0;

@@ -89,6 +89,20 @@ enum class PressForce {
   limit,    ///< force_fraction * max_normal_force_N throughout
 };
 
+/// The contact law of the operation checks: ContactSettings' defaults with the friction
+/// transition speed vt = 1e-5 m/s instead of 1e-4. The QP is rigid Coulomb statics (no slip
+/// below mu N); the regularized friction slips at about vt (1 - sqrt(1 - f / (mu N))) under any
+/// tangential load f, and a board held by contacts near a pivot turns that creep into mm of
+/// drift at its far end. With vt = 1e-4 the verdict was not converged in vt (wave_cut candidate
+/// 55 op 16: 2.9 mm at 1e-4, 1.04 / 0.82 / 0.76 mm at 1e-5 / 3e-6 / 1e-6, bench/agreement_bench
+/// trace with HOLDFAST_TRACE_VT). IntegratorSettings::absolute_tolerance_u (1e-7) is still
+/// <= vt / 100.
+inline ContactSettings candidate_check_contact() {
+  ContactSettings c;
+  c.transition_speed_mps = 1e-5;
+  return c;
+}
+
 struct CandidatePadSettings {
   double pad_face_m = 0.006;       ///< edge of the square contact face
   double pad_thickness_m = 0.006;  ///< along the slider
@@ -108,8 +122,8 @@ struct CandidatePadSettings {
   /// back (see "grasp" above); false: the earlier model, a PD spring without a cap.
   bool cap_grasp_at_limit = true;
   /// The scene's contact law (stiffness, dissipation, friction transition speed; defaults as in
-  /// physics_scene.hpp), copied into the PhysicsScene.
-  ContactSettings contact;
+  /// physics_scene.hpp except vt, see candidate_check_contact()), copied into the PhysicsScene.
+  ContactSettings contact = candidate_check_contact();
   /// > 0: each pad's contact stiffness is sized so that the contact's force limit
   /// (max_normal_force_N) over the pad's face penetrates this deep, k = F_max / (A pen), never
   /// softer than the scene's k; 0: the scene's k for every pad (see "Pad stiffness" above).
