@@ -367,7 +367,7 @@ TEST(CandidateCheck, RejectsBadSettingsNamingTheField) {
 }
 
 // Issue 10 (agreement): each pad's contact stiffness is sized for its own force limit, so the
-// press (20 N on a 6 mm square) sinks pad_penetration_m = 5 um into the board, not the
+// press (20 N on a 6 mm square) sinks pad_penetration_m (1 um) into the board, not the
 // 0.46 mm of the scene's k (sized for the board's weight on its largest face). Simulated: the
 // settled penetration is the sized one (fails if the simulation ignored the pad's k).
 TEST(CandidateCheck, PadStiffnessIsSizedForItsForceLimit) {
@@ -376,19 +376,20 @@ TEST(CandidateCheck, PadStiffnessIsSizedForItsForceLimit) {
   ASSERT_EQ(scene.pads.size(), 1u);
   const double k_scene = resolve_contact(scene).stiffness_N_per_m3;
   const double area_m2 = 0.006 * 0.006;
-  const double k_pad = 20.0 / (area_m2 * 5e-6);
+  const double pen_m = CandidatePadSettings{}.pad_penetration_m;
+  const double k_pad = 20.0 / (area_m2 * pen_m);
   EXPECT_NEAR(scene.pads[0].contact_stiffness_N_per_m3, k_pad, 1e-9 * k_pad);
-  EXPECT_GT(scene.pads[0].contact_stiffness_N_per_m3, 50.0 * k_scene);  // about 90x
-  // The pad starts at its equilibrium depth: face 5 um below the board's top face (z = -0.09).
+  EXPECT_GT(scene.pads[0].contact_stiffness_N_per_m3, 50.0 * k_scene);  // about 450x
+  // The pad starts at its equilibrium depth: face pen_m below the board's top face (z = -0.09).
   const Eigen::Vector3d face_centre = scene.pads[0].T_world_pad * Eigen::Vector3d(0.0, 0.0, 0.003);
-  EXPECT_NEAR(face_centre.z(), -0.09 - 5e-6, 1e-9);
+  EXPECT_NEAR(face_centre.z(), -0.09 - pen_m, 1e-9);
   const SimulationResult settled = simulate(scene, IntegratorSettings{}, 0.1);
   ASSERT_EQ(settled.status, SimulationStatus::Completed) << settled.message;
   bool found = false;
   for (const ContactSummary& contact : settled.final_contacts) {
     if (contact.other != "left_press_0" || !contact.touching) continue;
     found = true;
-    EXPECT_NEAR(contact.max_penetration_m, 5e-6, 1e-6);
+    EXPECT_NEAR(contact.max_penetration_m, pen_m, 0.2 * pen_m);
     EXPECT_NEAR(contact.normal_force_N, 20.0, 0.2);
   }
   EXPECT_TRUE(found);

@@ -54,7 +54,12 @@
 // (shared/notes/simbody-contact.md). With that one k a pad at its 20 N limit sank 29 um (grasp
 // pad) to 0.46 mm (press), and grasp-held boards tilted past the 1 degree tolerance with no slip
 // (bounded; stable at 10x the stiffness). So each pad's k is sized for its own force limit:
-// pad_penetration_m = 5 um (verdicts converged: the same at 1 um, which was up to 10x slower).
+// pad_penetration_m = 1 um. (It was 5 um, "the same verdicts at 1 um" with vt = 1e-4; with
+// vt = 1e-5 it is not converged there: a rigid QP pad takes its full moment at zero rotation, a
+// compliant one only once the object has tilted against it far enough to shift its pressure to
+// an edge, and wave_cut candidate 59 op 1 (a grasp at a board's corner) turned 0.83 degrees and
+// drifted 4.27 / 2.17 / 1.27 / 0.76 mm at 5 / 2 / 1 / 0.5 um, bounded. The bench at 1 um and
+// vt = 1e-5 ran in 4 min against 7 at 5 um.)
 // Relation to the QP: the QP lets each robot point's normal force be ANY value in
 // [0, max_normal_force_N]; a grasp in simulation squeezes with F (= the limit by default). The
 // squeeze is internal, so the friction capacity 2 mu F equals the QP's largest; axially the
@@ -127,7 +132,7 @@ struct CandidatePadSettings {
   /// > 0: each pad's contact stiffness is sized so that the contact's force limit
   /// (max_normal_force_N) over the pad's face penetrates this deep, k = F_max / (A pen), never
   /// softer than the scene's k; 0: the scene's k for every pad (see "Pad stiffness" above).
-  double pad_penetration_m = 5e-6;
+  double pad_penetration_m = 1e-6;
 };
 
 /// One simulated pad of a robot contact (object frame): a limit group of its points (centre of
