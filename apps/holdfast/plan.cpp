@@ -157,17 +157,17 @@ void print_summary(const Scene& scene, const PlanResult& result, std::ostream& o
   const std::vector<RiskyPressSlide> risky =
       risky_press_slides(plan, scene.object.com_object_m());
   if (!risky.empty()) {
-    os << "warning: " << risky.size()
-       << (risky.size() == 1 ? " slide is" : " slides are")
-       << " held by one fingertip press, which applies no torque, and turn the object or drag "
-          "it off the line through its centre of mass: expect the object not to follow "
-          "(holdfast verify replays every slide)\n";
+    os << "warning: one fingertip press cannot make " << risky.size() << " planned slide"
+       << (risky.size() == 1 ? "" : "s")
+       << ": a press applies no torque, and these turn the object or drag it off the line "
+          "through its centre of mass; expect the object not to follow (holdfast verify "
+          "replays every slide)\n";
     for (const RiskyPressSlide& slide : risky) {
       std::snprintf(line, sizeof(line), "  trajectory %d step %d: turns %.1f deg", slide.trajectory,
                     slide.step, slide.turn_rad * 180.0 / M_PI);
       os << line;
       if (std::isfinite(slide.off_line_rad)) {
-        std::snprintf(line, sizeof(line), ", drags %.1f deg off the line", 
+        std::snprintf(line, sizeof(line), ", drags %.1f deg off the line",
                       slide.off_line_rad * 180.0 / M_PI);
         os << line;
       }

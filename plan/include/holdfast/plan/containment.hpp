@@ -19,8 +19,8 @@
 // Storage (fast to build as |Q_s| grows): candidates are grouped into orientation classes; inside
 // a class, distinct environmental profiles are related once (candidate pairs from bitsets of
 // their extents, most pairs then by transitivity rather than by a test), distinct robot profiles
-// (few, global) pairwise, and the graph keeps, per distinct profile, the bitset of candidates containing it
-// and the bitset of candidates it contains. A candidate's containers ("predecessors" in the
+// (few, global) pairwise, and the graph keeps, per distinct profile, the bitset of candidates
+// containing it and the bitset of candidates it contains. A candidate's containers ("predecessors" in the
 // paper) are then env_up[e] AND robot_up[r], its contained ones ("successors") env_down[e] AND
 // robot_down[r]: the full (transitively closed) relation without storing |Q_s|² pairs.
 // Memory: (distinct env profiles + distinct robot profiles) x |Q_s| x 2 bits (while building,

@@ -8,6 +8,7 @@
 // every operation once, in order; margins re-solved.
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -106,7 +107,7 @@ struct RiskyPressSlide {
   /// horizontal direction from the centre of mass to the press point, at the first waypoint: 0
   /// pulls straight through the centre of mass, pi pushes straight at it. NaN when the object
   /// does not translate (less than PressSlideLimits::min_translation_m).
-  double off_line_rad = 0.0;
+  double off_line_rad = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct PressSlideLimits {
