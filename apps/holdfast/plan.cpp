@@ -163,15 +163,8 @@ void print_summary(const Scene& scene, const PlanResult& result, std::ostream& o
           "through its centre of mass; expect the object not to follow (holdfast verify "
           "replays every slide)\n";
     for (const RiskyPressSlide& slide : risky) {
-      std::snprintf(line, sizeof(line), "  trajectory %d step %d: turns %.1f deg", slide.trajectory,
-                    slide.step, slide.turn_rad * 180.0 / M_PI);
-      os << line;
-      if (std::isfinite(slide.off_line_rad)) {
-        std::snprintf(line, sizeof(line), ", drags %.1f deg off the line",
-                      slide.off_line_rad * 180.0 / M_PI);
-        os << line;
-      }
-      os << "\n";
+      os << "  trajectory " << slide.trajectory << " step " << slide.step << ": "
+         << describe(slide) << "\n";
     }
   }
 }

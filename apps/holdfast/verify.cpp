@@ -150,13 +150,8 @@ void print_tables(const Plan& plan, const PlanVerifyReport& r,
       why("trajectory " + std::to_string(v.trajectory) + " step " + std::to_string(v.step), v.message);
       for (const RiskyPressSlide& slide : risky) {
         if (slide.trajectory != v.trajectory || slide.step != v.step) continue;
-        std::printf("    planned with one fingertip press, which cannot make it: turns %.1f deg",
-                    kDeg * slide.turn_rad);
-        if (std::isfinite(slide.off_line_rad)) {
-          std::printf(", drags %.1f deg off the line through the centre of mass",
-                      kDeg * slide.off_line_rad);
-        }
-        std::printf("\n");
+        std::printf("    planned with one fingertip press, which cannot make it: %s\n",
+                    describe(slide).c_str());
       }
     }
   }

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <random>
@@ -721,6 +722,18 @@ std::vector<RiskyPressSlide> risky_press_slides(const Plan& plan,
     }
   }
   return slides;
+}
+
+std::string describe(const RiskyPressSlide& slide) {
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  char text[96];
+  std::snprintf(text, sizeof(text), "turns %.1f deg", kDeg * slide.turn_rad);
+  std::string out = text;
+  if (std::isfinite(slide.off_line_rad)) {
+    std::snprintf(text, sizeof(text), ", drags %.1f deg off the line through the centre of mass", kDeg * slide.off_line_rad);
+    out += text;
+  }
+  return out;
 }
 
 }  // namespace holdfast

@@ -464,6 +464,9 @@ TEST(RiskyPressSlides, ListsTurnsAndDragsOffTheLineThroughTheCentreOfMass) {
   EXPECT_EQ(risky[2].step, 0);
   EXPECT_NEAR(risky[2].turn_rad, 30 * deg, 1e-9);
   EXPECT_TRUE(std::isnan(risky[2].off_line_rad));
+  EXPECT_EQ(describe(risky[0]),
+            "turns 0.0 deg, drags 90.0 deg off the line through the centre of mass");
+  EXPECT_EQ(describe(risky[2]), "turns 30.0 deg");
   // Without thresholds the half-degree turn counts too (the pulls stay fine: exactly on the
   // line); bad limits are refused.
   PressSlideLimits strict;

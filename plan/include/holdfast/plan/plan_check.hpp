@@ -128,4 +128,8 @@ struct PressSlideLimits {
                                                               const Eigen::Vector3d& com_object_m,
                                                               const PressSlideLimits& limits = {});
 
+/// "turns 90.0 deg, drags 81.4 deg off the line through the centre of mass" (the drag only when
+/// the object translates).
+[[nodiscard]] std::string describe(const RiskyPressSlide& slide);
+
 }  // namespace holdfast
