@@ -851,7 +851,8 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
       }
       done[static_cast<std::size_t>(x)] = 1;
     }
-    // down = the transpose of up, 64 x 64 bits at a time.
+    // down = the transpose of up, 64 x 64 bits at a time (the writes stay within 64 rows: one
+    // row of up at a time was 35 % slower on rectangle_cut at 20,000 candidates).
     down.assign(um, NodeSet(m));
     std::array<std::uint64_t, 64> tile{};
     for (int rb = 0; rb < m; rb += 64) {
