@@ -2137,39 +2137,57 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
     ConfigChangeResult result;
     std::string why;
   };
+  // Each leg is a change of its own, planned from its end configurations alone, so the legs can
+  // be planned in any order: the lifts first (ends that cannot slide into each other), which
+  // fail far more often than the slides to and from an overhang and cost less (wave_cut, fine:
+  // 129 of 135 failed routes failed at their lift, after a slide leg that had planned).
   const auto plan_route = [&](std::size_t index, std::vector<PlannedLeg>& planned_legs, RouteOutcome& outcome) {
     const Route& route = routes[index];
     const std::vector<Candidate>& mids = route.mids;
+    const std::size_t legs = mids.size() + 1;
+    const auto leg_from = [&](std::size_t k) -> const Candidate& { return k == 0 ? from : mids[k - 1]; };
+    const auto leg_to = [&](std::size_t k) -> const Candidate& { return k < mids.size() ? mids[k] : to; };
+    std::vector<std::size_t> order;
+    for (int lifts_first = 1; lifts_first >= 0; --lifts_first) {
+      for (std::size_t k = 0; k < legs; ++k) {
+        const bool lift = !planner.slidable(leg_from(k).T_world_object, leg_to(k).T_world_object);
+        if (lift == (lifts_first == 1)) order.push_back(k);
+      }
+    }
+    std::vector<std::size_t> planned(legs, 0);  // indices into planned_legs (which grows)
     ConfigChangeResult& out = outcome.result;
     out.status = ConfigChangeStatus::planned;
-    const Candidate* leg_from = &from;
     bool ok = true;
-    for (std::size_t k = 0; k <= mids.size() && ok; ++k) {
-      const Candidate& leg_to = k < mids.size() ? mids[k] : to;
-      const ConfigChangeResult* leg = nullptr;
-      for (const PlannedLeg& known : planned_legs) {
-        if (known.settings == route.legs && same_configuration(*known.from, *leg_from) &&
-            same_configuration(*known.to, leg_to)) {
-          leg = &known.result;
-          break;
-        }
+    for (std::size_t i = 0; i < legs && ok; ++i) {
+      const std::size_t k = order[i];
+      std::size_t known = 0;
+      while (known < planned_legs.size() &&
+             !(planned_legs[known].settings == route.legs &&
+               same_configuration(*planned_legs[known].from, leg_from(k)) &&
+               same_configuration(*planned_legs[known].to, leg_to(k)))) {
+        ++known;
       }
-      if (!leg) {
-        planned_legs.push_back(
-            {leg_from, &leg_to, route.legs, plan_configuration_change(context, *leg_from, leg_to, *route.legs)});
-        leg = &planned_legs.back().result;
+      if (known == planned_legs.size()) {
+        planned_legs.push_back({&leg_from(k), &leg_to(k), route.legs,
+                                plan_configuration_change(context, leg_from(k), leg_to(k), *route.legs)});
       }
+      const ConfigChangeResult* leg = &planned_legs[known].result;
       out.stability_solves += leg->stability_solves;  // as if planned again (thread-independent)
       ok = leg->ok();
       if (!ok) {
         outcome.why = "route " + std::to_string(index + 1) + " of " + std::to_string(routes.size()) + " (" + std::to_string(mids.size()) +
                       " rest placement" + (mids.size() == 1 ? "" : "s") + "): leg " + std::to_string(k + 1) +
-                      " of " + std::to_string(mids.size() + 1) + ": " + to_string(leg->status) + ": " +
+                      " of " + std::to_string(legs) + ": " + to_string(leg->status) + ": " +
                       leg->message;
       }
-      out.steps.insert(out.steps.end(), leg->steps.begin(), leg->steps.end());
-      out.motions += leg->motions;
-      leg_from = &leg_to;
+      planned[k] = known;
+    }
+    if (ok) {
+      for (const std::size_t known : planned) {
+        const ConfigChangeResult& leg = planned_legs[known].result;
+        out.steps.insert(out.steps.end(), leg.steps.begin(), leg.steps.end());
+        out.motions += leg.motions;
+      }
     }
     outcome.ok = ok;
     outcome.done = true;
