@@ -454,7 +454,11 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
   context.placement_cache = &placement_cache;
   const MotionStageInputs motion_inputs{
       context, sampled.candidates, q0, options.manipulation, options.threads, motion_clock};
-  std::map<std::pair<int, int>, ChangeRecord> memo;
+  std::map<std::pair<int, int>, ChangeRecord> memo;   // the changes the sequences asked for
+  std::map<std::pair<int, int>, ChangeRecord> ahead;  // planned ahead, not asked for yet
+  // Planning ahead spends idle workers' time, which a finite budget keeps for the changes asked.
+  const bool plan_ahead = options.plan_ahead && !std::isfinite(options.budgets.motion_s) &&
+                          !std::isfinite(options.budgets.total_s);
   SearchOptions search_options;
   std::vector<std::pair<int, int>> failed;  // in the order they were found
   int placement_pairs = 0;                  // placement pairs forbidden (placement-level failures)
@@ -531,9 +535,14 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
                                "pair: " + node_name(change.first) + " -> " +
                                node_name(change.second));
       }
-      if (memo.count(change) == 0 &&
-          std::find(pending.begin(), pending.end(), change) == pending.end()) {
-        pending.push_back(change);
+      if (memo.count(change) == 0) {
+        const auto early = ahead.find(change);
+        if (early != ahead.end()) {
+          memo.insert(*early);  // planned ahead: this sequence asks for it now
+          ahead.erase(early);
+        } else if (std::find(pending.begin(), pending.end(), change) == pending.end()) {
+          pending.push_back(change);
+        }
       }
     }
     const std::size_t known = changes.size() - pending.size();
@@ -541,11 +550,43 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
     report("motion", changes.empty() ? 1.0 : static_cast<double>(known) / changes.size(),
            attempt + std::to_string(changes.size()) + " configuration changes, " +
                std::to_string(known) + " known, planning " + std::to_string(pending.size()));
-    plan_changes(motion_inputs, pending, memo, [&](std::size_t done) {
+    // Workers the new changes leave idle plan ahead (PlannerOptions::plan_ahead): the new changes
+    // of the sequence the search returns if every new change of this one fails, their placement
+    // pairs too (the most common failure, no_transfer_grasp, removes them).
+    std::vector<std::pair<int, int>> batch = pending;
+    if (plan_ahead && !pending.empty() && static_cast<int>(pending.size()) < options.threads) {
+      SearchOptions guess = search_options;
+      for (const auto& change : pending) {
+        guess.forbidden.push_back(change);
+        const std::pair<int, int> places{sequence.graph.placement(change.first),
+                                         sequence.graph.placement(change.second)};
+        if (places.first != places.second) guess.forbidden_placements.push_back(places);
+      }
+      const auto search_start = Clock::now();
+      const SearchResult next = sequence.graph.search(guess);
+      search_s += seconds_between(search_start, Clock::now());
+      if (next.found()) {
+        for (const auto& change : changes_of(next)) {
+          if (static_cast<int>(batch.size()) < options.threads && memo.count(change) == 0 &&
+              ahead.count(change) == 0 &&
+              std::find(batch.begin(), batch.end(), change) == batch.end()) {
+            batch.push_back(change);
+          }
+        }
+      }
+    }
+    std::map<std::pair<int, int>, ChangeRecord> planned;
+    plan_changes(motion_inputs, batch, planned, [&](std::size_t done) {
+      done = std::min(done, pending.size());
       report("motion", changes.empty() ? 1.0 : static_cast<double>(known + done) / changes.size(),
              attempt + std::to_string(known + done) + " of " + std::to_string(changes.size()) +
                  " configuration changes tried");
     });
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      const auto it = planned.find(batch[i]);
+      if (it == planned.end()) continue;  // not started: the budget ran out
+      (i < pending.size() ? memo : ahead).insert(std::move(*it));
+    }
 
     // The changes of this sequence, in order: the planned prefix gives the trajectories.
     bool budget_cut = false;

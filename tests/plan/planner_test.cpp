@@ -186,6 +186,11 @@ TEST(PlanTask, ThePlanFileIsIdenticalAcrossRunsAndThreadCounts) {
   EXPECT_GT(w1.plan.statistics.removed_links, 0);
   EXPECT_FALSE(w1.plan.trajectories.empty());
   EXPECT_EQ(plan_to_json(w1.plan), plan_to_json(w2.plan));
+  // One change per sequence leaves a worker idle, which plans ahead (w2); without it, the same
+  // plan and statistics (a change planned ahead and never asked for must not be counted).
+  PlannerOptions no_ahead = walled_options(2);
+  no_ahead.plan_ahead = false;
+  EXPECT_EQ(plan_to_json(w2.plan), plan_to_json(plan_task(walled, baxter(), no_ahead).plan));
 }
 
 TEST(PlanTask, NaiveAndContainmentGiveTheSameSequence) {

@@ -45,7 +45,8 @@ struct PlannerOptions {
   std::size_t target_count = 0;                 ///< 0: the resolution's own |Q_s|
   /// Sampler workers, and configuration changes planned in parallel (each change has its own
   /// seed, derived from manipulation.motion.seed and the pair): the plan does not depend on it.
-  /// A worker with no change left helps a running one with its rest-placement routes.
+  /// A worker with no change left plans ahead (plan_ahead), or else helps a running change with
+  /// its rest-placement routes.
   int threads = 2;
   ManipulationSettings manipulation;            ///< motion budgets and limits
   /// Alg. 1 lines 7-9: at most this many links removed before giving up (no_feasible_sequence).
@@ -57,6 +58,11 @@ struct PlannerOptions {
   /// IK failures (also of a slide or carry) remove their link only: the change's message names
   /// only the last carrying contact tried, so it cannot show that every contact failed.
   int max_removed_links = 200;
+  /// Workers that a sequence's new changes leave idle plan the changes of the sequence the search
+  /// would return next if those changes failed; a result is kept aside until a sequence asks
+  /// for it (each change's result depends on the change alone), so the plan and its statistics
+  /// are the same either way. Off while a motion or total budget is finite.
+  bool plan_ahead = true;
   PlanBudgets budgets;
   /// Also run the paper's baseline on the same Q_s (fills PlanStatistics::baseline_changes).
   bool run_baseline = true;
