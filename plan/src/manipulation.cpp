@@ -1012,7 +1012,9 @@ class Planner {
     // Lift and carry when the grasp alone holds the object at both placements; else slide
     // when the placements allow it and the grasp with the supports holds at both ends (the
     // whole slide is checked when it is planned).
-    const bool can_slide = slidable(T_a, T_b);
+    // Slide options only if the object's own slide path can be clear: they would take the
+    // options' places and each fail at that path (stool: 28 of its 61 failed changes).
+    const bool can_slide = slidable(T_a, T_b) && slide_path_clear(T_a, T_b);
     const std::vector<EnvironmentContact> env_a = environment_of(from);
     const std::vector<EnvironmentContact> env_b = environment_of(to);
     // A press can only slide the object, and only if its fingertip friction at the largest
@@ -1232,6 +1234,53 @@ class Planner {
            std::abs((T_b.translation() - T_a.translation()).dot(g)) < 1e-6;
   }
 
+  // The object's paths for a slide from T_a to T_b: turn and translate together; or translate,
+  // then turn; or turn, then translate (a long board turning next to an upright may need one of
+  // the latter).
+  struct SlideVariant {
+    const char* name;
+    Pose via;
+    bool direct;
+    Pose at(const Pose& T_a, const Pose& T_b, double s) const {
+      if (direct) return interpolate(T_a, T_b, s);
+      return s <= 0.5 ? interpolate(T_a, via, 2.0 * s) : interpolate(via, T_b, 2.0 * s - 1.0);
+    }
+    // Samples every 1 cm / 1 degree.
+    int samples(const Pose& T_a, const Pose& T_b) const {
+      const double distance_m = (T_b.translation() - T_a.translation()).norm();
+      const double angle_rad = rotation_angle(T_a.linear(), T_b.linear());
+      return std::max(1, static_cast<int>(std::ceil(std::max(distance_m / 0.01, angle_rad / kDeg)))) *
+             (direct ? 1 : 2);
+    }
+  };
+  static std::vector<SlideVariant> slide_variants(const Pose& T_a, const Pose& T_b) {
+    Pose translate_first = T_b;
+    translate_first.linear() = T_a.linear();
+    Pose turn_first = T_a;
+    turn_first.linear() = T_b.linear();
+    std::vector<SlideVariant> variants{{"turning while translating", T_a, true}};
+    if (rotation_angle(T_a.linear(), T_b.linear()) > kDeg &&
+        (T_b.translation() - T_a.translation()).norm() > 0.01) {
+      variants.push_back({"translating, then turning", translate_first, false});
+      variants.push_back({"turning, then translating", turn_first, false});
+    }
+    return variants;
+  }
+  // Does some slide path of the object alone (slide_variants) stay out of the structures? When
+  // none does, no contact can slide it (slide() checks the same samples first).
+  bool slide_path_clear(const Pose& T_a, const Pose& T_b) const {
+    for (const SlideVariant& v : slide_variants(T_a, T_b)) {
+      const int samples = v.samples(T_a, T_b);
+      bool clear = true;
+      for (int k = 0; k <= samples && clear; ++k) {
+        clear = !shapes_penetrate_environment(ctx_.object.boxes(), v.at(T_a, T_b, static_cast<double>(k) / samples),
+                                              ctx_.environment, 1e-6);
+      }
+      if (clear) return true;
+    }
+    return false;
+  }
+
   // The sliding transfer: the grasping arm drags the object along its support from the current
   // placement to `to`'s; the grasp and the supports the object has at each instant hold it.
   bool slide(TransferOption& o, const Candidate& to) {
@@ -1246,37 +1295,18 @@ class Planner {
     const Pose T_object_tip = T_a.inverse() * arm_tip_pose(chain(arm), state_.q[ai]);
     const double distance_m = (T_b.translation() - T_a.translation()).norm();
     const double angle_rad = rotation_angle(T_a.linear(), T_b.linear());
-    // Paths of the object: turn and translate together; or translate, then turn; or turn,
-    // then translate (a long board turning next to an upright may need one of the latter).
-    struct Variant {
-      const char* name;
-      Pose via;
-      bool direct;
-    };
-    Pose translate_first = T_b;
-    translate_first.linear() = T_a.linear();
-    Pose turn_first = T_a;
-    turn_first.linear() = T_b.linear();
-    std::vector<Variant> variants{{"turning while translating", T_a, true}};
-    if (angle_rad > kDeg && distance_m > 0.01) {
-      variants.push_back({"translating, then turning", translate_first, false});
-      variants.push_back({"turning, then translating", turn_first, false});
-    }
+    const std::vector<SlideVariant> variants = slide_variants(T_a, T_b);
     std::optional<Failure> first_failure;
     const auto note = [&](ConfigChangeStatus status, std::string message) {
       if (!first_failure) first_failure = Failure{status, std::move(message)};
     };
-    for (const Variant& v : variants) {
-      const auto T_object = [&](double s) {
-        if (v.direct) return interpolate(T_a, T_b, s);
-        return s <= 0.5 ? interpolate(T_a, v.via, 2.0 * s) : interpolate(v.via, T_b, 2.0 * s - 1.0);
-      };
+    for (const SlideVariant& v : variants) {
+      const auto T_object = [&](double s) { return v.at(T_a, T_b, s); };
       const std::string label = what + " (" + v.name + ")";
       // Out of the structures and stable under gravity along the whole slide (1 cm / 1 degree
       // samples), the supports recomputed from geometry at each sample: the object's own path,
       // before any IK for the arm that drags it.
-      const int samples = std::max(1, static_cast<int>(std::ceil(std::max(distance_m / 0.01, angle_rad / kDeg)))) *
-                          (v.direct ? 1 : 2);
+      const int samples = v.samples(T_a, T_b);
       bool stable_all = true;
       for (int k = 0; k <= samples && stable_all; ++k) {
         const double s = static_cast<double>(k) / samples;
@@ -1842,11 +1872,13 @@ class Planner {
       fail(ConfigChangeStatus::no_transfer_grasp,
            std::string("transfer: no grasp with IK at both placements holds the object alone "
                        "under gravity (lift)") +
-               (slidable(from.T_world_object, to.T_world_object)
-                    ? ", and no grasp or press with IK at both placements slides it (stable with "
-                      "the supports at both ends, fingers clear of them)"
-                    : "; the placements differ in support plane or orientation, so it cannot "
-                      "slide") +
+               (!slidable(from.T_world_object, to.T_world_object)
+                    ? "; the placements differ in support plane or orientation, so it cannot "
+                      "slide"
+                : !slide_path_clear(from.T_world_object, to.T_world_object)
+                    ? "; every slide path of the object between them enters a structure"
+                    : ", and no grasp or press with IK at both placements slides it (stable with "
+                      "the supports at both ends, fingers clear of them)") +
                " (" + site_scan_text() + "); " + dual.message);
       failure_->status = dual.status;
       return false;
