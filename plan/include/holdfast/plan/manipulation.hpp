@@ -163,10 +163,11 @@ struct ManipulationSettings {
   /// A change the direct transfer cannot make is tried through rest placements where a grasp
   /// lifts the object: the object slid along the support until a grasp site overhangs (fingers
   /// clear of the supports), up to overhang_tries such placements near each end (0: off).
-  /// One: in the five example scenes at fine and medium size, 2 planned the same plans in 1.5x
-  /// the time (a route through a second, farther overhang never planned where the nearest did
-  /// not; the routes grow as tries + tries + tries^2).
-  int overhang_tries = 1;
+  /// The routes grow as tries + tries + tries^2 and cost most of a failing change's time
+  /// (stool and wave_cut at fine size plan the same with 1, in 0.6-0.65x the time), but the
+  /// stool at medium size needs a route through both ends' second overhang: with 1 it finds no
+  /// feasible sequence.
+  int overhang_tries = 2;
   /// Slide distances tried for those placements: every overhang_step_m up to overhang_max_m.
   double overhang_step_m = 0.01;
   double overhang_max_m = 0.6;
