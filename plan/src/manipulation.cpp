@@ -1012,8 +1012,9 @@ class Planner {
     // Lift and carry when the grasp alone holds the object at both placements; else slide
     // when the placements allow it and the grasp with the supports holds at both ends (the
     // whole slide is checked when it is planned).
-    // Slide options only if the object's own slide path can be clear: they would take the
-    // options' places and each fail at that path (stool: 28 of its 61 failed changes).
+    // Slide options only if the object's own slide path can be clear: otherwise each would take
+    // an option's place and fail at that path, after its tip-path IK (the stool at fine size:
+    // 52 failed changes instead of 61, the same plan).
     const bool can_slide = slidable(T_a, T_b) && slide_path_clear(T_a, T_b);
     const std::vector<EnvironmentContact> env_a = environment_of(from);
     const std::vector<EnvironmentContact> env_b = environment_of(to);
@@ -2171,8 +2172,8 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
   };
   // Each leg is a change of its own, planned from its end configurations alone, so the legs can
   // be planned in any order: the lifts first (ends that cannot slide into each other), which
-  // fail far more often than the slides to and from an overhang and cost less (wave_cut, fine:
-  // 129 of 135 failed routes failed at their lift, after a slide leg that had planned).
+  // fail far more often than the slides to and from an overhang (wave_cut, fine: 129 of 135
+  // failed routes failed at their lift, after a slide leg that had planned).
   const auto plan_route = [&](std::size_t index, std::vector<PlannedLeg>& planned_legs, RouteOutcome& outcome) {
     const Route& route = routes[index];
     const std::vector<Candidate>& mids = route.mids;

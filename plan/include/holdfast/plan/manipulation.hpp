@@ -164,7 +164,7 @@ struct ManipulationSettings {
   /// lifts the object: the object slid along the support until a grasp site overhangs (fingers
   /// clear of the supports), up to overhang_tries such placements near each end (0: off).
   /// The routes grow as tries + tries + tries^2 and cost most of a failing change's time
-  /// (stool and wave_cut at fine size plan the same with 1, in 0.6-0.65x the time), but the
+  /// (stool and wave_cut at fine size plan the same with 1, in 0.53-0.65x the time), but the
   /// stool at medium size needs a route through both ends' second overhang: with 1 it finds no
   /// feasible sequence.
   int overhang_tries = 2;
