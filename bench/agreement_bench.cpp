@@ -16,7 +16,7 @@
 // agreement_bench verify PLAN.json SCENE.yaml: verify_plan's operations with the limit and the
 // robust press force (motions not replayed).
 // agreement_bench trace SCENE CAND OP MARGIN / forces SCENE CAND OP MARGIN T: why one pair
-// disagrees (see trace_pair, forces_pair).
+// disagrees (see trace_pair, forces_pair). SCENE: the listing's name or its index 0-3.
 
 #include <algorithm>
 #include <chrono>
@@ -114,6 +114,17 @@ struct OnePair {
   SampledCandidates sampled;
 };
 
+// A scene of the listings by name (rectangle_cut, stool, chair_assembly, wave_cut) or by its
+// index 0-3; anything else is an error naming what was given.
+int scene_index(const std::string& text) {
+  constexpr int kCount = static_cast<int>(sizeof(kScenes) / sizeof(kScenes[0]));
+  for (int i = 0; i < kCount; ++i) {
+    if (text == kScenes[i] || text == std::to_string(i)) return i;
+  }
+  throw std::invalid_argument("scene '" + text +
+                              "': expected rectangle_cut, stool, chair_assembly, wave_cut or 0-3");
+}
+
 OnePair one_pair(int si, std::size_t c, std::size_t k) {
   OnePair pair{load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" + kScenes[si] +
                           ".yaml"),
@@ -126,13 +137,13 @@ OnePair one_pair(int si, std::size_t c, std::size_t k) {
   pair.sampled =
       sample_candidates({pair.scene.object, pair.scene.environment, pair.scene.task, &robot}, ss);
   if (c >= pair.sampled.candidates.size() || k >= pair.scene.task.operations.size()) {
-    throw std::out_of_range("agreement_bench: candidate " + std::to_string(c) + " or operation " +
+    throw std::out_of_range("candidate " + std::to_string(c) + " or operation " +
                             std::to_string(k) + " out of range for " + kScenes[si]);
   }
   return pair;
 }
 
-// agreement_bench debug SCENE_INDEX CANDIDATE OPERATION SCALE: one pair in both press modes.
+// agreement_bench debug SCENE CANDIDATE OPERATION SCALE: one pair in both press modes.
 int debug_pair(int si, std::size_t c, std::size_t k, double scale) {
   const OnePair pair = one_pair(si, c, k);
   const Scene& scene = pair.scene;
@@ -444,7 +455,7 @@ int verify_modes(const std::string& plan_path, const std::string& scene_path) {
   return 0;
 }
 
-int main(int raw_argc, char** raw_argv) {
+int run(int raw_argc, char** raw_argv) {
   // `patch` (issue 10) is a flag anywhere on the line; the rest stay positional.
   bool patch_model = false;
   std::vector<char*> args;
@@ -460,13 +471,13 @@ int main(int raw_argc, char** raw_argv) {
   StabilitySettings patch_settings;  // the scene's settings with the patch model, set per scene
   if (argc > 3 && std::string(argv[1]) == "verify") return verify_modes(argv[2], argv[3]);
   if (argc > 6 && std::string(argv[1]) == "forces")
-    return forces_pair(std::atoi(argv[2]), std::strtoul(argv[3], nullptr, 10),
+    return forces_pair(scene_index(argv[2]), std::strtoul(argv[3], nullptr, 10),
                        std::strtoul(argv[4], nullptr, 10), std::atof(argv[5]), std::atof(argv[6]));
   if (argc > 5 && std::string(argv[1]) == "trace")
-    return trace_pair(std::atoi(argv[2]), std::strtoul(argv[3], nullptr, 10),
+    return trace_pair(scene_index(argv[2]), std::strtoul(argv[3], nullptr, 10),
                       std::strtoul(argv[4], nullptr, 10), std::atof(argv[5]));
   if (argc > 5 && std::string(argv[1]) == "debug")
-    return debug_pair(std::atoi(argv[2]), std::strtoul(argv[3], nullptr, 10),
+    return debug_pair(scene_index(argv[2]), std::strtoul(argv[3], nullptr, 10),
                       std::strtoul(argv[4], nullptr, 10), std::atof(argv[5]));
   const int per_cell = argc > 1 ? std::atoi(argv[1]) : 10;
   const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 7;
@@ -677,4 +688,13 @@ int main(int raw_argc, char** raw_argv) {
   }  // models
   }  // modes
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "agreement_bench: %s\n", e.what());
+    return 2;
+  }
 }
