@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -1011,11 +1012,13 @@ class Planner {
     const Pose& T_b = to.T_world_object;
     // Lift and carry when the grasp alone holds the object at both placements; else slide
     // when the placements allow it and the grasp with the supports holds at both ends (the
-    // whole slide is checked when it is planned).
-    // Slide options only if the object's own slide path can be clear: otherwise each would take
-    // an option's place and fail at that path, after its tip-path IK (the stool at fine size:
-    // 52 failed changes instead of 61, the same plan).
-    const bool can_slide = slidable(T_a, T_b) && slide_path_clear(T_a, T_b);
+    // whole slide is checked when it is planned). No slide when every slide path of the object
+    // alone enters a structure: each slide option would take an option's place and fail at that
+    // path, after its tip-path IK (the stool at fine size: 52 failed changes instead of 61, the
+    // same plan).
+    const bool same_plane = slidable(T_a, T_b);
+    site_scan_.slide_paths_blocked = same_plane && !slide_path_clear(T_a, T_b);
+    const bool can_slide = same_plane && !site_scan_.slide_paths_blocked;
     const std::vector<EnvironmentContact> env_a = environment_of(from);
     const std::vector<EnvironmentContact> env_b = environment_of(to);
     // A press can only slide the object, and only if its fingertip friction at the largest
@@ -1211,6 +1214,7 @@ class Planner {
   // Counts of the last transfer_options() site-table scan, for the failure message.
   struct SiteScan {
     int scanned = 0, blocked = 0, unstable = 0, ik_tries = 0, ik_failed = 0;
+    bool slide_paths_blocked = false;  ///< slidable placements, every slide path in a structure
   };
   SiteScan site_scan_;
 
@@ -1876,7 +1880,7 @@ class Planner {
                (!slidable(from.T_world_object, to.T_world_object)
                     ? "; the placements differ in support plane or orientation, so it cannot "
                       "slide"
-                : !slide_path_clear(from.T_world_object, to.T_world_object)
+                : site_scan_.slide_paths_blocked
                     ? "; every slide path of the object between them enters a structure"
                     : ", and no grasp or press with IK at both placements slides it (stable with "
                       "the supports at both ends, fingers clear of them)") +
@@ -2180,13 +2184,11 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
     const std::size_t legs = mids.size() + 1;
     const auto leg_from = [&](std::size_t k) -> const Candidate& { return k == 0 ? from : mids[k - 1]; };
     const auto leg_to = [&](std::size_t k) -> const Candidate& { return k < mids.size() ? mids[k] : to; };
-    std::vector<std::size_t> order;
-    for (int lifts_first = 1; lifts_first >= 0; --lifts_first) {
-      for (std::size_t k = 0; k < legs; ++k) {
-        const bool lift = !planner.slidable(leg_from(k).T_world_object, leg_to(k).T_world_object);
-        if (lift == (lifts_first == 1)) order.push_back(k);
-      }
-    }
+    std::vector<std::size_t> order(legs);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_partition(order.begin(), order.end(), [&](std::size_t k) {
+      return !planner.slidable(leg_from(k).T_world_object, leg_to(k).T_world_object);  // a lift
+    });
     std::vector<std::size_t> planned(legs, 0);  // indices into planned_legs (which grows)
     ConfigChangeResult& out = outcome.result;
     out.status = ConfigChangeStatus::planned;

@@ -500,6 +500,17 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
     motion_totals();
   };
 
+  const auto places_of = [&](const std::pair<int, int>& change) {
+    return std::pair<int, int>{sequence.graph.placement(change.first),
+                               sequence.graph.placement(change.second)};
+  };
+  const auto timed_search = [&](const SearchOptions& options) {
+    const auto search_start = Clock::now();
+    SearchResult result = sequence.graph.search(options);
+    search_s += seconds_between(search_start, Clock::now());
+    return result;
+  };
+
   // Alg. 1 ran out of sequences: the plan keeps q0 only.
   auto no_feasible_sequence = [&](const std::string& message) {
     stop_motion_stage();
@@ -525,8 +536,7 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
         throw std::logic_error("plan_task: the search returned the forbidden link " +
                                node_name(change.first) + " -> " + node_name(change.second));
       }
-      const std::pair<int, int> places{sequence.graph.placement(change.first),
-                                       sequence.graph.placement(change.second)};
+      const std::pair<int, int> places = places_of(change);
       if (places.first != places.second &&
           std::find(search_options.forbidden_placements.begin(),
                     search_options.forbidden_placements.end(),
@@ -538,8 +548,7 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
       if (memo.count(change) == 0) {
         const auto early = ahead.find(change);
         if (early != ahead.end()) {
-          memo.insert(*early);  // planned ahead: this sequence asks for it now
-          ahead.erase(early);
+          memo.insert(ahead.extract(early));  // planned ahead: this sequence asks for it now
         } else if (std::find(pending.begin(), pending.end(), change) == pending.end()) {
           pending.push_back(change);
         }
@@ -558,13 +567,10 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
       SearchOptions guess = search_options;
       for (const auto& change : pending) {
         guess.forbidden.push_back(change);
-        const std::pair<int, int> places{sequence.graph.placement(change.first),
-                                         sequence.graph.placement(change.second)};
+        const std::pair<int, int> places = places_of(change);
         if (places.first != places.second) guess.forbidden_placements.push_back(places);
       }
-      const auto search_start = Clock::now();
-      const SearchResult next = sequence.graph.search(guess);
-      search_s += seconds_between(search_start, Clock::now());
+      const SearchResult next = timed_search(guess);
       if (next.found()) {
         for (const auto& change : changes_of(next)) {
           if (static_cast<int>(batch.size()) < options.threads && memo.count(change) == 0 &&
@@ -585,7 +591,7 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
     for (std::size_t i = 0; i < batch.size(); ++i) {
       const auto it = planned.find(batch[i]);
       if (it == planned.end()) continue;  // not started: the budget ran out
-      (i < pending.size() ? memo : ahead).insert(std::move(*it));
+      (i < pending.size() ? memo : ahead).insert(planned.extract(it));
     }
 
     // The changes of this sequence, in order: the planned prefix gives the trajectories.
@@ -633,8 +639,7 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
     // placement-level failure removes every link between its two placements.
     for (const auto& change : new_failures) {
       if (placement_level(memo.at(change).result)) {
-        const std::pair<int, int> places{sequence.graph.placement(change.first),
-                                         sequence.graph.placement(change.second)};
+        const std::pair<int, int> places = places_of(change);
         if (places.first != places.second &&
             std::find(search_options.forbidden_placements.begin(),
                       search_options.forbidden_placements.end(),
@@ -653,9 +658,7 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
                                   std::to_string(options.max_removed_links) +
                                   "); changes that could not be planned:" + failure_list());
     }
-    const auto search_start = Clock::now();
-    current = sequence.graph.search(search_options);  // Alg. 1 line 3 again
-    search_s += seconds_between(search_start, Clock::now());
+    current = timed_search(search_options);  // Alg. 1 line 3 again
     ++stats.searches;
     report("search", 1.0,
            "search " + std::to_string(stats.searches) + " after " +
