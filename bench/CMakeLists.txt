@@ -2,10 +2,12 @@
 find_package(benchmark REQUIRED CONFIG)
 
 # Containment graph, FindStableConfigs (naive vs containment), operation graph search, baseline,
-# on the synthetic board of tests/plan/synthetic_board.hpp.
+# on the synthetic board of tests/plan/synthetic_board.hpp; the containment graph on sampled
+# example scenes at 20,000 candidates.
 add_executable(holdfast_bench_graph graph_bench.cpp)
 target_link_libraries(holdfast_bench_graph PRIVATE holdfast::plan benchmark::benchmark)
 target_include_directories(holdfast_bench_graph PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(holdfast_bench_graph PRIVATE HOLDFAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # IK on the project's Baxter: success rate on 1,000 random reachable targets per arm, median time
 # per solve; plus the arm fast path and whole-tree FK.

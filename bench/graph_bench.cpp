@@ -1,6 +1,8 @@
 // Graph building (FindStableConfigs over a 28-operation task: naive Alg. 2 vs containment Alg. 3),
 // containment graph build, operation graph search, baseline, on the synthetic board candidates
-// (tests/plan/synthetic_board.hpp) at ~1172 and ~20,000 candidates. Single-threaded.
+// (tests/plan/synthetic_board.hpp) at ~1172 and ~20,000 candidates, and the containment graph
+// build on the sampled candidates of rectangle_cut and stool at 20,000 (sampled once, 2 threads,
+// seed 1: the sets `holdfast bench --sizes 20000` uses). Single-threaded.
 //
 // Counters: solves (stability checks over all operations), stable (column entries), changes
 // (configuration changes of the plan), weight (total contact changes).
@@ -11,10 +13,13 @@
 #include <map>
 #include <memory>
 
+#include "holdfast/model/robot_model.hpp"
+#include "holdfast/model/scene_loader.hpp"
 #include "holdfast/plan/baseline.hpp"
 #include "holdfast/plan/containment.hpp"
 #include "holdfast/plan/find_stable.hpp"
 #include "holdfast/plan/operation_graph.hpp"
+#include "holdfast/plan/sampler.hpp"
 #include "plan/synthetic_board.hpp"
 
 namespace {
@@ -59,6 +64,34 @@ void BM_ContainmentGraphBuild(benchmark::State& state) {
   state.counters["env_profiles"] = stats.environment_profiles;
   state.counters["robot_profiles"] = stats.robot_profiles;
   state.counters["relations"] = static_cast<double>(relations);
+}
+
+const char* const kScenes[] = {"rectangle_cut", "stool"};
+
+// range(0): index into kScenes; range(1): candidates target.
+void BM_ContainmentGraphBuildScene(benchmark::State& state) {
+  const std::string name = kScenes[state.range(0)];
+  const Scene scene =
+      load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" + name + ".yaml");
+  const RobotModel robot = load_urdf_file(scene.urdf_path.string());
+  CandidateSamplerSettings sampler;
+  sampler.resolution = SamplerResolution::fine;  // as `holdfast bench --sizes N`
+  sampler.target_count = static_cast<std::size_t>(state.range(1));
+  sampler.seed = 1;
+  sampler.threads = 2;
+  sampler.friction_edges = scene.settings.stability.friction_edges;
+  const SampledCandidates sampled = sample_candidates(
+      SamplerInputs{scene.object, scene.environment, scene.task, &robot}, sampler);
+  ContainmentStats stats;
+  for (auto _ : state) {
+    const ContainmentGraph g = ContainmentGraph::build(sampled.candidates);
+    stats = g.stats();
+    benchmark::DoNotOptimize(stats.build_s);
+  }
+  state.SetLabel(name);
+  state.counters["candidates"] = static_cast<double>(sampled.candidates.size());
+  state.counters["env_profiles"] = stats.environment_profiles;
+  state.counters["env_pair_tests"] = static_cast<double>(stats.environment_pair_tests);
 }
 
 // range(0): candidates target; range(1): 0 naive, 1 containment random, 2 containment middle,
@@ -152,6 +185,8 @@ void BM_TotalPlanning(benchmark::State& state) {
 }
 
 BENCHMARK(BM_ContainmentGraphBuild)->Arg(1172)->Arg(20000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ContainmentGraphBuildScene)
+    ->Args({0, 20000})->Args({1, 20000})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GraphBuild)
     ->Args({1172, 0})->Args({1172, 1})->Args({1172, 2})->Args({1172, 3})
     ->Args({20000, 0})->Args({20000, 1})->Args({20000, 2})->Args({20000, 3})

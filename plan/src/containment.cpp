@@ -436,6 +436,31 @@ ContainmentGraph ContainmentGraph::build(const std::vector<ContactProfile>& prof
   return build_from(pointers, settings);
 }
 
+namespace {
+// Calls f(i) for every element i in [lo, hi) of `set` not in `covered`, highest first when
+// `descending`, reading `covered` again after each call (f may add to it).
+template <class F>
+void for_each_uncovered(const NodeSet& set, const NodeSet& covered, int lo, int hi, bool descending,
+                        F&& f) {
+  if (lo >= hi) return;
+  const std::vector<std::uint64_t>& sw = set.words();
+  const std::vector<std::uint64_t>& cw = covered.words();
+  const std::size_t first = static_cast<std::size_t>(lo) >> 6;
+  const std::size_t last = static_cast<std::size_t>(hi - 1) >> 6;
+  for (std::size_t k = first; k <= last; ++k) {
+    const std::size_t w = descending ? first + last - k : k;
+    std::uint64_t range = ~std::uint64_t{0};
+    if (w == first) range &= ~std::uint64_t{0} << (lo & 63);
+    if (w == last) range &= ~std::uint64_t{0} >> (63 - ((hi - 1) & 63));
+    for (std::uint64_t bits = sw[w] & range & ~cw[w]; bits != 0; bits &= ~cw[w]) {
+      const int bit = descending ? 63 - __builtin_clzll(bits) : __builtin_ctzll(bits);
+      bits &= ~(std::uint64_t{1} << bit);
+      f(static_cast<int>(w * 64) + bit);
+    }
+  }
+}
+}  // namespace
+
 ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactProfile*>& profiles,
                                               const ContainmentSettings& settings) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -750,38 +775,38 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
   //    (lo) or a suffix (hi) of that order; each prefix is a bitset over the class's members
   //    (stored every 64 ranks, the rest added bit by bit) and the candidates are the AND of the
   //    eight.
-  //  - Members are taken by decreasing box area, so a container b with a larger box is done
+  //  - Members are taken by decreasing box size, so a container b with a larger box is done
   //    before a: once b ⊇ a is tested, a takes b's containers untested. Only done members pass
-  //    their sets on, so ties in area and the order of trial do not change the result (up to
-  //    chains of inclusions each within region_tolerance_m of a boundary, which count).
+  //    their sets on, so ties in size and the order of trial do not change the result (up to
+  //    chains of inclusions each within region_tolerance_m of a boundary, which count). A's
+  //    candidates are tried nearest (smallest box) first, whose containers then come free:
+  //    48,000 exact tests instead of 165,000 on rectangle_cut at 20,000 candidates.
   //  - The contained ones are the transpose (64 x 64 blocks), and both relations are spread to
-  //    the candidates of each profile (env_runs).
+  //    the candidates of each profile (env_runs) by the same closure.
   // Transient memory: two bitsets of m x m bits for a class of m profiles.
   std::vector<NodeSet> prefix_block;
   std::vector<std::vector<double>> key_sorted(kKeys);
   std::vector<std::vector<int>> member_at(kKeys);
   std::vector<NodeSet> up, down;  // per member (local index), the members containing / contained
-  NodeSet candidates, scratch;
-  std::vector<char> done;
+  NodeSet candidates, scratch, covered;
+  std::vector<NodeSet> with_faces;
   for (const std::vector<std::size_t>& unordered : class_envs) {
     const int m = static_cast<int>(unordered.size());
     if (m == 0) continue;
     const auto um = static_cast<std::size_t>(m);
-    // Local index = order of profile id, which is the order of each profile's first candidate:
-    // consecutive members tend to hold consecutive candidates. Processed by decreasing box area
-    // (profiles without vertices last), ties by id.
-    const std::vector<std::size_t>& members = unordered;
-    auto area = [&](std::size_t e) {
+    // Local index = rank by decreasing box size, ties by id: area, then half perimeter (segments
+    // and points have no area), profiles without vertices last. A container's box is never
+    // smaller, so a member's containers rank before it and the nearest of them rank last
+    // among those.
+    auto size_of = [&](std::size_t e) {
       const Box2& b = env_box[e];
-      return b.lo_x <= b.hi_x ? (b.hi_x - b.lo_x) * (b.hi_y - b.lo_y) : -1.0;
+      const double w = b.hi_x - b.lo_x, h = b.hi_y - b.lo_y;
+      return b.lo_x <= b.hi_x ? std::pair<double, double>{w * h, w + h}
+                              : std::pair<double, double>{-1.0, -1.0};
     };
-    std::vector<int> by_area(um);
-    for (int i = 0; i < m; ++i) by_area[static_cast<std::size_t>(i)] = i;
-    std::sort(by_area.begin(), by_area.end(), [&](int x, int y) {
-      const double ax = area(members[static_cast<std::size_t>(x)]);
-      const double ay = area(members[static_cast<std::size_t>(y)]);
-      return ax > ay || (ax == ay && x < y);
-    });
+    std::vector<std::size_t> members = unordered;
+    std::stable_sort(members.begin(), members.end(),
+                     [&](std::size_t x, std::size_t y) { return size_of(x) > size_of(y); });
     const int blocks = m / 64 + 1;
     prefix_block.assign(static_cast<std::size_t>(kKeys * blocks), NodeSet(m));
     for (int j = 0; j < kKeys; ++j) {
@@ -821,35 +846,47 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
         out.subtract(scratch);  // rank >= r: extent >= v
       }
     };
+    // Per distinct (face, material) bitmask of the class, the members whose mask holds it: a's
+    // faces are among b's for a ⊆ b (the stool at 20,000 candidates: 900,000 pairs inside the
+    // extents failed on faces alone).
+    std::vector<std::uint64_t> masks;
+    std::vector<int> mask_of(um);
+    for (std::size_t x = 0; x < um; ++x) {
+      const std::uint64_t mask = env_faces[members[x]];
+      const auto it = std::find(masks.begin(), masks.end(), mask);
+      mask_of[x] = static_cast<int>(it - masks.begin());
+      if (it == masks.end()) masks.push_back(mask);
+    }
+    with_faces.assign(masks.size(), NodeSet(m));
+    for (std::size_t k = 0; k < masks.size(); ++k) {
+      for (std::size_t y = 0; y < um; ++y) {
+        if ((masks[k] & ~env_faces[members[y]]) == 0) with_faces[k].set(static_cast<int>(y));
+      }
+    }
     up.assign(um, NodeSet(m));
     candidates.reset_size(m);
-    done.assign(um, 0);
-    for (const int x : by_area) {
+    for (int x = 0; x < m; ++x) {
       const std::size_t ex = members[static_cast<std::size_t>(x)];
       const std::array<double, kKeys>& X = extents[ex];
-      candidates.fill();
+      candidates = with_faces[static_cast<std::size_t>(mask_of[static_cast<std::size_t>(x)])];
       for (int j = 0; j < kKeys; ++j) {
         const auto uj = static_cast<std::size_t>(j);
         restrict_to(j, j < kKeys / 2 ? X[uj] + slack[uj] : X[uj] - slack[uj], candidates);
       }
       NodeSet& own = up[static_cast<std::size_t>(x)];
       own.set(x);
-      const std::vector<std::uint64_t>& cw = candidates.words();
-      const std::vector<std::uint64_t>& ow = own.words();
-      for (std::size_t w = 0; w < cw.size(); ++w) {
-        for (std::uint64_t bits = cw[w] & ~ow[w]; bits != 0; bits &= ~ow[w]) {
-          const int bit = __builtin_ctzll(bits);
-          bits &= bits - 1;
-          const int y = static_cast<int>(w * 64) + bit;
-          if (!env_pair_contained(ex, members[static_cast<std::size_t>(y)])) continue;
-          if (done[static_cast<std::size_t>(y)]) {
-            own |= up[static_cast<std::size_t>(y)];
-          } else {
-            own.set(y);
-          }
+      // The members done before x, nearest (smallest box) first: a container passes on its
+      // containers untested. Then those not done (boxes of x's size), one by one.
+      const auto take = [&](int y) {
+        if (!env_pair_contained(ex, members[static_cast<std::size_t>(y)])) return;
+        if (y < x) {
+          own |= up[static_cast<std::size_t>(y)];
+        } else {
+          own.set(y);
         }
-      }
-      done[static_cast<std::size_t>(x)] = 1;
+      };
+      for_each_uncovered(candidates, own, 0, x, /*descending=*/true, take);
+      for_each_uncovered(candidates, own, x + 1, m, /*descending=*/false, take);
     }
     // down = the transpose of up, 64 x 64 bits at a time (the writes stay within 64 rows: one
     // row of up at a time was 35 % slower on rectangle_cut at 20,000 candidates).
@@ -872,51 +909,45 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
       }
     }
     // Spread to the candidates: env_up_[a] holds every candidate of every profile containing a.
-    // Runs that continue one another are merged first, and a full word of members whose
-    // candidates are one run is one range.
-    std::vector<char> word_is_run((um + 63) / 64, 0);
-    std::vector<std::pair<int, int>> word_range((um + 63) / 64);
-    for (std::size_t w = 0; w * 64 + 63 < um; ++w) {
-      bool run = true;
-      for (std::size_t y = w * 64; y < w * 64 + 64 && run; ++y) {
-        const auto& runs = env_runs[members[y]];
-        run = runs.size() == 1 &&
-              (y == w * 64 || env_runs[members[y - 1]].front().second == runs.front().first);
-      }
-      word_is_run[w] = run ? 1 : 0;
-      word_range[w] = {env_runs[members[w * 64]].front().first,
-                       env_runs[members[w * 64 + 63]].back().second};
-    }
-    auto spread = [&](const NodeSet& local, NodeSet& out) {
-      int cur_lo = 0, cur_hi = -1;
-      auto emit = [&](int lo, int hi) {
-        if (lo == cur_hi) {
-          cur_hi = hi;
-          return;
-        }
-        if (cur_hi > cur_lo) out.set_range(cur_lo, cur_hi);
-        cur_lo = lo;
-        cur_hi = hi;
-      };
-      const std::vector<std::uint64_t>& words = local.words();
-      for (std::size_t w = 0; w < words.size(); ++w) {
-        std::uint64_t bits = words[w];
-        if (bits == ~std::uint64_t{0} && word_is_run[w]) {
-          emit(word_range[w].first, word_range[w].second);
-          continue;
-        }
-        for (; bits != 0; bits &= bits - 1) {
-          const std::size_t y = w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits));
-          for (const auto& [lo, hi] : env_runs[members[y]]) emit(lo, hi);
+    // By closure, nearest first: a profile's set is its own candidates, then for each member of
+    // its relation not covered yet, that member's finished candidate set (covering that
+    // member's relation too) or, not finished yet (a tie in area), the member's own candidates.
+    // Containers finish by rank, contained ones in reverse. The same sets as pair by pair, with
+    // a few bitset ORs per profile instead of one run per related pair.
+    auto spread = [&](const std::vector<NodeSet>& local, std::vector<NodeSet>& out, bool up_side) {
+      for (int k = 0; k < m; ++k) {
+        const int x = up_side ? k : m - 1 - k;
+        NodeSet& target = out[members[static_cast<std::size_t>(x)]];
+        const auto own_candidates = [&](int y) {
+          for (const auto& [lo, hi] : env_runs[members[static_cast<std::size_t>(y)]]) {
+            target.set_range(lo, hi);
+          }
+        };
+        const auto take = [&](int y) {
+          if (up_side ? y < x : y > x) {
+            target |= out[members[static_cast<std::size_t>(y)]];
+            covered |= local[static_cast<std::size_t>(y)];
+          } else {
+            own_candidates(y);
+            covered.set(y);
+          }
+        };
+        own_candidates(x);
+        covered.clear();
+        covered.set(x);
+        const NodeSet& related = local[static_cast<std::size_t>(x)];
+        if (up_side) {
+          for_each_uncovered(related, covered, 0, x, /*descending=*/true, take);
+          for_each_uncovered(related, covered, x + 1, m, false, take);
+        } else {
+          for_each_uncovered(related, covered, x + 1, m, /*descending=*/false, take);
+          for_each_uncovered(related, covered, 0, x, true, take);
         }
       }
-      if (cur_hi > cur_lo) out.set_range(cur_lo, cur_hi);
     };
-    for (int x = 0; x < m; ++x) {
-      const std::size_t ex = members[static_cast<std::size_t>(x)];
-      spread(up[static_cast<std::size_t>(x)], g.env_up_[ex]);
-      spread(down[static_cast<std::size_t>(x)], g.env_down_[ex]);
-    }
+    covered.reset_size(m);
+    spread(up, g.env_up_, true);
+    spread(down, g.env_down_, false);
   }
 
   // 4. Pairwise robot-profile containment (few distinct sets).

@@ -469,10 +469,9 @@ TEST(ContainmentTest, FastBuildMatchesBruteForceOnNestedRegions) {
   EXPECT_LT(g.stats().environment_pair_tests, env * (env - 1) / 2);
 }
 
-// A long chain of nested squares in order, one or two candidates each (whole words of the
-// relation are set and their candidates form one run), then a second, shifted chain interleaved
-// with it and a repeat of an early square (a profile on two runs): the build matches the
-// pairwise definition.
+// A long chain of nested squares in order, one or two candidates each, then a second, shifted
+// chain interleaved with it and a repeat of an early square (a profile on two runs of
+// candidates): the build matches the pairwise definition.
 TEST(ContainmentTest, LongNestedChainsMatchThePairwiseDefinition) {
   std::vector<ContactProfile> profiles;
   const auto add = [&](double centre_m, double half_m, int copies) {
