@@ -911,7 +911,7 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
     // Spread to the candidates: env_up_[a] holds every candidate of every profile containing a.
     // By closure, nearest first: a profile's set is its own candidates, then for each member of
     // its relation not covered yet, that member's finished candidate set (covering that
-    // member's relation too) or, not finished yet (a tie in area), the member's own candidates.
+    // member's relation too) or, not finished yet (a tie in size), the member's own candidates.
     // Containers finish by rank, contained ones in reverse. The same sets as pair by pair, with
     // a few bitset ORs per profile instead of one run per related pair.
     auto spread = [&](const std::vector<NodeSet>& local, std::vector<NodeSet>& out, bool up_side) {
