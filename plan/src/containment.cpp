@@ -459,6 +459,16 @@ void for_each_uncovered(const NodeSet& set, const NodeSet& covered, int lo, int 
     }
   }
 }
+
+// for_each_uncovered over [0, x) and (x, size), outward from x: the ranks before x first when
+// `before_first` (a member's containers, nearest first), else those after (its contained ones).
+template <class F>
+void for_each_uncovered_outward(const NodeSet& set, const NodeSet& covered, int x,
+                                bool before_first, F&& f) {
+  if (before_first) for_each_uncovered(set, covered, 0, x, /*descending=*/true, f);
+  for_each_uncovered(set, covered, x + 1, set.size(), /*descending=*/false, f);
+  if (!before_first) for_each_uncovered(set, covered, 0, x, /*descending=*/true, f);
+}
 }  // namespace
 
 ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactProfile*>& profiles,
@@ -750,9 +760,9 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
   }
   const std::array<double, kKeys> slack = {tol, tol, diag_slack, diag_slack,
                                            tol, tol, diag_slack, diag_slack};
-  // The remaining necessary conditions, then the exact test: a ⊆ b.
+  // The remaining necessary condition, then the exact test: a ⊆ b. Its callers pass only pairs
+  // whose extents and (face, material) masks allow it (with_faces below).
   auto env_pair_contained = [&](std::size_t ia, std::size_t ib) {
-    if ((env_faces[ia] & ~env_faces[ib]) != 0) return false;
     const bool several =
         face_begin[ia + 1] - face_begin[ia] > 1 || face_begin[ib + 1] - face_begin[ib] > 1;
     if (several && !face_boxes_fit(ia, ib)) return false;
@@ -885,8 +895,7 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
           own.set(y);
         }
       };
-      for_each_uncovered(candidates, own, 0, x, /*descending=*/true, take);
-      for_each_uncovered(candidates, own, x + 1, m, /*descending=*/false, take);
+      for_each_uncovered_outward(candidates, own, x, /*before_first=*/true, take);
     }
     // down = the transpose of up, 64 x 64 bits at a time (the writes stay within 64 rows: one
     // row of up at a time was 35 % slower on rectangle_cut at 20,000 candidates).
@@ -935,14 +944,7 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
         own_candidates(x);
         covered.clear();
         covered.set(x);
-        const NodeSet& related = local[static_cast<std::size_t>(x)];
-        if (up_side) {
-          for_each_uncovered(related, covered, 0, x, /*descending=*/true, take);
-          for_each_uncovered(related, covered, x + 1, m, false, take);
-        } else {
-          for_each_uncovered(related, covered, x + 1, m, /*descending=*/false, take);
-          for_each_uncovered(related, covered, 0, x, true, take);
-        }
+        for_each_uncovered_outward(local[static_cast<std::size_t>(x)], covered, x, up_side, take);
       }
     };
     covered.reset_size(m);
