@@ -8,10 +8,11 @@
 // [robust|limit|planned|compare] [pad_face_m] [capped|uncapped]
 // (press force mode, see candidate_check.hpp; compare: every pair simulated with the limit AND
 // the robust press force, both tables printed from the same run);
-// Adding the word `patch` anywhere (issue 10) also computes every pair's QP margin under the
-// opt-in patch friction model (StabilitySettings::friction_model) and prints the tables for it
-// beside the corner model's, from the same pairs and the same simulations (the simulation and
-// the pair draw use the scene's settings, unchanged);
+// Adding the word `patch` and/or `twist` anywhere (issue 10) also computes every pair's QP
+// margin under that opt-in friction model (StabilitySettings::friction_model) and prints the
+// tables for each beside the corner model's, then for the smallest margin of all the models,
+// from the same pairs and the same simulations (the simulation and the pair draw use the
+// scene's settings, unchanged);
 // agreement_bench debug SCENE CAND OP SCALE;
 // agreement_bench verify PLAN.json SCENE.yaml: verify_plan's operations with the limit and the
 // robust press force (motions not replayed).
@@ -25,6 +26,7 @@
 #include <iostream>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -67,9 +69,10 @@ struct PairResult {
   bool qp_stable = false;
   bool qp_status_stable = false;  // check_stability's status at the applied scale
   bool sim_stable = false;
-  // The patch friction model's QP margin at the applied scale (NaN when not computed).
-  double margin_patch_applied = std::numeric_limits<double>::quiet_NaN();
-  bool qp_patch_status_stable = false;  // check_stability's patch-model status at the scale
+  // Per extra friction model (run()'s `extra_models`): its QP margin at the applied scale and
+  // check_stability's status there.
+  std::vector<double> margin_extra_applied;
+  std::vector<char> qp_extra_status_stable;
   double margin_corner_applied = std::numeric_limits<double>::quiet_NaN();  // for the listings
   OperationCheckResult sim;
   double wall_s = 0.0;
@@ -239,6 +242,9 @@ int trace_pair(int si, std::size_t c, std::size_t k, double target_margin) {
   const StabilityProblem problem = build_stability_problem(cand.profile, scene.object, g, op);
   const double m_corner = check_stability(problem, scene.settings.stability, ws, query).margin;
   const double m_patch = check_stability(problem, patch, ws, query).margin;
+  StabilitySettings twist = scene.settings.stability;
+  twist.friction_model = FrictionModel::twist;
+  const double m_twist = check_stability(problem, twist, ws, query).margin;
   const double scale = m_corner / target_margin;
   // Which contacts the QP's margin rests on: the margin at the scale without each one.
   for (std::size_t e = 0; e < cand.profile.environment.size(); ++e) {
@@ -257,10 +263,25 @@ int trace_pair(int si, std::size_t c, std::size_t k, double target_margin) {
                                      scene.settings.stability, ws, query).margin;
     std::printf("  robot contact %zu with mu 0: margin %.3f\n", r, m / scale);
   }
+  // Each alternative friction model on the robot pads alone / the environment's regions alone
+  // (the other patches keep the corner model): which patches its margin change comes from.
+  for (FrictionModel model : {FrictionModel::patch, FrictionModel::twist}) {
+    StabilitySettings alt = scene.settings.stability;
+    alt.friction_model = model;
+    for (const bool robot_pads : {true, false}) {
+      StabilityProblem only = problem;
+      for (PointContact& pc : only.contacts)
+        if (pc.max_normal_force_N.has_value() != robot_pads) pc.patch = -1;
+      std::printf("  %s model on the %s only: margin %.3f\n", std::string(to_string(model)).c_str(),
+                  robot_pads ? "robot pads" : "environment regions",
+                  check_stability(only, alt, ws, query).margin / scale);
+    }
+  }
   if (std::getenv("HOLDFAST_TRACE_QP_ONLY") != nullptr) return 0;
-  std::printf("%s cand %zu op %zu (%s) scale %.4f: margin corners %.3f patch %.3f at the scale\n",
+  std::printf("%s cand %zu op %zu (%s) scale %.4f: margin corners %.3f patch %.3f twist %.3f at "
+              "the scale\n",
               kScenes[si], c, k, robot_summary(cand).c_str(), scale, m_corner / scale,
-              m_patch / scale);
+              m_patch / scale, m_twist / scale);
   auto run = [&](double s, double hold_s, const char* what) {
     OperationCheckSettings check;
     check.hold_s = hold_s;
@@ -456,19 +477,23 @@ int verify_modes(const std::string& plan_path, const std::string& scene_path) {
 }
 
 int run(int raw_argc, char** raw_argv) {
-  // `patch` (issue 10) is a flag anywhere on the line; the rest stay positional.
-  bool patch_model = false;
+  // `patch` and `twist` (issue 10) are flags anywhere on the line, each naming a friction model
+  // judged beside the corner model; the rest stay positional.
+  std::vector<FrictionModel> extra_models;
   std::vector<char*> args;
   for (int i = 0; i < raw_argc; ++i) {
-    if (i > 0 && std::string(raw_argv[i]) == "patch") {
-      patch_model = true;
+    const std::optional<FrictionModel> named =
+        i > 0 ? friction_model_from_string(raw_argv[i]) : std::nullopt;
+    if (named && *named != FrictionModel::corners) {
+      if (std::find(extra_models.begin(), extra_models.end(), *named) == extra_models.end())
+        extra_models.push_back(*named);
     } else {
       args.push_back(raw_argv[i]);
     }
   }
   const int argc = static_cast<int>(args.size());
   char** argv = args.data();
-  StabilitySettings patch_settings;  // the scene's settings with the patch model, set per scene
+  std::vector<StabilitySettings> extra_settings;  // the scene's, with each extra model; per scene
   if (argc > 3 && std::string(argv[1]) == "verify") return verify_modes(argv[2], argv[3]);
   if (argc > 6 && std::string(argv[1]) == "forces")
     return forces_pair(scene_index(argv[2]), std::strtoul(argv[3], nullptr, 10),
@@ -542,19 +567,23 @@ int run(int raw_argc, char** raw_argv) {
     pool_total += static_cast<long>(pool.size());
     std::printf("# %s: %zu candidates (coarse, sampled in %.1f s), %zu pairs with finite margin\n",
                 name.c_str(), sampled.candidates.size(), sample_s, pool.size());
-    patch_settings = scene.settings.stability;
-    patch_settings.friction_model = FrictionModel::patch;
-    if (patch_model && si == 0 && sampled.candidates.size() > 47 && scene.task.operations.size() > 4) {
+    extra_settings.assign(extra_models.size(), scene.settings.stability);
+    for (std::size_t x = 0; x < extra_models.size(); ++x)
+      extra_settings[x].friction_model = extra_models[x];
+    if (!extra_models.empty() && si == 0 && sampled.candidates.size() > 47 &&
+        scene.task.operations.size() > 4) {
       // Issue 10's case: rectangle_cut candidate 47, operation 4 (a 0.17 x 0.40 m strip, one
       // left press).
       const StabilityProblem problem = build_stability_problem(
           sampled.candidates[47].profile, scene.object, g, scene.task.operations[4]);
-      std::printf("# issue 10 case %s candidate 47 op 4 (%s, accessible %d): margin corners %.4f, "
-                  "patch %.4f\n",
+      std::printf("# issue 10 case %s candidate 47 op 4 (%s, accessible %d): margin corners %.4f",
                   name.c_str(), robot_summary(sampled.candidates[47]).c_str(),
                   static_cast<int>(sampled.access[47].test(4)),
-                  check_stability(problem, scene.settings.stability, ws, query).margin,
-                  check_stability(problem, patch_settings, ws, query).margin);
+                  check_stability(problem, scene.settings.stability, ws, query).margin);
+      for (const StabilitySettings& x : extra_settings)
+        std::printf(", %s %.4f", std::string(to_string(x.friction_model)).c_str(),
+                    check_stability(problem, x, ws, query).margin);
+      std::printf("\n");
     }
     std::fflush(stdout);
     if (pool.empty()) continue;
@@ -583,18 +612,17 @@ int run(int raw_argc, char** raw_argv) {
               scene.settings.stability, ws);
           r.qp_status_stable = q.stable();
         }
-        if (patch_model) {
+        for (const StabilitySettings& x : extra_settings) {
           const StabilityResult q = check_stability(
-              build_stability_problem(cand.profile, scene.object, g, op), patch_settings, ws, query);
-          r.margin_patch_applied =
-              std::isnan(q.margin) ? -std::numeric_limits<double>::infinity() : q.margin / r.scale;
+              build_stability_problem(cand.profile, scene.object, g, op), x, ws, query);
+          r.margin_extra_applied.push_back(
+              std::isnan(q.margin) ? -std::numeric_limits<double>::infinity() : q.margin / r.scale);
           Operation scaled = op;
           scaled.wrench_tool.force_N *= r.scale;
           scaled.wrench_tool.torque_Nm *= r.scale;
-          r.qp_patch_status_stable =
-              check_stability(build_stability_problem(cand.profile, scene.object, g, scaled),
-                              patch_settings, ws)
-                  .stable();
+          r.qp_extra_status_stable.push_back(
+              check_stability(build_stability_problem(cand.profile, scene.object, g, scaled), x, ws)
+                  .stable());
         }
         r.margin_corner_applied = r.margin_applied;
         r.robot = robot_summary(cand);
@@ -612,24 +640,34 @@ int run(int raw_argc, char** raw_argv) {
   }
 
   for (std::size_t m = 0; m < modes.size(); ++m) {
-  for (int model = 0; model < (patch_model ? 3 : 1); ++model) {
-  // model 1: the same pairs and simulations, the QP verdict and margin of the patch model;
-  // model 2: stable only when both models say so (margin = the smaller one).
-  std::vector<PairResult> patched;
+  // model 0: the corner model; 1 .. K: the extra models on the same pairs and simulations;
+  // K + 1: stable only when every model says so (margin = the smallest).
+  const int extra = static_cast<int>(extra_models.size());
+  for (int model = 0; model < (extra > 0 ? extra + 2 : 1); ++model) {
+  std::vector<PairResult> rejudged;
+  std::string model_name = "corners";
   if (model >= 1) {
-    patched = results_by_mode[m];
-    for (PairResult& r : patched) {
-      const bool both = model == 2;
-      r.margin_applied = both ? std::min(r.margin_patch_applied, r.margin_corner_applied)
-                              : r.margin_patch_applied;
+    const bool all = model == extra + 1;
+    model_name = all ? "min(corners" : std::string(to_string(extra_models[model - 1]));
+    for (int x = 0; all && x < extra; ++x) model_name += ", " + std::string(to_string(extra_models[x]));
+    if (all) model_name += ")";
+    rejudged = results_by_mode[m];
+    for (PairResult& r : rejudged) {
+      if (all) {
+        for (int x = 0; x < extra; ++x) {
+          r.margin_applied = std::min(r.margin_applied, r.margin_extra_applied[x]);
+          r.qp_status_stable = r.qp_status_stable && r.qp_extra_status_stable[x];
+        }
+      } else {
+        r.margin_applied = r.margin_extra_applied[model - 1];
+        r.qp_status_stable = r.qp_extra_status_stable[model - 1];
+      }
       r.qp_stable = r.margin_applied >= 1.0;
-      r.qp_status_stable = r.qp_patch_status_stable && (!both || r.qp_status_stable);
     }
   }
-  const std::vector<PairResult>& results = model >= 1 ? patched : results_by_mode[m];
+  const std::vector<PairResult>& results = model >= 1 ? rejudged : results_by_mode[m];
   pads.press_force = modes[m];
-  const char* const model_names[] = {"corners", "patch", "min(corners, patch)"};
-  std::printf("\n# QP friction model: %s%s\n", model_names[model],
+  std::printf("\n# QP friction model: %s%s\n", model_name.c_str(),
               model >= 1 ? " (same pairs, same simulations; margins and |margin-1| of this model)" : "");
   std::printf("\n# grasp pads %s at the force limit\n", pads.cap_grasp_at_limit ? "capped" : "NOT capped");
   std::printf("\n# %zu pairs (pad face %.3f m, press force: %s; seed %llu; pool %ld finite-margin pairs, %ld with infinite margin and "
@@ -648,7 +686,7 @@ int run(int raw_argc, char** raw_argv) {
     std::vector<const PairResult*> rows;
     for (const PairResult& r : results)
       if (r.stratum == st) rows.push_back(&r);
-    // (The strata are drawn by the corner model's margin, also in the patch tables.)
+    // (The strata are drawn by the corner model's margin, in every model's tables.)
     print_row((std::string(model >= 1 ? "corner m " : "margin ") + kStrata[st].name).c_str(), rows);
   }
   for (int si = 0; si < 4; ++si) {

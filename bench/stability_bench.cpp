@@ -5,6 +5,9 @@
 // that every size has stable and unstable instances) at a random point.
 // Reported: Google Benchmark's mean time per call, and `median_us`, the median of the
 // individually timed calls over the run; `stable_share` the fraction of stable verdicts.
+// BM_StabilityVerdictFrictionModel/N/M: the same problems with their points grouped into
+// patches (table, wall, each pad side), verdict only, under friction model M (0 corners,
+// 1 patch, 2 twist; settings.hpp).
 
 #include <algorithm>
 #include <chrono>
@@ -58,11 +61,20 @@ std::vector<StabilityProblem> make_problems(int contacts, int count) {
   return out;
 }
 
-void run_checks(benchmark::State& state, holdfast::StabilityQuery query) {
+// The problems' points grouped into patches by their normal (one patch per normal).
+std::vector<StabilityProblem> with_patches(std::vector<StabilityProblem> problems) {
+  for (StabilityProblem& p : problems)
+    for (PointContact& c : p.contacts)
+      c.patch = c.normal.z() > 0.5 ? 0 : c.normal.x() > 0.5 ? 1 : c.normal.y() > 0.0 ? 2 : 3;
+  return problems;
+}
+
+void run_checks(benchmark::State& state, holdfast::StabilityQuery query,
+                const holdfast::StabilitySettings& settings = {}, bool patches = false) {
   const int contacts = static_cast<int>(state.range(0));
-  const std::vector<StabilityProblem> problems = make_problems(contacts, 512);
+  const std::vector<StabilityProblem> problems =
+      patches ? with_patches(make_problems(contacts, 512)) : make_problems(contacts, 512);
   holdfast::StabilityWorkspace workspace(16, 8);
-  const holdfast::StabilitySettings settings;
   std::vector<double> times_us;
   times_us.reserve(1 << 20);
   std::size_t i = 0;
@@ -88,10 +100,21 @@ void run_checks(benchmark::State& state, holdfast::StabilityQuery query) {
 void BM_StabilityVerdict(benchmark::State& state) { run_checks(state, {false, false}); }
 void BM_StabilityMargin(benchmark::State& state) { run_checks(state, {false, true}); }
 void BM_StabilityMinNormForces(benchmark::State& state) { run_checks(state, {true, false}); }
+void BM_StabilityVerdictFrictionModel(benchmark::State& state) {
+  holdfast::StabilitySettings settings;
+  const holdfast::FrictionModel models[] = {holdfast::FrictionModel::corners,
+                                            holdfast::FrictionModel::patch,
+                                            holdfast::FrictionModel::twist};
+  settings.friction_model = models[state.range(1)];
+  run_checks(state, {false, false}, settings, true);
+}
 
 BENCHMARK(BM_StabilityVerdict)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StabilityMargin)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StabilityMinNormForces)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StabilityVerdictFrictionModel)
+    ->ArgsProduct({{8, 16}, {0, 1, 2}})
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -39,12 +39,13 @@ std::string_view to_string(FrictionModel model) {
   switch (model) {
     case FrictionModel::corners: return "corners";
     case FrictionModel::patch: return "patch";
+    case FrictionModel::twist: return "twist";
   }
   return "?";
 }
 
 std::optional<FrictionModel> friction_model_from_string(std::string_view text) {
-  for (FrictionModel m : {FrictionModel::corners, FrictionModel::patch}) {
+  for (FrictionModel m : {FrictionModel::corners, FrictionModel::patch, FrictionModel::twist}) {
     if (text == to_string(m)) return m;
   }
   return std::nullopt;
@@ -612,12 +613,12 @@ PlannerSettings read_settings(const Reader& r, const YAML::Node& node) {
       }
       settings.stability.friction_edges = static_cast<int>(edges);
     }
-    if (s.has("friction_model")) {  // issue 10: opt-in patch friction (settings.hpp)
+    if (s.has("friction_model")) {  // issue 10: opt-in patch friction models (settings.hpp)
       const YAML::Node model_node = s.get("friction_model");
       const auto model = friction_model_from_string(r.string(model_node, s.child("friction_model")));
       if (!model) {
         r.fail(s.child("friction_model"), model_node,
-               "expected corners or patch, got " + describe(model_node));
+               "expected corners, patch or twist, got " + describe(model_node));
       }
       settings.stability.friction_model = *model;
     }

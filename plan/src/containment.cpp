@@ -270,9 +270,10 @@ bool near(double a, double b, double tol) { return std::abs(a - b) <= tol; }
 
 bool env_contact_covered(const EnvironmentContact& a, const EnvironmentContact& b,
                          const ContainmentSettings& s) {
-  // Patch friction (issue 10): a region's friction points scale toward ITS centroid, so only
-  // an equal region carries the same wrench set (ContainmentSettings::friction_model).
-  const bool equal_only = s.friction_model == FrictionModel::patch;
+  // Patch and twist friction (issue 10): a region's friction points scale toward ITS centroid,
+  // its twist is bounded about it, so only an equal region carries the same wrench set
+  // (ContainmentSettings::friction_model).
+  const bool equal_only = s.friction_model != FrictionModel::corners;
   return a.object_face == b.object_face && near(a.mu, b.mu, s.value_tolerance) &&
          a.material == b.material &&
          polygon_contains(b.region_face_m, a.region_face_m, s.region_tolerance_m) &&
@@ -703,8 +704,8 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
     }
     return true;
   };
-  // Under the patch friction model only equal regions are contained (env_contact_covered).
-  const bool equal_regions = settings.friction_model == FrictionModel::patch;
+  // Under the patch friction models only equal regions are contained (env_contact_covered).
+  const bool equal_regions = settings.friction_model != FrictionModel::corners;
   auto region_covered = [&](const PreparedContact& ca, const PreparedContact& cb) {
     return region_inside(ca, cb) && (!equal_regions || region_inside(cb, ca));
   };

@@ -37,6 +37,13 @@
 // nested in the corner model's either: a load that needs the friction resultant nearer c than P
 // gets a LARGER margin (bench/agreement_bench.cpp `patch` measured both directions). Containment
 // (Def. 1) is no longer sound for region subsets (containment.cpp).
+//
+// Twist friction (issue 10, opt-in: FrictionModel::twist). The corner model's columns, plus two
+// rows per patch with friction bounding its twisting moment about the area centroid c by
+// sum_i mu_i s |r_i - c| N_i (twist_rows): mu N r_mean for a uniform load, like the patch
+// model, while a push through the normal forces' centre keeps the corner model's margin until
+// its moment about c reaches the bound. Rows only cut the corner model's feasible set, so its
+// verdict implies the corner model's; the rows' slacks join the bounds' (rows 6 + bounds ..).
 
 #include "holdfast/plan/stability.hpp"
 
@@ -63,7 +70,7 @@ struct StabilityBuffers {
   std::vector<int> first_col;
   std::vector<int> n_gen;
   std::vector<int> bound_row;   // shared by the members of a limit group
-  std::vector<double> bound_N;  // per bound row (row 6 + r): the bound's value
+  std::vector<double> bound_N;  // per row 6 + r: the bound's value (0 for a twist row)
   std::vector<int> first_var;   // min-norm: first variable of each contact
   std::vector<Eigen::Vector3d> normal;
   std::vector<Eigen::Vector3d> tangent_u;
@@ -79,6 +86,11 @@ struct StabilityBuffers {
   std::vector<Eigen::Vector2d> patch_uv;
   std::vector<double> patch_angle;
   std::vector<int> patch_order;
+  // Twist model: per contact, the first of its patch's two twist rows (-1: none), its arm
+  // r - c from the patch centroid and its reach s |r - c| (the bound's weight on its N).
+  std::vector<int> twist_row;
+  std::vector<Eigen::Vector3d> twist_arm;
+  std::vector<double> twist_reach;
   // cos / sin of the pyramid edge angles 2 pi j / k for the current k (j = 0..k).
   int trig_k = 0;
   std::vector<double> cos_t;
@@ -99,8 +111,9 @@ struct StabilityBuffers {
   NnlsSolver ldp_nnls;
 
   void reserve(int contacts, int edges) {
-    const int rows = 6 + contacts;
-    const int cols = contacts * edges + contacts + 1;
+    // 6 equilibrium rows, at most one bound row and one twist row per contact.
+    const int rows = 6 + 2 * contacts;
+    const int cols = contacts * edges + 2 * contacts + 1;
     lda = rows;
     a.assign(static_cast<size_t>(rows) * cols, 0.0);
     b.assign(rows, 0.0);
@@ -109,7 +122,7 @@ struct StabilityBuffers {
     first_col.assign(contacts, 0);
     n_gen.assign(contacts, 0);
     bound_row.assign(contacts, -1);
-    bound_N.assign(contacts, 0.0);
+    bound_N.assign(2 * contacts, 0.0);
     first_var.assign(contacts, 0);
     normal.assign(contacts, Eigen::Vector3d::Zero());
     tangent_u.assign(contacts, Eigen::Vector3d::Zero());
@@ -122,13 +135,16 @@ struct StabilityBuffers {
     patch_uv.assign(contacts, Eigen::Vector2d::Zero());
     patch_angle.assign(contacts, 0.0);
     patch_order.assign(contacts, 0);
+    twist_row.assign(contacts, -1);
+    twist_arm.assign(contacts, Eigen::Vector3d::Zero());
+    twist_reach.assign(contacts, 0.0);
     trig_k = 0;
     cos_t.assign(edges + 1, 0.0);
     sin_t.assign(edges + 1, 0.0);
     nnls.reserve(rows, cols);
     lp.reserve(rows, cols);
     const int dmax = 3 * contacts;
-    const int mimax = contacts * (edges + 1);
+    const int mimax = contacts * (edges + 2);
     et.assign(static_cast<size_t>(std::max(dmax, 1)) * 6, 0.0);
     tau.assign(6, 0.0);
     perm.assign(6, 0);
@@ -263,12 +279,78 @@ void validate(const StabilityProblem& p, const StabilitySettings& s) {
   }
 }
 
+double patch_scale(const Eigen::Vector2d* pts, int m, int* order, double* angle,
+                   Eigen::Vector2d& centroid);
+
+// Calls visit(m, centroid, scale) for every patch (PointContact::patch) of m >= 2 members, with
+// its members' indices in buf.patch_members[0..m), its area centroid (problem frame) and its
+// friction scale s (patch_scale). Members must share one normal. No allocation.
+template <class Visit>
+void for_each_patch(const StabilityProblem& p, detail::StabilityBuffers& buf, Visit&& visit) {
+  const int n = static_cast<int>(p.contacts.size());
+  for (int i = 0; i < n; ++i) buf.patch_done[i] = 0;
+  for (int i = 0; i < n; ++i) {
+    const PointContact& first = p.contacts[i];
+    if (first.patch < 0 || buf.patch_done[i]) continue;
+    const Eigen::Vector3d nrm = first.normal.stableNormalized();
+    Eigen::Vector3d tu, tv;
+    tangent_basis(nrm, tu, tv);
+    int m = 0;
+    for (int j = i; j < n; ++j) {
+      const PointContact& c = p.contacts[j];
+      if (c.patch != first.patch) continue;
+      if ((c.normal.stableNormalized() - nrm).norm() > 1e-6)
+        throw std::invalid_argument("StabilityProblem.contacts[" + std::to_string(j) +
+                                    "].patch: members of patch " + std::to_string(c.patch) +
+                                    " must share one normal (differs from contacts[" +
+                                    std::to_string(i) + "])");
+      buf.patch_done[j] = 1;
+      const Eigen::Vector3d d = c.position_m - first.position_m;
+      buf.patch_uv[m] = Eigen::Vector2d(d.dot(tu), d.dot(tv));
+      buf.patch_members[m++] = j;
+    }
+    if (m < 2) continue;  // a lone point: nothing to twist about
+    Eigen::Vector2d centroid;
+    const double scale = patch_scale(buf.patch_uv.data(), m, buf.patch_order.data(),
+                                     buf.patch_angle.data(), centroid);
+    visit(m, Eigen::Vector3d(first.position_m + centroid.x() * tu + centroid.y() * tv), scale);
+  }
+}
+
+// Twist model (settings.hpp, FrictionModel::twist): two rows per patch with friction,
+//   +-(twisting moment about c) - sum_i mu_i s |r_i - c| N_i + sigma = 0,  sigma >= 0,
+// the moment of a generator g at r_i being ((r_i - c) x g) . n (its normal part has none) and
+// its N being n . g = 1; divided by the length scale like the torque rows. Fills buf.twist_*
+// for the members and returns the number of rows, numbered from `first_row`.
+int twist_rows(const StabilityProblem& p, int first_row, detail::StabilityBuffers& buf) {
+  const int n = static_cast<int>(p.contacts.size());
+  for (int i = 0; i < n; ++i) buf.twist_row[i] = -1;
+  int rows = 0;
+  for_each_patch(p, buf, [&](int m, const Eigen::Vector3d& c, double scale) {
+    if (scale == 1.0) return;  // a point: no twisting moment about it
+    bool friction = false;
+    for (int q = 0; q < m; ++q) friction = friction || pyramid_mu(p.contacts[buf.patch_members[q]].mu) > 0.0;
+    if (!friction) return;
+    for (int q = 0; q < m; ++q) {
+      const int j = buf.patch_members[q];
+      buf.twist_row[j] = first_row + rows;
+      buf.twist_arm[j] = p.contacts[j].position_m - c;
+      buf.twist_reach[j] = scale * buf.twist_arm[j].stableNorm();
+    }
+    buf.bound_N[first_row + rows - 6] = 0.0;
+    buf.bound_N[first_row + rows + 1 - 6] = 0.0;
+    rows += 2;
+  });
+  return rows;
+}
+
 // The verdict system: A (6 + n_bounded rows; generator columns, then one slack column per
 // bound) and b in the workspace, plus the scaled gravity and operation wrenches (torque rows
 // about the COM divided by length_m). The margin LP appends the operation column at `cols`.
 struct Built {
   int rows = 0;
   int cols = 0;
+  int bound_rows = 0;  ///< rows 6 .. 6 + bound_rows - 1 bound normal forces; the rest are twist rows
   double length_m = 1.0;
   Eigen::Matrix<double, 6, 1> w_op = Eigen::Matrix<double, 6, 1>::Zero();       // scaled
   Eigen::Matrix<double, 6, 1> w_gravity = Eigen::Matrix<double, 6, 1>::Zero();  // scaled
@@ -278,7 +360,7 @@ struct Built {
   bool friction_points = false;
 };
 
-Built build_system(const StabilityProblem& p, int k, bool friction_points,
+Built build_system(const StabilityProblem& p, int k, bool friction_points, bool twist,
                    detail::StabilityBuffers& buf) {
   Built out;
   out.friction_points = friction_points;
@@ -315,7 +397,14 @@ Built build_system(const StabilityProblem& p, int k, bool friction_points,
       buf.bound_row[i] = 6 + n_bounded++;
     }
   }
-  out.rows = 6 + n_bounded;
+  out.bound_rows = n_bounded;
+  int n_twist = 0;
+  if (twist) {
+    n_twist = twist_rows(p, 6 + n_bounded, buf);
+  } else {
+    for (int i = 0; i < n; ++i) buf.twist_row[i] = -1;
+  }
+  out.rows = 6 + n_bounded + n_twist;
   const int lda = buf.lda;
   double* a = buf.a.data();
 
@@ -353,11 +442,17 @@ Built build_system(const StabilityProblem& p, int k, bool friction_points,
       column[4] = m.y();
       column[5] = m.z();
       if (buf.bound_row[i] >= 0) column[buf.bound_row[i]] = 1.0;
+      if (buf.twist_row[i] >= 0) {
+        const double moment = buf.twist_arm[i].cross(g).dot(nrm) * inv_l;
+        const double bound = mu * buf.twist_reach[i] * inv_l;
+        column[buf.twist_row[i]] = moment - bound;
+        column[buf.twist_row[i] + 1] = -moment - bound;
+      }
       ++col;
     }
   }
-  // Slack columns of the bound rows.
-  for (int r = 0; r < n_bounded; ++r) {
+  // Slack columns of the bound and twist rows.
+  for (int r = 0; r < n_bounded + n_twist; ++r) {
     double* column = a + static_cast<long>(col) * lda;
     for (int q = 0; q < out.rows; ++q) column[q] = 0.0;
     column[6 + r] = 1.0;
@@ -511,7 +606,7 @@ bool min_norm_forces(const StabilityProblem& p, const Built& sys, int k,
   }
   // Normal-force bounds, one row per bound row of the verdict system: -sum n_i . f_i >= -F over
   // the contacts sharing it (a limit group) or the contact alone.
-  for (int r = 6; r < sys.rows; ++r) {
+  for (int r = 6; r < 6 + sys.bound_rows; ++r) {
     double* row = gin + static_cast<long>(mi) * dim;
     for (int j = 0; j < dim; ++j) row[j] = 0.0;
     for (int i = 0; i < n; ++i) {
@@ -524,6 +619,24 @@ bool min_norm_forces(const StabilityProblem& p, const Built& sys, int k,
       }
     }
     hin[mi++] = -buf.bound_N[r - 6] / fscale;
+  }
+  // Twist rows (twist_rows): f . (mu s |r - c| n -+ n x (r - c)) >= 0 summed over the patch.
+  for (int r = 6 + sys.bound_rows; r < sys.rows; r += 2) {
+    double* plus = gin + static_cast<long>(mi) * dim;
+    double* minus = plus + dim;
+    for (int j = 0; j < 2 * dim; ++j) plus[j] = 0.0;
+    for (int i = 0; i < n; ++i) {
+      if (buf.twist_row[i] != r || pyramid_mu(p.contacts[i].mu) == 0.0) continue;
+      const Eigen::Vector3d& nrm = buf.normal[i];
+      const Eigen::Vector3d bound = pyramid_mu(p.contacts[i].mu) * buf.twist_reach[i] * nrm;
+      const Eigen::Vector3d lever = nrm.cross(buf.twist_arm[i]);
+      for (int q = 0; q < 3; ++q) {
+        plus[buf.first_var[i] + q] = bound[q] - lever[q];
+        minus[buf.first_var[i] + q] = bound[q] + lever[q];
+      }
+    }
+    hin[mi++] = 0.0;
+    hin[mi++] = 0.0;
   }
 
   // Householder QR with column pivoting of E^T (dim x 6).
@@ -823,33 +936,8 @@ bool friction_points(const StabilityProblem& p, const StabilitySettings& setting
     }
   }
   if (settings.friction_model != FrictionModel::patch) return any;
-  for (int i = 0; i < n; ++i) buf.patch_done[i] = 0;
-  for (int i = 0; i < n; ++i) {
-    const PointContact& first = p.contacts[i];
-    if (first.patch < 0 || buf.patch_done[i]) continue;
-    const Eigen::Vector3d nrm = first.normal.stableNormalized();
-    Eigen::Vector3d tu, tv;
-    tangent_basis(nrm, tu, tv);
-    int m = 0;
-    for (int j = i; j < n; ++j) {
-      const PointContact& c = p.contacts[j];
-      if (c.patch != first.patch) continue;
-      if ((c.normal.stableNormalized() - nrm).norm() > 1e-6)
-        throw std::invalid_argument("StabilityProblem.contacts[" + std::to_string(j) +
-                                    "].patch: members of patch " + std::to_string(c.patch) +
-                                    " must share one normal (differs from contacts[" +
-                                    std::to_string(i) + "])");
-      buf.patch_done[j] = 1;
-      const Eigen::Vector3d d = c.position_m - first.position_m;
-      buf.patch_uv[m] = Eigen::Vector2d(d.dot(tu), d.dot(tv));
-      buf.patch_members[m++] = j;
-    }
-    if (m < 2) continue;  // a lone point: friction at the point
-    Eigen::Vector2d centroid;
-    const double scale = patch_scale(buf.patch_uv.data(), m, buf.patch_order.data(),
-                                     buf.patch_angle.data(), centroid);
-    if (scale == 1.0) continue;
-    const Eigen::Vector3d c3 = first.position_m + centroid.x() * tu + centroid.y() * tv;
+  for_each_patch(p, buf, [&](int m, const Eigen::Vector3d& c3, double scale) {
+    if (scale == 1.0) return;
     for (int q = 0; q < m; ++q) {
       const int j = buf.patch_members[q];
       const PointContact& c = p.contacts[j];
@@ -860,7 +948,7 @@ bool friction_points(const StabilityProblem& p, const StabilitySettings& setting
       buf.has_fric[j] = 1;
       any = true;
     }
-  }
+  });
   return any;
 }
 
@@ -898,7 +986,8 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
   }
   // Default (corner model, no friction_point_m): a flag, and the original columns.
   const bool moved = friction_points(problem, settings, buf);
-  const Built sys = build_system(problem, k, moved, buf);
+  const Built sys =
+      build_system(problem, k, moved, settings.friction_model == FrictionModel::twist, buf);
   if (!sys.finite) {
     result.status = StabilityStatus::numerical_failure;
     return result;

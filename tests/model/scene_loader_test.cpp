@@ -429,6 +429,10 @@ TEST(SceneLoaderFrictionModel, DefaultCornersAndPatchAccepted) {
   EXPECT_EQ(corners.settings.stability.friction_model, FrictionModel::corners);
   EXPECT_EQ(corners.settings.stability.friction_edges, 6);
   EXPECT_EQ(to_string(FrictionModel::patch), "patch");
+  EXPECT_EQ(parse(std::string(kBase) + "settings: {stability: {friction_model: twist}}\n")
+                .settings.stability.friction_model,
+            FrictionModel::twist);
+  EXPECT_EQ(to_string(FrictionModel::twist), "twist");
   EXPECT_FALSE(friction_model_from_string("Patch").has_value());
 }
 

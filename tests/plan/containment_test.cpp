@@ -642,6 +642,17 @@ TEST(ContainmentPatchFriction, ASmallRegionInABigOnesCornerIsNotContained) {
   build_stability_problem(b, faces, mass, between, pb);
   EXPECT_TRUE(check_stability(pa, patch_stability()).stable());
   EXPECT_FALSE(check_stability(pb, patch_stability()).stable());
+  // The twist model likewise: the push through a's centre twists b about b's centroid by
+  // 0.175 m x F, more than its bound 0.5411 x 0.283 m x mu N allows at F = mu m g.
+  StabilitySettings twist;
+  twist.friction_model = FrictionModel::twist;
+  const double a_twist = margin(a, faces, mass, op, twist);
+  EXPECT_NEAR(a_twist, 0.5 * 9.81, 1e-6);
+  EXPECT_LT(margin(b, faces, mass, op, twist), 0.95 * a_twist);
+  ContainmentSettings twist_containment;
+  twist_containment.friction_model = FrictionModel::twist;
+  EXPECT_FALSE(is_contained(a, b, twist_containment));
+  EXPECT_TRUE(is_contained(b, b, twist_containment));
   // The safe rule: not contained under the patch model, in the pair test and in the graph.
   EXPECT_FALSE(is_contained(a, b, patch_containment()));
   const ContainmentGraph corner_graph = ContainmentGraph::build(std::vector<ContactProfile>{a, b});
@@ -669,29 +680,41 @@ TEST(ContainmentPatchFriction, ASmallRegionInABigOnesCornerIsNotContained) {
 }
 
 // Soundness of the rule with the real check: pairs contained under the patch rule (equal
-// regions, robot subsets) keep stable(q_a) => stable(q_b) under the patch friction model.
-TEST(ContainmentPatchFriction, PropertyEqualRegionPairsKeepStability) {
+// regions, robot subsets) keep stable(q_a) => stable(q_b) under the patch (or twist) friction
+// model.
+void expect_equal_region_pairs_keep_stability(FrictionModel model) {
   Rng rng(20261213);
   const std::vector<BoxFace> faces = synthetic_box_faces(0.3, 0.2, 0.1);
   StabilityWorkspace ws(32, 8);
-  const StabilitySettings settings = patch_stability();
+  StabilitySettings settings;
+  settings.friction_model = model;
+  ContainmentSettings rule;
+  rule.friction_model = model;
   ImplicationCounts counts;
   int rejected_subsets = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     RandomPair pair = random_contained_pair(rng, faces);
     // Under the rule a subset region is not contained ...
-    if (!is_contained(pair.a, pair.b, patch_containment())) ++rejected_subsets;
+    if (!is_contained(pair.a, pair.b, rule)) ++rejected_subsets;
     // ... an equal one is: give a the regions of b's contacts on the same faces.
     for (EnvironmentContact& ea : pair.a.environment)
       for (const EnvironmentContact& eb : pair.b.environment)
         if (eb.object_face == ea.object_face) ea.region_face_m = eb.region_face_m;
-    ASSERT_TRUE(is_contained(pair.a, pair.b, patch_containment())) << "trial " << trial;
+    ASSERT_TRUE(is_contained(pair.a, pair.b, rule)) << "trial " << trial;
     ASSERT_TRUE(implication_holds(rng, pair, faces, settings, ws, counts)) << "trial " << trial;
   }
   EXPECT_GE(counts.a_stable, 200);
   EXPECT_GE(counts.b_only, 50);
   EXPECT_GE(rejected_subsets, 1000);
   EXPECT_LE(counts.failures, counts.pairs / 100);
+}
+
+TEST(ContainmentPatchFriction, PropertyEqualRegionPairsKeepStability) {
+  expect_equal_region_pairs_keep_stability(FrictionModel::patch);
+}
+
+TEST(ContainmentTwistFriction, PropertyEqualRegionPairsKeepStability) {
+  expect_equal_region_pairs_keep_stability(FrictionModel::twist);
 }
 
 // The graph under the rule equals the pairwise rule on every pair (and is sparser than Def. 1).

@@ -977,5 +977,170 @@ TEST(StabilityPatchFriction, PatchMembersMustShareTheNormal) {
   EXPECT_EQ(check_stability(q, {}).status, StabilityStatus::numerical_failure);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Twist model (issue 10, opt-in): StabilitySettings::friction_model == twist keeps the corner
+// model's columns and bounds each patch's twisting moment about its centroid c by
+// sum_i mu s |r_i - c| N_i.
+
+StabilitySettings twist_settings() {
+  StabilitySettings s;
+  s.friction_model = FrictionModel::twist;
+  return s;
+}
+
+// The twisting moment about c of a patch's forces, and its bound (forces in the problem frame).
+struct TwistCheck {
+  double moment_Nm = 0.0;
+  double bound_Nm = 0.0;
+};
+TwistCheck twist_of(const StabilityProblem& p, const std::vector<Eigen::Vector3d>& forces,
+                    int first, int count) {
+  std::vector<Eigen::Vector2d> uv;
+  for (int i = first; i < first + count; ++i) uv.push_back(p.contacts[i].position_m.head<2>());
+  Eigen::Vector2d c2;
+  const double s = patch_friction_scale(uv, &c2);
+  TwistCheck t;
+  for (int i = first; i < first + count; ++i) {
+    const PointContact& c = p.contacts[i];
+    const Eigen::Vector3d arm = c.position_m - Eigen::Vector3d(c2.x(), c2.y(), c.position_m.z());
+    t.moment_Nm += arm.cross(forces[i]).dot(c.normal);
+    t.bound_Nm += c.mu * s * arm.norm() * forces[i].dot(c.normal);
+  }
+  return t;
+}
+
+TEST(StabilityTwistModel, PureTorsionIsTheUniformPatchs) {
+  // The square of SquarePatchUnderPureTorsion: the bound mu N s R_corner = mu N r_mean, below the
+  // corner model's mu N R_corner (its corner tangents are pyramid edges at k = 8: exact).
+  const double a = 0.1, mu = 0.5, m = 2.0;
+  const std::vector<Eigen::Vector2d> sq = {{-a, -a}, {a, -a}, {a, a}, {-a, a}};
+  StabilityProblem p = patch_problem(sq, mu, m, {0.0, 0.0}, 0.0);
+  p.wrench_at_point.torque_Nm = {0.0, 0.0, 1.0};
+  const double N = m * kG;
+  const double bound = mu * N * patch_friction_scale(sq) * std::sqrt(2.0) * a;
+  EXPECT_NEAR(margin_of(p, twist_settings()), bound, 1e-9 * bound);
+  Eigen::Vector2d grid_c;
+  const double r_mean = grid_mean_distance(sq, &grid_c);
+  EXPECT_NEAR(margin_of(p, twist_settings()), mu * N * r_mean, 0.02 * mu * N * r_mean);
+  EXPECT_NEAR(margin_of(p, {}), mu * N * std::sqrt(2.0) * a, 1e-9);
+  // The verdict follows: 1.0 N m holds under the corner model only, 0.7 N m under both.
+  EXPECT_TRUE(check_stability(p, {}).stable());
+  EXPECT_FALSE(check_stability(p, twist_settings()).stable());
+  p.wrench_at_point.torque_Nm.z() = 0.7;
+  EXPECT_TRUE(check_stability(p, twist_settings()).stable());
+  // The other way round too.
+  p.wrench_at_point.torque_Nm.z() = -1.0;
+  EXPECT_NEAR(margin_of(p, twist_settings()), bound, 1e-9 * bound);
+}
+
+TEST(StabilityTwistModel, SlidingAndTippingAsTheCornerModel) {
+  const std::vector<Eigen::Vector2d> sq = {{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}};
+  StabilityProblem slide = patch_problem(sq, 0.5, 2.0, {0.0, 0.0}, 0.05);
+  slide.wrench_at_point.force_N = {4.0, 1.0, 0.0};
+  EXPECT_NEAR(margin_of(slide, twist_settings()), margin_of(slide, {}), 1e-9);
+  StabilityProblem tip = patch_problem(sq, 2.0, 2.0, {0.0, 0.0}, 0.05);
+  tip.wrench_at_point.force_N = {1.0, 0.0, 0.0};
+  tip.point_m = {0.0, 0.0, 0.3};
+  EXPECT_NEAR(margin_of(tip, twist_settings()), 2.0 * kG * 0.1 / 0.3, 1e-6);
+  // The patch model's off-centre case (TranslationAndTippingMarginsUnchanged): the pressure
+  // centre is 0.106 m from the strip's centroid, the push along y through it twists about the
+  // centroid by 0.035 F, within mu N s R (0.113 m x mu N): the corner model's margin, where the
+  // patch model's is lower.
+  StabilityProblem strip = patch_problem({{0, 0}, {0.17, 0}, {0.17, 0.4}, {0, 0.4}}, 0.6, 1.5,
+                                         {0.05, 0.3}, 0.004);
+  strip.wrench_at_point.force_N = {0.0, -3.0, -2.0};
+  const double corner = margin_of(strip, {});
+  EXPECT_NEAR(margin_of(strip, twist_settings()), corner, 1e-9 * corner);
+  EXPECT_LT(margin_of(strip, patch_settings()), corner);
+  // Pushed along x instead, through the same point: 0.1 F about the centroid, still within.
+  strip.wrench_at_point.force_N = {3.0, 0.0, -2.0};
+  EXPECT_NEAR(margin_of(strip, twist_settings()), margin_of(strip, {}), 1e-9 * corner);
+  // A pressure centre farther out than s R: sliding through it twists past the bound, lower.
+  StabilityProblem far = strip;
+  far.com_m = {0.01, 0.39, 0.004};
+  far.point_m = far.com_m;
+  EXPECT_LT(margin_of(far, twist_settings()), margin_of(far, {}) * (1.0 - 1e-3));
+}
+
+TEST(StabilityTwistModel, NestedInTheCornerModelAndItsForcesKeepTheBound) {
+  // Random loads on a strip and a grasp pad above it (a second patch, one limit group): the
+  // twist model's margin never exceeds the corner model's; its min-norm, margin and interior
+  // distributions balance Eq. 2b at the corners and keep every patch's twist within its bound.
+  std::mt19937_64 rng(20261224);
+  auto uniform = [&rng](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  StabilityProblem p = patch_problem({{0, 0}, {0.17, 0}, {0.17, 0.4}, {0, 0.4}}, 0.6, 1.2,
+                                     {0.08, 0.25}, 0.004);
+  for (int k = 0; k < 4; ++k) {
+    PointContact c = contact({0.05 + 0.016 * (k & 1), 0.1 + 0.036 * (k >> 1), 0.008}, {0, 0, -1},
+                             0.8, 20.0);
+    c.limit_group = 0;
+    c.patch = 1;
+    p.contacts.push_back(c);
+  }
+  StabilityWorkspace ws(8, 8);
+  StabilityQuery q;
+  q.want_forces = q.want_margin = q.want_margin_forces = q.want_interior_forces = true;
+  int stable = 0, lower = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    p.wrench_at_point.force_N = {uniform(-4, 4), uniform(-4, 4), uniform(-6, 2)};
+    p.wrench_at_point.torque_Nm = {0.0, 0.0, uniform(-1.0, 1.0)};
+    p.point_m = {uniform(0, 0.17), uniform(0, 0.4), 0.008};
+    const StabilityResult corner = check_stability(p, {}, ws, q);
+    const StabilityResult twist = check_stability(p, twist_settings(), ws, q);
+    ASSERT_NE(twist.status, StabilityStatus::numerical_failure) << trial;
+    ASSERT_LE(twist.margin, corner.margin * (1.0 + 1e-9) + 1e-12) << trial;
+    if (twist.stable()) ASSERT_TRUE(corner.stable()) << trial;
+    if (std::abs(twist.margin - 1.0) > 1e-6)
+      ASSERT_EQ(twist.stable(), twist.margin > 1.0) << trial << " margin " << twist.margin;
+    lower += twist.margin < corner.margin * (1.0 - 1e-6);
+    auto check = [&](const std::vector<Eigen::Vector3d>& forces, double scale) {
+      ASSERT_EQ(forces.size(), p.contacts.size());
+      Eigen::Vector3d force = p.mass_kg * p.gravity_mps2 + scale * p.wrench_at_point.force_N;
+      Eigen::Vector3d torque = scale * (p.wrench_at_point.torque_Nm +
+                                        (p.point_m - p.com_m).cross(p.wrench_at_point.force_N));
+      for (std::size_t i = 0; i < forces.size(); ++i) {
+        force += forces[i];
+        torque += (p.contacts[i].position_m - p.com_m).cross(forces[i]);
+      }
+      EXPECT_LT(force.norm(), 1e-7);
+      EXPECT_LT(torque.norm(), 1e-7);
+      for (int first : {0, 4}) {
+        const TwistCheck t = twist_of(p, forces, first, 4);
+        EXPECT_LE(std::abs(t.moment_Nm), t.bound_Nm + 1e-7) << "trial " << trial << " patch " << first;
+      }
+    };
+    if (!twist.stable()) continue;
+    ++stable;
+    check(twist.forces, 1.0);
+    ASSERT_FALSE(twist.interior_forces.empty());
+    check(twist.interior_forces, 1.0);
+    if (std::isfinite(twist.margin)) check(twist.margin_forces, twist.margin);
+  }
+  EXPECT_GE(stable, 50);
+  EXPECT_GE(lower, 30);
+}
+
+TEST(StabilityTwistModel, WithoutPatchesItIsTheCornerModel) {
+  StabilityProblem p = test::box_on_table(2.0, 0.5);
+  p.wrench_at_point.force_N = {3.0, -2.0, -4.0};
+  p.wrench_at_point.torque_Nm = {0.1, 0.2, 0.4};
+  p.point_m = {0.15, 0.05, 0.02};
+  StabilityQuery q;
+  q.want_forces = q.want_margin = q.want_margin_forces = true;
+  const StabilityResult plain = check_stability(p, {}, q);
+  const StabilityResult twist = check_stability(p, twist_settings(), q);
+  EXPECT_EQ(twist.margin, plain.margin);  // bit for bit: no twist rows
+  ASSERT_EQ(twist.forces.size(), plain.forces.size());
+  for (std::size_t i = 0; i < plain.forces.size(); ++i) EXPECT_EQ(twist.forces[i], plain.forces[i]);
+  // A frictionless patch has nothing to bound either; members must share their normal.
+  StabilityProblem smooth = patch_problem({{0, 0}, {0.1, 0}, {0.1, 0.1}}, 0.0, 1.0, {0.05, 0.03}, 0.0);
+  smooth.wrench_at_point.force_N = {0.0, 0.0, -1.0};
+  EXPECT_EQ(margin_of(smooth, twist_settings()), margin_of(smooth, {}));
+  smooth.contacts[2].normal = Eigen::Vector3d(0.0, 1.0, 1.0).normalized();
+  EXPECT_THROW((void)check_stability(smooth, twist_settings()), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace holdfast

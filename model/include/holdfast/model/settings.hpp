@@ -22,7 +22,12 @@ namespace holdfast {
 ///            corners), so pure twisting is resisted up to mu N r_mean, as by a uniformly
 ///            pressed compliant patch. Opt-in: containment must then require equal regions
 ///            (plan/src/containment.cpp).
-enum class FrictionModel { corners, patch };
+///   twist:   the corners' normal and friction forces act at the corners (tipping, translation
+///            and off-centre friction as the corner model), and each patch's twisting moment
+///            about its centroid c is bounded by sum_i mu s |r_i - c| N_i (s as above; mu N r_mean
+///            for a uniformly pressed patch): two linear rows per patch. Opt-in, with the same
+///            containment rule as `patch`.
+enum class FrictionModel { corners, patch, twist };
 std::string_view to_string(FrictionModel model);
 std::optional<FrictionModel> friction_model_from_string(std::string_view text);
 

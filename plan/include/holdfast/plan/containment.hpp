@@ -104,10 +104,11 @@ struct ContainmentSettings {
   /// unit normals).
   double value_tolerance = 1e-12;
   /// The stability check's friction model (StabilitySettings::friction_model). Under `patch`
-  /// region subsets are NOT sound (a small region near a big one's corner twists about its own
-  /// centroid, which the big region's scaled friction points cannot reproduce), so item 2
-  /// requires region_a EQUAL to region_b (mutual inclusion within region_tolerance_m); robot
-  /// contacts are equal already. Must be set equal to the stability settings' (issue 10).
+  /// and `twist` region subsets are NOT sound (a small region near a big one's corner twists
+  /// about its own centroid; the big region's scaled friction points and twist bound refer to
+  /// the big one's centroid and cannot reproduce it), so item 2 requires region_a EQUAL to
+  /// region_b (mutual inclusion within region_tolerance_m); robot contacts are equal already.
+  /// Must be set equal to the stability settings' (issue 10).
   FrictionModel friction_model = FrictionModel::corners;
 };
 
