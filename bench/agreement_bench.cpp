@@ -649,7 +649,8 @@ int run(int raw_argc, char** raw_argv) {
   if (model >= 1) {
     const bool all = model == extra + 1;
     model_name = all ? "min(corners" : std::string(to_string(extra_models[model - 1]));
-    for (int x = 0; all && x < extra; ++x) model_name += ", " + std::string(to_string(extra_models[x]));
+    for (int x = 0; all && x < extra; ++x)
+      model_name += ", " + std::string(to_string(extra_models[x]));
     if (all) model_name += ")";
     rejudged = results_by_mode[m];
     for (PairResult& r : rejudged) {

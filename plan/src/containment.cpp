@@ -168,6 +168,15 @@ NodeSet& NodeSet::operator|=(const NodeSet& other) {
   return *this;
 }
 
+void NodeSet::or_words(const NodeSet& other, std::size_t w_lo, std::size_t w_hi) {
+  check_same_size(*this, other, "or_words");
+  if (w_lo > w_hi || w_hi > words_.size())
+    throw std::out_of_range("NodeSet::or_words: words [" + std::to_string(w_lo) + ", " +
+                            std::to_string(w_hi) + ") outside [0, " +
+                            std::to_string(words_.size()) + ")");
+  for (std::size_t w = w_lo; w < w_hi; ++w) words_[w] |= other.words_[w];
+}
+
 NodeSet& NodeSet::operator&=(const NodeSet& other) {
   check_same_size(*this, other, "operator&=");
   for (std::size_t w = 0; w < words_.size(); ++w) words_[w] &= other.words_[w];
@@ -329,62 +338,142 @@ bool robot_profile_contained(const std::vector<RobotContact>& a,
   });
 }
 
-// Byte keys for exact de-duplication of profiles.
-void append_bytes(std::string& key, const void* data, std::size_t size) {
-  key.append(static_cast<const char*>(data), size);
-}
-template <class T>
-void append_value(std::string& key, const T& value) {
-  append_bytes(key, &value, sizeof(T));
-}
-
-void append_env_contact_key(std::string& key, const EnvironmentContact& c) {
-  append_value(key, c.object_face);
-  append_value(key, c.mu);
-  append_value(key, c.material.size());
-  key += c.material;
-  append_value(key, c.region_face_m.size());
-  for (const Eigen::Vector2d& v : c.region_face_m) {
-    append_value(key, v.x());
-    append_value(key, v.y());
+// In place: a[j] bit i <- a[i] bit j (bit 0 the least significant), by swapping ever smaller
+// off-diagonal blocks (32 x 32, then 16 x 16, ... 1 x 1; Warren, Hacker's Delight, 7-3).
+void transpose64(std::array<std::uint64_t, 64>& a) {
+  std::uint64_t mask = 0x00000000FFFFFFFFull;
+  for (int j = 32; j != 0; j >>= 1, mask ^= mask << j) {
+    for (int k = 0; k < 64; k = ((k | j) + 1) & ~j) {
+      std::uint64_t& low = a[static_cast<std::size_t>(k)];
+      std::uint64_t& high = a[static_cast<std::size_t>(k | j)];
+      const std::uint64_t t = ((low >> j) ^ high) & mask;
+      low ^= t << j;
+      high ^= t;
+    }
   }
 }
 
-void append_robot_contact_key(std::string& key, const RobotContact& c) {
-  append_value(key, static_cast<int>(c.kind));
-  append_value(key, c.site);
-  append_value(key, c.max_normal_force_N);
-  append_value(key, c.mu);
-  append_value(key, c.points_object.size());
+// Exact de-duplication of profiles: a 64-bit hash of a profile's contacts (independent of their
+// order) picks the bucket, a field-by-field comparison decides (numbers bit for bit).
+std::uint64_t bits_of(double v) {
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
+  h = (h ^ v) * 0xbf58476d1ce4e5b9ull;
+  return h ^ (h >> 31);
+}
+
+std::uint64_t contact_hash(const EnvironmentContact& c) {
+  std::uint64_t h = mix(static_cast<std::uint64_t>(c.object_face), bits_of(c.mu));
+  h = mix(h, std::hash<std::string>{}(c.material));
+  h = mix(h, c.region_face_m.size());
+  for (const Eigen::Vector2d& v : c.region_face_m) h = mix(mix(h, bits_of(v.x())), bits_of(v.y()));
+  return h;
+}
+
+std::uint64_t contact_hash(const RobotContact& c) {
+  std::uint64_t h = mix(static_cast<std::uint64_t>(c.kind), static_cast<std::uint64_t>(c.site));
+  h = mix(mix(h, bits_of(c.max_normal_force_N)), bits_of(c.mu));
+  h = mix(h, c.points_object.size());
   for (const PointContact& p : c.points_object) {
-    for (int i = 0; i < 3; ++i) append_value(key, p.position_m[i]);
-    for (int i = 0; i < 3; ++i) append_value(key, p.normal[i]);
-    append_value(key, p.limit_group);
+    for (int i = 0; i < 3; ++i) h = mix(mix(h, bits_of(p.position_m[i])), bits_of(p.normal[i]));
+    h = mix(h, static_cast<std::uint64_t>(p.limit_group));
   }
+  return h;
 }
 
-// key = prefix + the contacts' keys in sorted order (order-independent), reusing buffers.
-template <class Contact, class AppendFn>
-void set_profile_key(std::string& key, int prefix, const std::vector<Contact>& contacts,
-                     std::vector<std::string>& parts, AppendFn append_contact) {
-  key.clear();
-  append_value(key, prefix);
-  append_value(key, contacts.size());
-  if (contacts.size() == 1) {
-    append_contact(key, contacts.front());
-    return;
+bool same_contact(const EnvironmentContact& a, const EnvironmentContact& b) {
+  if (a.object_face != b.object_face || bits_of(a.mu) != bits_of(b.mu) ||
+      a.material != b.material || a.region_face_m.size() != b.region_face_m.size())
+    return false;
+  for (std::size_t i = 0; i < a.region_face_m.size(); ++i) {
+    if (bits_of(a.region_face_m[i].x()) != bits_of(b.region_face_m[i].x()) ||
+        bits_of(a.region_face_m[i].y()) != bits_of(b.region_face_m[i].y()))
+      return false;
   }
-  if (parts.size() < contacts.size()) parts.resize(contacts.size());
-  for (std::size_t k = 0; k < contacts.size(); ++k) {
-    parts[k].clear();
-    append_contact(parts[k], contacts[k]);
-  }
-  std::sort(parts.begin(), parts.begin() + static_cast<std::ptrdiff_t>(contacts.size()));
-  for (std::size_t k = 0; k < contacts.size(); ++k) {
-    append_value(key, parts[k].size());
-    key += parts[k];
-  }
+  return true;
 }
+
+bool same_contact(const RobotContact& a, const RobotContact& b) {
+  if (a.kind != b.kind || a.site != b.site ||
+      bits_of(a.max_normal_force_N) != bits_of(b.max_normal_force_N) ||
+      bits_of(a.mu) != bits_of(b.mu) || a.points_object.size() != b.points_object.size())
+    return false;
+  for (std::size_t i = 0; i < a.points_object.size(); ++i) {
+    const PointContact& p = a.points_object[i];
+    const PointContact& q = b.points_object[i];
+    if (p.limit_group != q.limit_group) return false;
+    for (int k = 0; k < 3; ++k) {
+      if (bits_of(p.position_m[k]) != bits_of(q.position_m[k]) ||
+          bits_of(p.normal[k]) != bits_of(q.normal[k]))
+        return false;
+    }
+  }
+  return true;
+}
+
+// The same contacts in any order: each of a's matched to an unused equal one of b's (a profile
+// holds a handful).
+template <class Contact>
+bool same_contacts(const std::vector<Contact>& a, const std::vector<Contact>& b) {
+  if (a.size() != b.size()) return false;
+  std::vector<char> used_many;  // only for lists longer than the mask
+  if (b.size() > 64) used_many.assign(b.size(), 0);
+  std::uint64_t used = 0;
+  auto is_used = [&](std::size_t k) {
+    return b.size() > 64 ? used_many[k] != 0 : ((used >> k) & 1U) != 0;
+  };
+  for (const Contact& ca : a) {
+    std::size_t k = 0;
+    while (k < b.size() && (is_used(k) || !same_contact(ca, b[k]))) ++k;
+    if (k == b.size()) return false;
+    if (b.size() > 64) {
+      used_many[k] = 1;
+    } else {
+      used |= std::uint64_t{1} << k;
+    }
+  }
+  return true;
+}
+
+// Ids 0, 1, ... of distinct contact lists under a class prefix, in order of first appearance.
+template <class Contact>
+class ProfileIds {
+ public:
+  /// The id of an equal list seen before, else the next id (the list is kept by address).
+  int id_of(int prefix, const std::vector<Contact>& contacts) {
+    std::uint64_t sum = 0, xors = 0;  // independent of the contacts' order
+    for (const Contact& c : contacts) {
+      const std::uint64_t h = contact_hash(c);
+      sum += h;
+      xors ^= mix(h, 0x9e3779b97f4a7c15ull);
+    }
+    const std::uint64_t key =
+        mix(mix(mix(static_cast<std::uint64_t>(prefix), contacts.size()), sum), xors);
+    const int fresh = static_cast<int>(lists_.size());
+    const auto [it, inserted] = newest_.try_emplace(key, fresh);
+    int previous = -1;
+    if (!inserted) {
+      for (int id = it->second; id >= 0; id = previous_[static_cast<std::size_t>(id)]) {
+        const auto& [p, list] = lists_[static_cast<std::size_t>(id)];
+        if (p == prefix && same_contacts(*list, contacts)) return id;
+      }
+      previous = it->second;  // a hash collision: chain the new list in front
+      it->second = fresh;
+    }
+    previous_.push_back(previous);
+    lists_.emplace_back(prefix, &contacts);
+    return fresh;
+  }
+
+ private:
+  std::unordered_map<std::uint64_t, int> newest_;  // hash -> the newest id with it
+  std::vector<int> previous_;                      // per id: the previous id with its hash, or -1
+  std::vector<std::pair<int, const std::vector<Contact>*>> lists_;  // per id
+};
 
 int and_popcount(const NodeSet& a, const NodeSet& b) {
   return detail::popcount_words(a.words().data(), b.words().data(), a.words().size());
@@ -501,36 +590,31 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
     g.class_of_[i] = cls;
   }
 
-  // 2. Distinct environmental profiles per class and distinct robot profiles (exact bytes).
-  std::unordered_map<std::string, int> env_ids, robot_ids;
+  // 2. Distinct environmental profiles per class and distinct robot profiles (exact values).
+  ProfileIds<EnvironmentContact> env_ids;
+  ProfileIds<RobotContact> robot_ids;
   std::vector<int> env_class;               // class of each env profile
   std::vector<const ContactProfile*> env_rep, robot_rep;
   std::vector<std::vector<int>> env_nodes, robot_nodes;
-  std::vector<std::string> parts;
-  std::string key;
   for (std::size_t i = 0; i < profiles.size(); ++i) {
     const ContactProfile& p = *profiles[i];
-    set_profile_key(key, g.class_of_[i], p.environment, parts, append_env_contact_key);
-    auto eit = env_ids.find(key);
-    if (eit == env_ids.end()) {
+    const int env_id = env_ids.id_of(g.class_of_[i], p.environment);
+    if (env_id == static_cast<int>(env_rep.size())) {
       validate_regions(p, i);  // once per distinct environmental profile
-      eit = env_ids.emplace(key, static_cast<int>(env_rep.size())).first;
       env_rep.push_back(&p);
       env_class.push_back(g.class_of_[i]);
       env_nodes.emplace_back();
     }
-    g.env_of_[i] = eit->second;
-    env_nodes[static_cast<std::size_t>(eit->second)].push_back(static_cast<int>(i));
+    g.env_of_[i] = env_id;
+    env_nodes[static_cast<std::size_t>(env_id)].push_back(static_cast<int>(i));
 
-    set_profile_key(key, 0, p.robot, parts, append_robot_contact_key);
-    auto rit = robot_ids.find(key);
-    if (rit == robot_ids.end()) {
-      rit = robot_ids.emplace(key, static_cast<int>(robot_rep.size())).first;
+    const int robot_id = robot_ids.id_of(0, p.robot);
+    if (robot_id == static_cast<int>(robot_rep.size())) {
       robot_rep.push_back(&p);
       robot_nodes.emplace_back();
     }
-    g.robot_of_[i] = rit->second;
-    robot_nodes[static_cast<std::size_t>(rit->second)].push_back(static_cast<int>(i));
+    g.robot_of_[i] = robot_id;
+    robot_nodes[static_cast<std::size_t>(robot_id)].push_back(static_cast<int>(i));
   }
   const std::size_t n_env = env_rep.size();
   const std::size_t n_rob = robot_rep.size();
@@ -736,7 +820,14 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
     return runs;
   };
   std::vector<std::vector<std::pair<int, int>>> env_runs(n_env);
-  for (std::size_t e = 0; e < n_env; ++e) env_runs[e] = runs_of(env_nodes[e]);
+  // The words of an env profile's candidate set its candidates lie in (runs ascending, never
+  // empty), and (spread, below) those of its finished containment sets.
+  std::vector<std::pair<std::size_t, std::size_t>> env_words(n_env), out_words(n_env);
+  for (std::size_t e = 0; e < n_env; ++e) {
+    env_runs[e] = runs_of(env_nodes[e]);
+    env_words[e] = {static_cast<std::size_t>(env_runs[e].front().first) / 64,
+                    static_cast<std::size_t>(env_runs[e].back().second - 1) / 64 + 1};
+  }
   // Extents along the diagonals (1,1) and (1,-1) of all of a profile's vertices: a vertex within
   // tol of b projects within sqrt(2) tol of b's extent (an 8-sided hull instead of the box).
   // Slack 2 tol + 1e-12 m covers that and the rounding of x +- y.
@@ -792,8 +883,9 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
   //    chains of inclusions each within region_tolerance_m of a boundary, which count). A's
   //    candidates are tried nearest (smallest box) first, whose containers then come free:
   //    48,000 exact tests instead of 165,000 on rectangle_cut at 20,000 candidates.
-  //  - The contained ones are the transpose (64 x 64 blocks), and both relations are spread to
-  //    the candidates of each profile (env_runs) by the same closure.
+  //  - The contained ones are the transpose (64 x 64 tiles, transpose64), and both relations
+  //    are spread to the candidates of each profile (env_runs) by the same closure, each OR
+  //    over the words the finished set occupies only.
   // Transient memory: two bitsets of m x m bits for a class of m profiles.
   std::vector<NodeSet> prefix_block;
   std::vector<std::vector<double>> key_sorted(kKeys);
@@ -898,8 +990,8 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
       };
       for_each_uncovered_outward(candidates, own, x, /*before_first=*/true, take);
     }
-    // down = the transpose of up, 64 x 64 bits at a time (the writes stay within 64 rows: one
-    // row of up at a time was 35 % slower on rectangle_cut at 20,000 candidates).
+    // down = the transpose of up, one 64 x 64 tile of bits at a time (transpose64; bit by bit
+    // it took 6 ms on rectangle_cut at 20,000 candidates, 5.2 M related pairs).
     down.assign(um, NodeSet(m));
     std::array<std::uint64_t, 64> tile{};
     for (int rb = 0; rb < m; rb += 64) {
@@ -911,10 +1003,11 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
           any = any || tile[static_cast<std::size_t>(i)] != 0;
         }
         if (!any) continue;
-        for (int i = 0; i < 64 && rb + i < m; ++i) {
-          for (std::uint64_t bits = tile[static_cast<std::size_t>(i)]; bits != 0; bits &= bits - 1) {
-            down[static_cast<std::size_t>(cb + __builtin_ctzll(bits))].set(rb + i);
-          }
+        transpose64(tile);
+        for (int j = 0; j < 64 && cb + j < m; ++j) {
+          if (tile[static_cast<std::size_t>(j)] != 0)
+            down[static_cast<std::size_t>(cb + j)].or_word(static_cast<std::size_t>(rb / 64),
+                                                           tile[static_cast<std::size_t>(j)]);
         }
       }
     }
@@ -924,18 +1017,25 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
     // member's relation too) or, not finished yet (a tie in size), the member's own candidates.
     // Containers finish by rank, contained ones in reverse. The same sets as pair by pair, with
     // a few bitset ORs per profile instead of one run per related pair.
+    // Each finished set's elements lie in its words [first, second): the ORs skip the rest.
     auto spread = [&](const std::vector<NodeSet>& local, std::vector<NodeSet>& out, bool up_side) {
       for (int k = 0; k < m; ++k) {
         const int x = up_side ? k : m - 1 - k;
         NodeSet& target = out[members[static_cast<std::size_t>(x)]];
+        std::pair<std::size_t, std::size_t>& span = out_words[members[static_cast<std::size_t>(x)]];
+        span = env_words[members[static_cast<std::size_t>(x)]];
         const auto own_candidates = [&](int y) {
-          for (const auto& [lo, hi] : env_runs[members[static_cast<std::size_t>(y)]]) {
-            target.set_range(lo, hi);
-          }
+          const std::size_t e = members[static_cast<std::size_t>(y)];
+          for (const auto& [lo, hi] : env_runs[e]) target.set_range(lo, hi);
+          span.first = std::min(span.first, env_words[e].first);
+          span.second = std::max(span.second, env_words[e].second);
         };
         const auto take = [&](int y) {
           if (up_side ? y < x : y > x) {
-            target |= out[members[static_cast<std::size_t>(y)]];
+            const std::size_t e = members[static_cast<std::size_t>(y)];
+            target.or_words(out[e], out_words[e].first, out_words[e].second);
+            span.first = std::min(span.first, out_words[e].first);
+            span.second = std::max(span.second, out_words[e].second);
             covered |= local[static_cast<std::size_t>(y)];
           } else {
             own_candidates(y);

@@ -329,7 +329,8 @@ int twist_rows(const StabilityProblem& p, int first_row, detail::StabilityBuffer
   for_each_patch(p, buf, [&](int m, const Eigen::Vector3d& c, double scale) {
     if (scale == 1.0) return;  // a point: no twisting moment about it
     bool friction = false;
-    for (int q = 0; q < m; ++q) friction = friction || pyramid_mu(p.contacts[buf.patch_members[q]].mu) > 0.0;
+    for (int q = 0; q < m; ++q)
+      friction = friction || pyramid_mu(p.contacts[buf.patch_members[q]].mu) > 0.0;
     if (!friction) return;
     for (int q = 0; q < m; ++q) {
       const int j = buf.patch_members[q];
@@ -350,7 +351,7 @@ int twist_rows(const StabilityProblem& p, int first_row, detail::StabilityBuffer
 struct Built {
   int rows = 0;
   int cols = 0;
-  int bound_rows = 0;  ///< rows 6 .. 6 + bound_rows - 1 bound normal forces; the rest are twist rows
+  int bound_rows = 0;  ///< rows 6 .. 5 + bound_rows bound normal forces; the rest are twist rows
   double length_m = 1.0;
   Eigen::Matrix<double, 6, 1> w_op = Eigen::Matrix<double, 6, 1>::Zero();       // scaled
   Eigen::Matrix<double, 6, 1> w_gravity = Eigen::Matrix<double, 6, 1>::Zero();  // scaled

@@ -1108,7 +1108,8 @@ TEST(StabilityTwistModel, NestedInTheCornerModelAndItsForcesKeepTheBound) {
       EXPECT_LT(torque.norm(), 1e-7);
       for (int first : {0, 4}) {
         const TwistCheck t = twist_of(p, forces, first, 4);
-        EXPECT_LE(std::abs(t.moment_Nm), t.bound_Nm + 1e-7) << "trial " << trial << " patch " << first;
+        EXPECT_LE(std::abs(t.moment_Nm), t.bound_Nm + 1e-7)
+            << "trial " << trial << " patch " << first;
       }
     };
     if (!twist.stable()) continue;
@@ -1135,7 +1136,8 @@ TEST(StabilityTwistModel, WithoutPatchesItIsTheCornerModel) {
   ASSERT_EQ(twist.forces.size(), plain.forces.size());
   for (std::size_t i = 0; i < plain.forces.size(); ++i) EXPECT_EQ(twist.forces[i], plain.forces[i]);
   // A frictionless patch has nothing to bound either; members must share their normal.
-  StabilityProblem smooth = patch_problem({{0, 0}, {0.1, 0}, {0.1, 0.1}}, 0.0, 1.0, {0.05, 0.03}, 0.0);
+  StabilityProblem smooth =
+      patch_problem({{0, 0}, {0.1, 0}, {0.1, 0.1}}, 0.0, 1.0, {0.05, 0.03}, 0.0);
   smooth.wrench_at_point.force_N = {0.0, 0.0, -1.0};
   EXPECT_EQ(margin_of(smooth, twist_settings()), margin_of(smooth, {}));
   smooth.contacts[2].normal = Eigen::Vector3d(0.0, 1.0, 1.0).normalized();

@@ -50,6 +50,8 @@ class NodeSet {
   bool test(int i) const { return (words_[static_cast<std::size_t>(i) >> 6] >> (i & 63)) & 1U; }
   void set(int i) { words_[static_cast<std::size_t>(i) >> 6] |= std::uint64_t{1} << (i & 63); }
   void reset(int i) { words_[static_cast<std::size_t>(i) >> 6] &= ~(std::uint64_t{1} << (i & 63)); }
+  /// Adds 64 w + i for every set bit i of `bits` (the caller keeps indices below size()).
+  void or_word(std::size_t w, std::uint64_t bits) { words_[w] |= bits; }
   /// Adds every index in [lo, hi).
   void set_range(int lo, int hi);
   void clear();      ///< no element
@@ -64,6 +66,9 @@ class NodeSet {
   std::vector<int> indices() const;
 
   NodeSet& operator|=(const NodeSet& other);
+  /// this |= other on the words [w_lo, w_hi) only (the elements 64 w_lo .. 64 w_hi - 1), for
+  /// callers that know where other's elements lie. Same size; w_lo <= w_hi <= words().size().
+  void or_words(const NodeSet& other, std::size_t w_lo, std::size_t w_hi);
   NodeSet& operator&=(const NodeSet& other);
   /// Removes every element of `other`.
   NodeSet& subtract(const NodeSet& other);
