@@ -788,7 +788,8 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
     }
     return true;
   };
-  // Under the patch friction models only equal regions are contained (env_contact_covered).
+  // Under the patch and twist friction models only equal regions are contained
+  // (env_contact_covered).
   const bool equal_regions = settings.friction_model != FrictionModel::corners;
   auto region_covered = [&](const PreparedContact& ca, const PreparedContact& cb) {
     return region_inside(ca, cb) && (!equal_regions || region_inside(cb, ca));
@@ -820,8 +821,8 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
     return runs;
   };
   std::vector<std::vector<std::pair<int, int>>> env_runs(n_env);
-  // The words of an env profile's candidate set its candidates lie in (runs ascending, never
-  // empty), and (spread, below) those of its finished containment sets.
+  // Per env profile, the words [first, second) its candidates lie in (runs ascending, never
+  // empty); out_words: the same for its finished containment sets (spread, below).
   std::vector<std::pair<std::size_t, std::size_t>> env_words(n_env), out_words(n_env);
   for (std::size_t e = 0; e < n_env; ++e) {
     env_runs[e] = runs_of(env_nodes[e]);
@@ -885,7 +886,7 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
   //    48,000 exact tests instead of 165,000 on rectangle_cut at 20,000 candidates.
   //  - The contained ones are the transpose (64 x 64 tiles, transpose64), and both relations
   //    are spread to the candidates of each profile (env_runs) by the same closure, each OR
-  //    over the words the finished set occupies only.
+  //    only over the words the finished set occupies.
   // Transient memory: two bitsets of m x m bits for a class of m profiles.
   std::vector<NodeSet> prefix_block;
   std::vector<std::vector<double>> key_sorted(kKeys);

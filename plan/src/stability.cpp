@@ -345,8 +345,8 @@ int twist_rows(const StabilityProblem& p, int first_row, detail::StabilityBuffer
   return rows;
 }
 
-// The verdict system: A (6 + n_bounded rows; generator columns, then one slack column per
-// bound) and b in the workspace, plus the scaled gravity and operation wrenches (torque rows
+// The verdict system: A (6 + n_bounded + n_twist rows; generator columns, then one slack column
+// per bound or twist row) and b in the workspace, plus the scaled gravity and operation wrenches (torque rows
 // about the COM divided by length_m). The margin LP appends the operation column at `cols`.
 struct Built {
   int rows = 0;

@@ -749,14 +749,21 @@ TEST(StabilityPatchFriction, ScaleMatchesTheAreaIntegral) {
   EXPECT_EQ(patch_friction_scale({}), 1.0);
 }
 
-TEST(StabilityPatchFriction, SquarePatchUnderPureTorsion) {
-  // 0.2 x 0.2 m patch, 2 kg centred on it (COM in the patch plane), mu 0.5; the operation is a
-  // pure 1 N m twist about the normal, so the margin is the twisting capacity in N m.
-  const double a = 0.1, mu = 0.5, m = 2.0;
-  const std::vector<Eigen::Vector2d> sq = {{-a, -a}, {a, -a}, {a, a}, {-a, a}};
+// A 0.2 x 0.2 m patch, 2 kg centred on it (COM in the patch plane), mu 0.5, under a pure 1 N m
+// twist about the normal: the margin is the twisting capacity in N m.
+struct TwistedSquare {
+  double a = 0.1, mu = 0.5, m = 2.0;
+  std::vector<Eigen::Vector2d> sq = {{-a, -a}, {a, -a}, {a, a}, {-a, a}};
   StabilityProblem p = patch_problem(sq, mu, m, {0.0, 0.0}, 0.0);
-  p.wrench_at_point.torque_Nm = {0.0, 0.0, 1.0};
-  const double N = m * kG;
+  double N = m * kG;
+  TwistedSquare() { p.wrench_at_point.torque_Nm = {0.0, 0.0, 1.0}; }
+};
+
+TEST(StabilityPatchFriction, SquarePatchUnderPureTorsion) {
+  TwistedSquare square;
+  const double a = square.a, mu = square.mu, m = square.m, N = square.N;
+  const std::vector<Eigen::Vector2d>& sq = square.sq;
+  StabilityProblem& p = square.p;
   const double r_corner = std::sqrt(2.0) * a;
   Eigen::Vector2d grid_c;
   const double r_mean = grid_mean_distance(sq, &grid_c);  // 0.0765 m
@@ -836,11 +843,17 @@ TEST(StabilityPatchFriction, TranslationAndTippingMarginsUnchanged) {
   EXPECT_NEAR(margin_of(over, patch_settings()), over_off, 1e-9 * over_off);
 }
 
-TEST(StabilityPatchFriction, FrictionPointAtThePositionIsTheDefault) {
+// A box on a table (no patches) under a push and a twist it holds.
+StabilityProblem pushed_box() {
   StabilityProblem p = test::box_on_table(2.0, 0.5);
   p.wrench_at_point.force_N = {3.0, -2.0, -4.0};
   p.wrench_at_point.torque_Nm = {0.1, 0.2, 0.4};
   p.point_m = {0.15, 0.05, 0.02};
+  return p;
+}
+
+TEST(StabilityPatchFriction, FrictionPointAtThePositionIsTheDefault) {
+  const StabilityProblem p = pushed_box();
   StabilityQuery q;
   q.want_forces = q.want_margin = q.want_margin_forces = true;
   const StabilityResult plain = check_stability(p, {}, q);
@@ -889,10 +902,11 @@ TEST(StabilityPatchFriction, ExplicitFrictionPointsEqualThePatchModel) {
   EXPECT_NEAR(margin_of(centre, {}), 0.0, 1e-9);
 }
 
-TEST(StabilityPatchFriction, MinNormForcesBalanceWithTheFrictionPoints) {
-  const std::vector<Eigen::Vector2d> strip = {{0, 0}, {0.17, 0}, {0.17, 0.4}, {0, 0.4}};
-  StabilityProblem p = patch_problem(strip, 0.6, 1.2, {0.08, 0.25}, 0.004);
-  // A grasp pad above as a second patch (four corners in Z order, one limit group).
+// The 0.17 x 0.40 m strip (patch 0, corners 0-3) with a grasp pad above as a second patch
+// (corners 4-7 in Z order, one limit group of 20 N).
+StabilityProblem strip_and_pad() {
+  StabilityProblem p =
+      patch_problem({{0, 0}, {0.17, 0}, {0.17, 0.4}, {0, 0.4}}, 0.6, 1.2, {0.08, 0.25}, 0.004);
   for (int k = 0; k < 4; ++k) {
     PointContact c = contact({0.05 + 0.016 * (k & 1), 0.1 + 0.036 * (k >> 1), 0.008}, {0, 0, -1},
                              0.8, 20.0);
@@ -900,6 +914,11 @@ TEST(StabilityPatchFriction, MinNormForcesBalanceWithTheFrictionPoints) {
     c.patch = 1;
     p.contacts.push_back(c);
   }
+  return p;
+}
+
+TEST(StabilityPatchFriction, MinNormForcesBalanceWithTheFrictionPoints) {
+  StabilityProblem p = strip_and_pad();
   p.wrench_at_point.force_N = {1.5, -1.0, -3.0};
   p.wrench_at_point.torque_Nm = {0.0, 0.0, 0.25};
   p.point_m = {0.1, 0.3, 0.008};
@@ -1009,14 +1028,13 @@ TwistCheck twist_of(const StabilityProblem& p, const std::vector<Eigen::Vector3d
   return t;
 }
 
-TEST(StabilityTwistModel, PureTorsionIsTheUniformPatchs) {
-  // The square of SquarePatchUnderPureTorsion: the bound mu N s R_corner = mu N r_mean, below the
-  // corner model's mu N R_corner (its corner tangents are pyramid edges at k = 8: exact).
-  const double a = 0.1, mu = 0.5, m = 2.0;
-  const std::vector<Eigen::Vector2d> sq = {{-a, -a}, {a, -a}, {a, a}, {-a, a}};
-  StabilityProblem p = patch_problem(sq, mu, m, {0.0, 0.0}, 0.0);
-  p.wrench_at_point.torque_Nm = {0.0, 0.0, 1.0};
-  const double N = m * kG;
+TEST(StabilityTwistModel, PureTorsionAsAUniformPatch) {
+  // The bound mu N s R_corner = mu N r_mean, below the corner model's mu N R_corner (the
+  // square's corner tangents are pyramid edges at k = 8: exact).
+  TwistedSquare square;
+  const double a = square.a, mu = square.mu, N = square.N;
+  StabilityProblem& p = square.p;
+  const std::vector<Eigen::Vector2d>& sq = square.sq;
   const double bound = mu * N * patch_friction_scale(sq) * std::sqrt(2.0) * a;
   EXPECT_NEAR(margin_of(p, twist_settings()), bound, 1e-9 * bound);
   Eigen::Vector2d grid_c;
@@ -1070,15 +1088,7 @@ TEST(StabilityTwistModel, NestedInTheCornerModelAndItsForcesKeepTheBound) {
   auto uniform = [&rng](double lo, double hi) {
     return std::uniform_real_distribution<double>(lo, hi)(rng);
   };
-  StabilityProblem p = patch_problem({{0, 0}, {0.17, 0}, {0.17, 0.4}, {0, 0.4}}, 0.6, 1.2,
-                                     {0.08, 0.25}, 0.004);
-  for (int k = 0; k < 4; ++k) {
-    PointContact c = contact({0.05 + 0.016 * (k & 1), 0.1 + 0.036 * (k >> 1), 0.008}, {0, 0, -1},
-                             0.8, 20.0);
-    c.limit_group = 0;
-    c.patch = 1;
-    p.contacts.push_back(c);
-  }
+  StabilityProblem p = strip_and_pad();
   StabilityWorkspace ws(8, 8);
   StabilityQuery q;
   q.want_forces = q.want_margin = q.want_margin_forces = q.want_interior_forces = true;
@@ -1124,10 +1134,7 @@ TEST(StabilityTwistModel, NestedInTheCornerModelAndItsForcesKeepTheBound) {
 }
 
 TEST(StabilityTwistModel, WithoutPatchesItIsTheCornerModel) {
-  StabilityProblem p = test::box_on_table(2.0, 0.5);
-  p.wrench_at_point.force_N = {3.0, -2.0, -4.0};
-  p.wrench_at_point.torque_Nm = {0.1, 0.2, 0.4};
-  p.point_m = {0.15, 0.05, 0.02};
+  const StabilityProblem p = pushed_box();
   StabilityQuery q;
   q.want_forces = q.want_margin = q.want_margin_forces = true;
   const StabilityResult plain = check_stability(p, {}, q);
