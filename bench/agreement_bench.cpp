@@ -8,8 +8,8 @@
 // [robust|limit|planned|compare] [pad_face_m] [capped|uncapped]
 // (press force mode, see candidate_check.hpp; compare: every pair simulated with the limit AND
 // the robust press force, both tables printed from the same run);
-// Adding the word `patch` and/or `twist` anywhere (issue 10) also computes every pair's QP
-// margin under that opt-in friction model (StabilitySettings::friction_model) and prints the
+// Adding any of the words `patch`, `twist`, `pressure` (issue 10) also computes every pair's
+// QP margin under that opt-in friction model (StabilitySettings::friction_model) and prints the
 // tables for each beside the corner model's, then for the smallest margin of all the models,
 // from the same pairs and the same simulations (the simulation and the pair draw use the
 // scene's settings, unchanged);
@@ -245,6 +245,9 @@ int trace_pair(int si, std::size_t c, std::size_t k, double target_margin) {
   StabilitySettings twist = scene.settings.stability;
   twist.friction_model = FrictionModel::twist;
   const double m_twist = check_stability(problem, twist, ws, query).margin;
+  StabilitySettings pressure = scene.settings.stability;
+  pressure.friction_model = FrictionModel::pressure;
+  const double m_pressure = check_stability(problem, pressure, ws, query).margin;
   const double scale = m_corner / target_margin;
   // Which contacts the QP's margin rests on: the margin at the scale without each one.
   for (std::size_t e = 0; e < cand.profile.environment.size(); ++e) {
@@ -265,7 +268,8 @@ int trace_pair(int si, std::size_t c, std::size_t k, double target_margin) {
   }
   // Each alternative friction model on the robot pads alone / the environment's regions alone
   // (the other patches keep the corner model): which patches its margin change comes from.
-  for (FrictionModel model : {FrictionModel::patch, FrictionModel::twist}) {
+  for (FrictionModel model :
+       {FrictionModel::patch, FrictionModel::twist, FrictionModel::pressure}) {
     StabilitySettings alt = scene.settings.stability;
     alt.friction_model = model;
     for (const bool robot_pads : {true, false}) {
@@ -278,10 +282,10 @@ int trace_pair(int si, std::size_t c, std::size_t k, double target_margin) {
     }
   }
   if (std::getenv("HOLDFAST_TRACE_QP_ONLY") != nullptr) return 0;
-  std::printf("%s cand %zu op %zu (%s) scale %.4f: margin corners %.3f patch %.3f twist %.3f at "
-              "the scale\n",
+  std::printf("%s cand %zu op %zu (%s) scale %.4f: margin corners %.3f patch %.3f twist %.3f "
+              "pressure %.3f at the scale\n",
               kScenes[si], c, k, robot_summary(cand).c_str(), scale, m_corner / scale,
-              m_patch / scale, m_twist / scale);
+              m_patch / scale, m_twist / scale, m_pressure / scale);
   auto run = [&](double s, double hold_s, const char* what) {
     OperationCheckSettings check;
     check.hold_s = hold_s;
@@ -477,7 +481,7 @@ int verify_modes(const std::string& plan_path, const std::string& scene_path) {
 }
 
 int run(int raw_argc, char** raw_argv) {
-  // `patch` and `twist` (issue 10) are flags anywhere on the line, each naming a friction model
+  // `patch`, `twist` and `pressure` (issue 10) are flags anywhere on the line, each naming a model
   // judged beside the corner model; the rest stay positional.
   std::vector<FrictionModel> extra_models;
   std::vector<char*> args;

@@ -7,7 +7,7 @@
 // individually timed calls over the run; `stable_share` the fraction of stable verdicts.
 // BM_StabilityVerdictFrictionModel/N/M: the same problems with their points grouped into
 // patches (table, wall, each pad side), verdict only, under friction model M (0 corners,
-// 1 patch, 2 twist; settings.hpp).
+// 1 patch, 2 twist, 3 pressure; settings.hpp).
 
 #include <algorithm>
 #include <chrono>
@@ -104,7 +104,8 @@ void BM_StabilityVerdictFrictionModel(benchmark::State& state) {
   holdfast::StabilitySettings settings;
   const holdfast::FrictionModel models[] = {holdfast::FrictionModel::corners,
                                             holdfast::FrictionModel::patch,
-                                            holdfast::FrictionModel::twist};
+                                            holdfast::FrictionModel::twist,
+                                            holdfast::FrictionModel::pressure};
   settings.friction_model = models[state.range(1)];
   run_checks(state, {false, false}, settings, true);
 }
@@ -113,7 +114,7 @@ BENCHMARK(BM_StabilityVerdict)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicros
 BENCHMARK(BM_StabilityMargin)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StabilityMinNormForces)->Arg(4)->Arg(8)->Arg(16)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StabilityVerdictFrictionModel)
-    ->ArgsProduct({{8, 16}, {0, 1, 2}})
+    ->ArgsProduct({{8, 16}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -40,12 +40,14 @@ std::string_view to_string(FrictionModel model) {
     case FrictionModel::corners: return "corners";
     case FrictionModel::patch: return "patch";
     case FrictionModel::twist: return "twist";
+    case FrictionModel::pressure: return "pressure";
   }
   return "?";
 }
 
 std::optional<FrictionModel> friction_model_from_string(std::string_view text) {
-  for (FrictionModel m : {FrictionModel::corners, FrictionModel::patch, FrictionModel::twist}) {
+  for (FrictionModel m : {FrictionModel::corners, FrictionModel::patch, FrictionModel::twist,
+                          FrictionModel::pressure}) {
     if (text == to_string(m)) return m;
   }
   return std::nullopt;
@@ -618,7 +620,7 @@ PlannerSettings read_settings(const Reader& r, const YAML::Node& node) {
       const auto model = friction_model_from_string(r.string(model_node, s.child("friction_model")));
       if (!model) {
         r.fail(s.child("friction_model"), model_node,
-               "expected corners, patch or twist, got " + describe(model_node));
+               "expected corners, patch, twist or pressure, got " + describe(model_node));
       }
       settings.stability.friction_model = *model;
     }

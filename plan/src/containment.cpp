@@ -279,9 +279,9 @@ bool near(double a, double b, double tol) { return std::abs(a - b) <= tol; }
 
 bool env_contact_covered(const EnvironmentContact& a, const EnvironmentContact& b,
                          const ContainmentSettings& s) {
-  // Patch and twist friction (issue 10): a region's friction points scale toward ITS centroid,
-  // its twist is bounded about it, so only an equal region carries the same wrench set
-  // (ContainmentSettings::friction_model).
+  // Patch, twist and pressure friction (issue 10): a region's friction points and twist bound
+  // refer to ITS centroid or pressure centre, so only an equal region carries the same wrench
+  // set (ContainmentSettings::friction_model).
   const bool equal_only = s.friction_model != FrictionModel::corners;
   return a.object_face == b.object_face && near(a.mu, b.mu, s.value_tolerance) &&
          a.material == b.material &&
@@ -788,7 +788,7 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
     }
     return true;
   };
-  // Under the patch and twist friction models only equal regions are contained
+  // Under the patch, twist and pressure friction models only equal regions are contained
   // (env_contact_covered).
   const bool equal_regions = settings.friction_model != FrictionModel::corners;
   auto region_covered = [&](const PreparedContact& ca, const PreparedContact& cb) {

@@ -44,6 +44,16 @@
 // model, while a push through the normal forces' centre keeps the corner model's margin until
 // its moment about c reaches the bound. Rows only cut the corner model's feasible set, so its
 // verdict implies the corner model's; the rows' slacks join the bounds' (rows 6 + bounds ..).
+//
+// Pressure friction (issue 10, opt-in: FrictionModel::pressure). The patch model's friction
+// points, scaled about each patch's pressure centre P (the centre of its normal forces) instead
+// of its centroid: p_f = P + s (r - P). A push through P then keeps the corner model's sliding
+// margin (friction shared in proportion to N_i has its resultant at P), and twisting about P
+// is resisted up to about mu N s R as by a compliant patch pressed there. P depends on the
+// distribution, so the check iterates: the corner model's margin LP, its optimum's centres,
+// the friction points, the margin LP again, until no centre moves by more than 1e-12 L (at most
+// kPressureIterations); verdict, margin and forces then come from the last friction points.
+// A fixed point, not a bound; up to 9 margin LPs per check.
 
 #include "holdfast/plan/stability.hpp"
 
@@ -91,6 +101,8 @@ struct StabilityBuffers {
   std::vector<int> twist_row;
   std::vector<Eigen::Vector3d> twist_arm;
   std::vector<double> twist_reach;
+  // Pressure model: per contact, the pressure centre its friction point was last scaled about.
+  std::vector<Eigen::Vector3d> centre;
   // cos / sin of the pyramid edge angles 2 pi j / k for the current k (j = 0..k).
   int trig_k = 0;
   std::vector<double> cos_t;
@@ -138,6 +150,7 @@ struct StabilityBuffers {
     twist_row.assign(contacts, -1);
     twist_arm.assign(contacts, Eigen::Vector3d::Zero());
     twist_reach.assign(contacts, 0.0);
+    centre.assign(contacts, Eigen::Vector3d::Zero());
     trig_k = 0;
     cos_t.assign(edges + 1, 0.0);
     sin_t.assign(edges + 1, 0.0);
@@ -204,6 +217,8 @@ constexpr double kPi = 3.14159265358979323846;
 // "stable" verdict stays valid for the true mu, the margin is a lower bound.
 constexpr double kMaxPyramidMu = 1e4;
 constexpr double kMinPyramidMu = 1e-9;
+// Pressure model: margin LPs after the corner model's, at most.
+constexpr int kPressureIterations = 8;
 
 double pyramid_mu(double mu) {
   if (mu < kMinPyramidMu) return 0.0;
@@ -953,6 +968,48 @@ bool friction_points(const StabilityProblem& p, const StabilitySettings& setting
   return any;
 }
 
+// Pressure model (FrictionModel::pressure): each patch member without its own friction_point_m
+// gets the friction point P + s (r - P), P the centre of the patch's normal forces in the
+// margin LP's optimum held in buf.x (its centroid when the patch carries none), s the patch
+// scale. `first`: also sets every other contact's friction point (explicit or none). Returns
+// the largest move of a centre since the previous call (infinity on the first). No allocation.
+double pressure_friction_points(const StabilityProblem& p, detail::StabilityBuffers& buf,
+                                bool first) {
+  const int n = static_cast<int>(p.contacts.size());
+  if (first) {
+    for (int i = 0; i < n; ++i) {
+      const PointContact& c = p.contacts[i];
+      buf.has_fric[i] = c.friction_point_m && *c.friction_point_m != c.position_m;
+      if (buf.has_fric[i]) buf.r_fric[i] = *c.friction_point_m - p.com_m;
+    }
+  }
+  double shift = first ? std::numeric_limits<double>::infinity() : 0.0;
+  for_each_patch(p, buf, [&](int m, const Eigen::Vector3d& c, double scale) {
+    if (scale == 1.0) return;
+    double total_N = 0.0;
+    Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+    for (int q = 0; q < m; ++q) {
+      const int j = buf.patch_members[q];
+      double normal = 0.0;  // n . g = 1 for every generator: the weights sum to the normal force
+      for (int e = 0; e < buf.n_gen[j]; ++e) normal += buf.x[buf.first_col[j] + e];
+      normal = std::max(normal, 0.0);
+      total_N += normal;
+      moment += normal * p.contacts[j].position_m;
+    }
+    const Eigen::Vector3d centre = total_N > 0.0 ? Eigen::Vector3d(moment / total_N) : c;
+    for (int q = 0; q < m; ++q) {
+      const int j = buf.patch_members[q];
+      const PointContact& member = p.contacts[j];
+      if (member.friction_point_m) continue;  // explicit point wins
+      if (!first) shift = std::max(shift, (centre - buf.centre[j]).stableNorm());
+      buf.centre[j] = centre;
+      buf.r_fric[j] = centre + scale * (member.position_m - centre) - p.com_m;
+      buf.has_fric[j] = 1;
+    }
+  });
+  return shift;
+}
+
 }  // namespace
 
 double patch_friction_scale(const std::vector<Eigen::Vector2d>& polygon_m,
@@ -986,12 +1043,35 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
     buf.trig_k = k;
   }
   // Default (corner model, no friction_point_m): a flag, and the original columns.
-  const bool moved = friction_points(problem, settings, buf);
-  const Built sys =
+  bool moved = friction_points(problem, settings, buf);
+  Built sys =
       build_system(problem, k, moved, settings.friction_model == FrictionModel::twist, buf);
   if (!sys.finite) {
     result.status = StabilityStatus::numerical_failure;
     return result;
+  }
+  // Pressure model: the patch model about each patch's pressure centre in the margin LP's
+  // optimum, from the corner model's, re-solved until the centres stay put (header).
+  if (settings.friction_model == FrictionModel::pressure) {
+    for (int it = 0; it < kPressureIterations; ++it) {
+      bool failed = false;
+      const double margin = stability_margin(sys, settings, buf, failed);
+      if (failed) {
+        result.status = StabilityStatus::numerical_failure;
+        return result;
+      }
+      // +-infinity or no operation: no optimum distribution to take the centres from.
+      if (!std::isfinite(margin) || sys.w_op.stableNorm() == 0.0) break;
+      const double shift = pressure_friction_points(problem, buf, it == 0);
+      moved = true;
+      sys = build_system(problem, k, true, false, buf);
+      if (!sys.finite) {
+        result.status = StabilityStatus::numerical_failure;
+        return result;
+      }
+      if (shift <= 1e-12 * sys.length_m) break;
+    }
+    sys = build_system(problem, k, moved, false, buf);  // the margin LP overwrote b
   }
 
   // Verdict (fast path): NNLS on A x = b, x >= 0, with b scaled to unit size (feasibility does

@@ -433,6 +433,9 @@ TEST(SceneLoaderFrictionModel, DefaultCornersAndPatchAccepted) {
                 .settings.stability.friction_model,
             FrictionModel::twist);
   EXPECT_EQ(to_string(FrictionModel::twist), "twist");
+  EXPECT_EQ(parse(std::string(kBase) + "settings: {stability: {friction_model: pressure}}\n")
+                .settings.stability.friction_model,
+            FrictionModel::pressure);
   EXPECT_FALSE(friction_model_from_string("Patch").has_value());
 }
 

@@ -917,11 +917,42 @@ StabilityProblem strip_and_pad() {
   return p;
 }
 
-TEST(StabilityPatchFriction, MinNormForcesBalanceWithTheFrictionPoints) {
+// strip_and_pad() under a push with a twist at a point on the pad's level, held with margin.
+StabilityProblem loaded_strip_and_pad() {
   StabilityProblem p = strip_and_pad();
   p.wrench_at_point.force_N = {1.5, -1.0, -3.0};
   p.wrench_at_point.torque_Nm = {0.0, 0.0, 0.25};
   p.point_m = {0.1, 0.3, 0.008};
+  return p;
+}
+
+// Eq. 2b for a strip_and_pad() distribution at `scale`, each force's normal part at its contact
+// and its tangential part at friction_points[i]; pyramids (the cone, to 1e-9) and the pad's 20 N.
+void expect_balanced(const StabilityProblem& p, const std::vector<Eigen::Vector3d>& forces,
+                     double scale, const std::vector<Eigen::Vector3d>& friction_points,
+                     double tolerance) {
+  ASSERT_EQ(forces.size(), p.contacts.size());
+  Eigen::Vector3d force = p.mass_kg * p.gravity_mps2 + scale * p.wrench_at_point.force_N;
+  Eigen::Vector3d torque = scale * (p.wrench_at_point.torque_Nm +
+                                    (p.point_m - p.com_m).cross(p.wrench_at_point.force_N));
+  double grip = 0.0;
+  for (std::size_t i = 0; i < forces.size(); ++i) {
+    const PointContact& c = p.contacts[i];
+    const Eigen::Vector3d fn = forces[i].dot(c.normal) * c.normal;
+    force += forces[i];
+    torque += (c.position_m - p.com_m).cross(fn) +
+              (friction_points[i] - p.com_m).cross(forces[i] - fn);
+    EXPECT_GE(forces[i].dot(c.normal), -1e-9);
+    EXPECT_LE((forces[i] - fn).norm(), c.mu * forces[i].dot(c.normal) + 1e-9);
+    if (i >= 4) grip += forces[i].dot(c.normal);
+  }
+  EXPECT_LE(grip, 20.0 + 1e-9);
+  EXPECT_LT(force.norm(), tolerance);
+  EXPECT_LT(torque.norm(), tolerance);
+}
+
+TEST(StabilityPatchFriction, MinNormForcesBalanceWithTheFrictionPoints) {
+  const StabilityProblem p = loaded_strip_and_pad();
   StabilityQuery q;
   q.want_forces = q.want_margin = q.want_margin_forces = true;
   const StabilitySettings settings = patch_settings();
@@ -942,28 +973,9 @@ TEST(StabilityPatchFriction, MinNormForcesBalanceWithTheFrictionPoints) {
   };
   std::vector<Eigen::Vector3d> fp = points(0, 4);
   for (const Eigen::Vector3d& v : points(4, 4)) fp.push_back(v);
-  auto check = [&](const std::vector<Eigen::Vector3d>& forces, double scale) {
-    ASSERT_EQ(forces.size(), p.contacts.size());
-    Eigen::Vector3d force = p.mass_kg * p.gravity_mps2 + scale * p.wrench_at_point.force_N;
-    Eigen::Vector3d torque = scale * (p.wrench_at_point.torque_Nm +
-                                      (p.point_m - p.com_m).cross(p.wrench_at_point.force_N));
-    double grip = 0.0;
-    for (std::size_t i = 0; i < forces.size(); ++i) {
-      const PointContact& c = p.contacts[i];
-      const Eigen::Vector3d fn = forces[i].dot(c.normal) * c.normal;
-      force += forces[i];
-      torque += (c.position_m - p.com_m).cross(fn) + (fp[i] - p.com_m).cross(forces[i] - fn);
-      EXPECT_GE(forces[i].dot(c.normal), -1e-9);
-      EXPECT_LE((forces[i] - fn).norm(), c.mu * forces[i].dot(c.normal) + 1e-9);
-      if (i >= 4) grip += forces[i].dot(c.normal);
-    }
-    EXPECT_LE(grip, 20.0 + 1e-9);
-    EXPECT_LT(force.norm(), 1e-8);
-    EXPECT_LT(torque.norm(), 1e-8);
-  };
-  check(r.forces, 1.0);
+  expect_balanced(p, r.forces, 1.0, fp, 1e-8);
   ASSERT_TRUE(std::isfinite(r.margin));
-  check(r.margin_forces, r.margin);
+  expect_balanced(p, r.margin_forces, r.margin, fp, 1e-8);
   // The corner model's forces do not balance with these arms (the check above can fail): the
   // friction moments differ by sum (p_f - r) x f_t, which carries the twist here.
   const StabilityResult corner = check_stability(p, {}, q);
@@ -1133,22 +1145,123 @@ TEST(StabilityTwistModel, NestedInTheCornerModelAndItsForcesKeepTheBound) {
   EXPECT_GE(lower, 30);
 }
 
-TEST(StabilityTwistModel, WithoutPatchesItIsTheCornerModel) {
-  const StabilityProblem p = pushed_box();
-  StabilityQuery q;
-  q.want_forces = q.want_margin = q.want_margin_forces = true;
-  const StabilityResult plain = check_stability(p, {}, q);
-  const StabilityResult twist = check_stability(p, twist_settings(), q);
-  EXPECT_EQ(twist.margin, plain.margin);  // bit for bit: no twist rows
-  ASSERT_EQ(twist.forces.size(), plain.forces.size());
-  for (std::size_t i = 0; i < plain.forces.size(); ++i) EXPECT_EQ(twist.forces[i], plain.forces[i]);
-  // A frictionless patch has nothing to bound either; members must share their normal.
+TEST(StabilityTwistModel, AFrictionlessPatchHasNothingToBound) {
+  // (Without patches: WithoutPatchesTwistAndPressureAreTheCornerModel below.) Members must
+  // share their normal.
   StabilityProblem smooth =
       patch_problem({{0, 0}, {0.1, 0}, {0.1, 0.1}}, 0.0, 1.0, {0.05, 0.03}, 0.0);
   smooth.wrench_at_point.force_N = {0.0, 0.0, -1.0};
   EXPECT_EQ(margin_of(smooth, twist_settings()), margin_of(smooth, {}));
   smooth.contacts[2].normal = Eigen::Vector3d(0.0, 1.0, 1.0).normalized();
   EXPECT_THROW((void)check_stability(smooth, twist_settings()), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pressure model (issue 10, opt-in): StabilitySettings::friction_model == pressure scales each
+// patch's friction points about its pressure centre P (p_f = P + s (r - P)), P taken from the
+// margin LP's optimum and iterated.
+
+StabilitySettings pressure_settings() {
+  StabilitySettings s;
+  s.friction_model = FrictionModel::pressure;
+  return s;
+}
+
+TEST(StabilityPressureModel, CentredLoadsAsThePatchModel) {
+  // Pure torsion of the centred square: P is the centroid, so mu N r_mean as the patch model.
+  TwistedSquare square;
+  const double patch = margin_of(square.p, patch_settings());
+  EXPECT_NEAR(margin_of(square.p, pressure_settings()), patch, 1e-9 * patch);
+  EXPECT_LT(patch, 0.6 * margin_of(square.p, {}));
+  // Tipping about the far edge: the normal forces' arms are the corner model's.
+  StabilityProblem tip = patch_problem(square.sq, 2.0, 2.0, {0.0, 0.0}, 0.05);
+  tip.wrench_at_point.force_N = {1.0, 0.0, 0.0};
+  tip.point_m = {0.0, 0.0, 0.3};
+  EXPECT_NEAR(margin_of(tip, pressure_settings()), 2.0 * kG * 0.1 / 0.3, 1e-6);
+}
+
+TEST(StabilityPressureModel, APushThroughThePressureCentreSlidesAtTheCornerMargin) {
+  // The off-centre strip where the patch model slides early (its friction resultant sits at
+  // c + s (P - c)), with the pressure centre 0.106 m and 0.205 m from the centroid: friction
+  // scaled about P itself has its resultant at P.
+  StabilityProblem strip = patch_problem({{0, 0}, {0.17, 0}, {0.17, 0.4}, {0, 0.4}}, 0.6, 1.5,
+                                         {0.05, 0.3}, 0.004);
+  strip.wrench_at_point.force_N = {0.0, -3.0, -2.0};
+  for (const Eigen::Vector3d com : {Eigen::Vector3d(0.05, 0.3, 0.004),
+                                    Eigen::Vector3d(0.01, 0.39, 0.004)}) {
+    strip.com_m = com;
+    strip.point_m = com;
+    const double corner = margin_of(strip, {});
+    EXPECT_NEAR(margin_of(strip, pressure_settings()), corner, 1e-6 * corner) << com.transpose();
+    EXPECT_LT(margin_of(strip, patch_settings()), corner * (1.0 - 1e-3)) << com.transpose();
+  }
+}
+
+TEST(StabilityPressureModel, TwistingAboutAnOffCentrePressureCentre) {
+  // The strip pressed near one end (COM there) under a pure twist: resisted about P, less than
+  // the corner model's far-corner friction allows, and more than nothing.
+  StabilityProblem strip = patch_problem({{0, 0}, {0.17, 0}, {0.17, 0.4}, {0, 0.4}}, 0.6, 1.5,
+                                         {0.085, 0.33}, 0.0);
+  strip.wrench_at_point.torque_Nm = {0.0, 0.0, 1.0};
+  const double corner = margin_of(strip, {});
+  const double pressure = margin_of(strip, pressure_settings());
+  EXPECT_LT(pressure, 0.8 * corner);
+  EXPECT_GT(pressure, 0.2 * corner);
+}
+
+TEST(StabilityPressureModel, MarginForcesBalanceAboutTheirOwnPressureCentres) {
+  // At the fixed point, the friction points are P + s (r - P) with P the centre of the margin
+  // distribution's own normal forces, patch by patch: recompute them from the result and check
+  // Eq. 2b at the margin with them (a mis-set point or an unsettled iteration fails this).
+  const StabilityProblem p = loaded_strip_and_pad();
+  StabilityQuery q;
+  q.want_margin = q.want_margin_forces = q.want_forces = true;
+  const StabilityResult r = check_stability(p, pressure_settings(), q);
+  ASSERT_TRUE(r.stable());
+  ASSERT_TRUE(std::isfinite(r.margin));
+  ASSERT_EQ(r.margin_forces.size(), p.contacts.size());
+  std::vector<Eigen::Vector3d> fp(p.contacts.size());
+  for (int first : {0, 4}) {
+    std::vector<Eigen::Vector2d> uv;
+    double total = 0.0;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int i = first; i < first + 4; ++i) {
+      const PointContact& c = p.contacts[static_cast<std::size_t>(i)];
+      uv.push_back(c.position_m.head<2>());
+      const double n = r.margin_forces[static_cast<std::size_t>(i)].dot(c.normal);
+      total += n;
+      centre += n * c.position_m;
+    }
+    ASSERT_GT(total, 0.0);
+    centre /= total;
+    const double s = patch_friction_scale(uv);
+    for (int i = first; i < first + 4; ++i)
+      fp[static_cast<std::size_t>(i)] =
+          centre + s * (p.contacts[static_cast<std::size_t>(i)].position_m - centre);
+  }
+  expect_balanced(p, r.margin_forces, r.margin, fp, 1e-7);
+  // Not the patch model's margin (P is not the centroid here), nor the corner model's.
+  EXPECT_GT(std::abs(r.margin - margin_of(p, patch_settings())), 1e-6);
+  EXPECT_LE(r.margin, margin_of(p, {}) + 1e-9);
+}
+
+TEST(StabilityPressureModel, WithoutPatchesTwistAndPressureAreTheCornerModel) {
+  const StabilityProblem p = pushed_box();
+  StabilityQuery q;
+  q.want_forces = q.want_margin = q.want_margin_forces = true;
+  const StabilityResult plain = check_stability(p, {}, q);
+  for (const StabilitySettings& settings : {twist_settings(), pressure_settings()}) {
+    const StabilityResult r = check_stability(p, settings, q);
+    EXPECT_EQ(r.status, plain.status);
+    EXPECT_EQ(r.margin, plain.margin);  // bit for bit: no twist rows, no friction points
+    ASSERT_EQ(r.forces.size(), plain.forces.size());
+    for (std::size_t i = 0; i < plain.forces.size(); ++i) EXPECT_EQ(r.forces[i], plain.forces[i]);
+  }
+  // No operation: nothing to take centres from; gravity alone as the corner model holds it.
+  TwistedSquare square;
+  square.p.wrench_at_point.torque_Nm.setZero();
+  EXPECT_TRUE(check_stability(square.p, pressure_settings()).stable());
+  EXPECT_EQ(margin_of(square.p, pressure_settings()), std::numeric_limits<double>::infinity());
 }
 
 }  // namespace

@@ -27,7 +27,13 @@ namespace holdfast {
 ///            about its centroid c is bounded by sum_i mu s |r_i - c| N_i (s as above; mu N r_mean
 ///            for a uniformly pressed patch): two linear rows per patch. Opt-in, with the same
 ///            containment rule as `patch`.
-enum class FrictionModel { corners, patch, twist };
+///   pressure: the patch model about each patch's pressure centre P (the centre of its normal
+///            forces in the margin's distribution) instead of its centroid: friction points
+///            P + s (corner - P), iterated from the corner model's distribution until P settles.
+///            A push through P keeps the corner model's sliding margin; twisting about P is
+///            resisted as by a compliant patch pressed there. Opt-in, up to 9 margin LPs per
+///            check, the same containment rule as `patch`.
+enum class FrictionModel { corners, patch, twist, pressure };
 std::string_view to_string(FrictionModel model);
 std::optional<FrictionModel> friction_model_from_string(std::string_view text);
 

@@ -108,10 +108,10 @@ struct ContainmentSettings {
   /// Absolute tolerance for equal mu, equal force limits (N) and equal robot contact points (m,
   /// unit normals).
   double value_tolerance = 1e-12;
-  /// The stability check's friction model (StabilitySettings::friction_model). Under `patch`
-  /// and `twist` region subsets are NOT sound (a small region near a big one's corner twists
-  /// about its own centroid; the big region's scaled friction points and twist bound refer to
-  /// the big one's centroid and cannot reproduce it), so item 2 requires region_a EQUAL to
+  /// The stability check's friction model (StabilitySettings::friction_model). Under `patch`,
+  /// `twist` and `pressure` region subsets are NOT sound (a small region near a big one's
+  /// corner twists about its own centre; the big region's friction points and twist bound
+  /// refer to the big one's and cannot reproduce it), so item 2 requires region_a EQUAL to
   /// region_b (mutual inclusion within region_tolerance_m); robot contacts are equal already.
   /// Must be set equal to the stability settings' (issue 10).
   FrictionModel friction_model = FrictionModel::corners;
