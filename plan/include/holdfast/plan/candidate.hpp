@@ -97,9 +97,10 @@ struct ObjectMass {
 ///  - PointContact::patch: environmental contact e's vertices form patch e, each robot pad
 ///    (limit group) a patch numbered after them, ungrouped robot points none (-1). Only read
 ///    under StabilitySettings::friction_model == patch (issue 10), which then moves each
-///    corner's friction to centroid + s (corner - centroid) inside check_stability, and ==
-///    twist, which bounds each patch's twist about its centroid; the default corner model
-///    ignores it, so its problems and results are unchanged;
+///    corner's friction to centroid + s (corner - centroid) inside check_stability, == pressure
+///    (the same about the pressure centre) and == twist (a bound on each patch's twist about
+///    its centroid); the default corner model ignores it, so its problems and results are
+///    unchanged;
 ///  - gravity = gravity_mps2 * gravity_dir_object at the COM;
 ///  - the operation: `wrench_tool` (what the tool applies to the object, tool frame, about the
 ///    tool origin) rotated into the object frame, applied at T_object_tool's origin (Eq. 1).

@@ -49,8 +49,9 @@ struct PointContact {
   /// Contacts with the same patch >= 0 are the corners of ONE planar contact patch (an
   /// environmental region, a grasp pad), with one normal. Used only under
   /// StabilitySettings::friction_model == patch, which gives every member without its own
-  /// friction_point_m the friction point centroid + s (position - centroid), and == twist,
-  /// which bounds the patch's twisting moment about its centroid (settings.hpp).
+  /// friction_point_m the friction point centroid + s (position - centroid), == pressure, the
+  /// same about the patch's pressure centre, and == twist, which bounds the patch's twisting
+  /// moment about its centroid (settings.hpp).
   /// -1: not part of a patch. build_stability_problem (candidate.hpp) numbers the patches.
   int patch = -1;
 };
