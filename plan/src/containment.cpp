@@ -277,12 +277,16 @@ namespace {
 
 bool near(double a, double b, double tol) { return std::abs(a - b) <= tol; }
 
+// Patch, twist and pressure friction (issue 10): a region's friction points and twist bound
+// refer to ITS centroid or pressure centre, so only an equal region carries the same wrench
+// set: item 2 of Def. 1 then needs equal regions (ContainmentSettings::friction_model).
+bool regions_must_be_equal(const ContainmentSettings& s) {
+  return s.friction_model != FrictionModel::corners;
+}
+
 bool env_contact_covered(const EnvironmentContact& a, const EnvironmentContact& b,
                          const ContainmentSettings& s) {
-  // Patch, twist and pressure friction (issue 10): a region's friction points and twist bound
-  // refer to ITS centroid or pressure centre, so only an equal region carries the same wrench
-  // set (ContainmentSettings::friction_model).
-  const bool equal_only = s.friction_model != FrictionModel::corners;
+  const bool equal_only = regions_must_be_equal(s);
   return a.object_face == b.object_face && near(a.mu, b.mu, s.value_tolerance) &&
          a.material == b.material &&
          polygon_contains(b.region_face_m, a.region_face_m, s.region_tolerance_m) &&
@@ -788,9 +792,7 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
     }
     return true;
   };
-  // Under the patch, twist and pressure friction models only equal regions are contained
-  // (env_contact_covered).
-  const bool equal_regions = settings.friction_model != FrictionModel::corners;
+  const bool equal_regions = regions_must_be_equal(settings);
   auto region_covered = [&](const PreparedContact& ca, const PreparedContact& cb) {
     return region_inside(ca, cb) && (!equal_regions || region_inside(cb, ca));
   };
@@ -1025,18 +1027,20 @@ ContainmentGraph ContainmentGraph::build_from(const std::vector<const ContactPro
         NodeSet& target = out[members[static_cast<std::size_t>(x)]];
         std::pair<std::size_t, std::size_t>& span = out_words[members[static_cast<std::size_t>(x)]];
         span = env_words[members[static_cast<std::size_t>(x)]];
+        const auto widen = [&span](const std::pair<std::size_t, std::size_t>& words) {
+          span.first = std::min(span.first, words.first);
+          span.second = std::max(span.second, words.second);
+        };
         const auto own_candidates = [&](int y) {
           const std::size_t e = members[static_cast<std::size_t>(y)];
           for (const auto& [lo, hi] : env_runs[e]) target.set_range(lo, hi);
-          span.first = std::min(span.first, env_words[e].first);
-          span.second = std::max(span.second, env_words[e].second);
+          widen(env_words[e]);
         };
         const auto take = [&](int y) {
           if (up_side ? y < x : y > x) {
             const std::size_t e = members[static_cast<std::size_t>(y)];
             target.or_words(out[e], out_words[e].first, out_words[e].second);
-            span.first = std::min(span.first, out_words[e].first);
-            span.second = std::max(span.second, out_words[e].second);
+            widen(out_words[e]);
             covered |= local[static_cast<std::size_t>(y)];
           } else {
             own_candidates(y);

@@ -936,7 +936,10 @@ double patch_scale(const Eigen::Vector2d* pts, int m, int* order, double* angle,
 bool friction_points(const StabilityProblem& p, const StabilitySettings& settings,
                      detail::StabilityBuffers& buf) {
   const int n = static_cast<int>(p.contacts.size());
-  if (settings.friction_model != FrictionModel::patch) {  // the default: read-only scan
+  // The patch and pressure models write their points on top of these: fresh for every contact.
+  const bool model_points = settings.friction_model == FrictionModel::patch ||
+                            settings.friction_model == FrictionModel::pressure;
+  if (!model_points) {  // the default: read-only scan
     bool explicit_point = false;
     for (const PointContact& c : p.contacts) explicit_point = explicit_point || c.friction_point_m;
     if (!explicit_point) return false;
@@ -971,18 +974,10 @@ bool friction_points(const StabilityProblem& p, const StabilitySettings& setting
 // Pressure model (FrictionModel::pressure): each patch member without its own friction_point_m
 // gets the friction point P + s (r - P), P the centre of the patch's normal forces in the
 // margin LP's optimum held in buf.x (its centroid when the patch carries none), s the patch
-// scale. `first`: also sets every other contact's friction point (explicit or none). Returns
-// the largest move of a centre since the previous call (infinity on the first). No allocation.
+// scale; the other contacts keep what friction_points set. Returns the largest move of a centre
+// since the previous call (infinity on the `first`). No allocation.
 double pressure_friction_points(const StabilityProblem& p, detail::StabilityBuffers& buf,
                                 bool first) {
-  const int n = static_cast<int>(p.contacts.size());
-  if (first) {
-    for (int i = 0; i < n; ++i) {
-      const PointContact& c = p.contacts[i];
-      buf.has_fric[i] = c.friction_point_m && *c.friction_point_m != c.position_m;
-      if (buf.has_fric[i]) buf.r_fric[i] = *c.friction_point_m - p.com_m;
-    }
-  }
   double shift = first ? std::numeric_limits<double>::infinity() : 0.0;
   for_each_patch(p, buf, [&](int m, const Eigen::Vector3d& c, double scale) {
     if (scale == 1.0) return;
