@@ -103,6 +103,23 @@ void PlacementCache::insert(const std::vector<double>& key, Entry entry) {
   entries_.emplace(key, std::move(entry));  // a concurrent equal computation: either is the same
 }
 
+std::optional<std::optional<ArmVector>> IkCache::find(const std::vector<double>& key) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = entries_.find(key);
+  if (it == entries_.end()) return std::nullopt;
+  return it->second;
+}
+
+void IkCache::insert(const std::vector<double>& key, const std::optional<ArmVector>& q) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  entries_.emplace(key, q);  // a concurrent equal computation: either is the same
+}
+
+std::size_t IkCache::size() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return entries_.size();
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -497,26 +514,47 @@ class Planner {
     return (T_world_tip.translation() - ch.T_pre[0].translation()).norm() > length_m + 1e-3;
   }
 
-  // The settings of the next IK call of stream `stream` (its seed from the per-change call
-  // counter); nullopt, with the counter advanced as if it had been solved and failed, for a
-  // target out of the arm's reach.
-  std::optional<IkSettings> next_ik(Arm arm, const Pose& T_world_tip, std::uint64_t stream,
-                                    bool allow_restarts) {
-    const std::uint64_t call = ik_calls_++;
+  // An IK call's key: stream, arm, target, start joints and the settings it depends on.
+  std::vector<double> ik_key(std::uint64_t stream, Arm arm, const Pose& T_world_tip,
+                             const ArmVector& seed_q) const {
+    std::vector<double> key{static_cast<double>(stream), static_cast<double>(arm),
+                            static_cast<double>(s_.motion.seed), static_cast<double>(s_.ik_attempts)};
+    append_pose(T_world_tip, key);
+    for (int j = 0; j < ArmChain::kDof; ++j) key.push_back(seed_q[j]);
+    return key;
+  }
+
+  // `solve(settings)` for an IK call of stream `stream` from seed_q, the per-change call counter
+  // advanced; nullopt, unsolved, for a target out of the arm's reach. A call with restarts takes
+  // its restart seed from its key (ik_key) and its result from the context's IkCache: these
+  // are the expensive calls, most of them failures that other changes ask for again. Without
+  // restarts the seed is not used.
+  std::optional<ArmVector> cached_ik(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
+                                     std::uint64_t stream, bool allow_restarts,
+                                     const std::function<std::optional<ArmVector>(const IkSettings&)>& solve) {
+    ++ik_calls_;
     if (out_of_reach(arm, T_world_tip)) return std::nullopt;
     IkSettings ik;
-    ik.seed = mix_seed(s_.motion.seed ^ stream, call);
     ik.max_restarts = allow_restarts ? s_.ik_attempts - 1 : 0;
-    return ik;
+    if (!allow_restarts) return solve(ik);
+    const std::vector<double> key = ik_key(stream, arm, T_world_tip, seed_q);
+    ik.seed = mix_seed(s_.motion.seed ^ stream, key_seed(key));
+    if (ctx_.ik_cache) {
+      if (const auto hit = ctx_.ik_cache->find(key)) return *hit;
+    }
+    std::optional<ArmVector> q = solve(ik);
+    if (ctx_.ik_cache) ctx_.ik_cache->insert(key, q);
+    return q;
   }
 
   std::optional<ArmVector> ik(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
                               bool allow_restarts) {
-    const std::optional<IkSettings> ik = next_ik(arm, T_world_tip, 0x1CEULL, allow_restarts);
-    if (!ik) return std::nullopt;
-    const IkResult r = solve_ik(chain(arm), T_world_tip, *ik, seed_q);
-    if (!r.solved()) return std::nullopt;
-    return r.q;
+    return cached_ik(arm, T_world_tip, seed_q, 0x1CEULL, allow_restarts,
+                     [&](const IkSettings& settings) -> std::optional<ArmVector> {
+                       const IkResult r = solve_ik(chain(arm), T_world_tip, settings, seed_q);
+                       if (!r.solved()) return std::nullopt;
+                       return r.q;
+                     });
   }
 
   // A straight Cartesian segment of the arm's tip from its pose at q_start to T_goal, as a
@@ -724,6 +762,10 @@ class Planner {
         for (int j = 0; j < ArmChain::kDof; ++j) seed[j] = std::clamp(seed[j] + noise(rng), ch.lower[j], ch.upper[j]);
       }
       const std::optional<ArmVector> q = ik(arm, T_world_tip, seed, attempt == 0);
+      // The first IK restarts from seeds over the whole joint space: when it finds nothing,
+      // the scattered seeds near seed_q (kept for joints that collide) almost never do (the
+      // stool at fine size: 44 of 26,066 such calls, for 7 more IK solves each).
+      if (!q && attempt == 0) break;
       if (!q || !path_free(arm, {*q}, opening_m, arm) || (accept && !accept(*q))) continue;
       for (const double d : {s_.approach_distance_m, 0.5 * s_.approach_distance_m}) {
         const auto back = backed_off_path(arm, *q, d);
@@ -1032,12 +1074,26 @@ class Planner {
     const auto drags = [&](const RobotContact& c) {
       return c.mu * c.max_normal_force_N > mu_support * (c.max_normal_force_N + weight_N);
     };
+    // A slide also needs the object's own path to hold with the contact (slide_path_holds),
+    // checked before any IK (the wave_cut task at fine size: most press slides failed there
+    // after their IK, 0.5-1 s each). It depends on the contact's site alone: both arms share it.
+    std::map<std::pair<int, int>, bool> path_holds;  // (kind, site) -> slide_path_holds
     const auto usable = [&](const RobotContact& c, bool& slide) {
       slide = false;
       if (c.kind == RobotContactKind::grasp && stable({}, {&c}, T_a) && stable({}, {&c}, T_b)) return true;
-      slide = can_slide && (c.kind == RobotContactKind::grasp || drags(c)) &&
-              stable(env_a, {&c}, T_a) && stable(env_b, {&c}, T_b);
-      return slide;
+      if (!can_slide || !(c.kind == RobotContactKind::grasp || drags(c)) ||
+          !stable(env_a, {&c}, T_a) || !stable(env_b, {&c}, T_b)) {
+        return false;
+      }
+      const std::pair<int, int> key{static_cast<int>(c.kind), c.site};
+      auto holds = path_holds.find(key);
+      if (holds == path_holds.end()) holds = path_holds.emplace(key, slide_path_holds(T_a, T_b, c)).first;
+      if (!holds->second) {
+        ++site_scan_.slide_path_unstable;
+        return false;
+      }
+      slide = true;
+      return true;
     };
     const auto q_of = [](const Candidate& c, int a) { return a == 0 ? c.q_left : c.q_right; };
     const auto grip_of = [](const Candidate& c, int a) { return a == 0 ? c.gripper_left_m : c.gripper_right_m; };
@@ -1214,6 +1270,7 @@ class Planner {
   // Counts of the last transfer_options() site-table scan, for the failure message.
   struct SiteScan {
     int scanned = 0, blocked = 0, unstable = 0, ik_tries = 0, ik_failed = 0;
+    int slide_path_unstable = 0;  ///< contacts (any pass) whose slide loses the object on the way
     bool slide_paths_blocked = false;  ///< slidable placements, every slide path in a structure
   };
   SiteScan site_scan_;
@@ -1221,7 +1278,8 @@ class Planner {
   std::string site_scan_text() const {
     return "site table: of " + std::to_string(site_scan_.scanned) + " (arm, site) choices, " +
            std::to_string(site_scan_.blocked) + " had fingers in a support, " +
-           std::to_string(site_scan_.unstable) + " did not hold it, " +
+           std::to_string(site_scan_.unstable) + " did not hold it (" +
+           std::to_string(site_scan_.slide_path_unstable) + " contacts lost it along the slide), " +
            std::to_string(site_scan_.ik_failed) + " of " + std::to_string(site_scan_.ik_tries) +
            " had no collision-free IK (or pre-contact pose) at both placements";
   }
@@ -1286,6 +1344,48 @@ class Planner {
     return false;
   }
 
+  // The object's own path of slide variant v from T_a to T_b with `contact` dragging it: out of
+  // the structures and stable under gravity (Eq. 2) at every 1 cm / 1 degree sample, the supports
+  // recomputed from geometry at each one. nullopt when it holds, else why not.
+  std::optional<Failure> slide_path_fails(const SlideVariant& v, const Pose& T_a, const Pose& T_b,
+                                          const RobotContact& contact) {
+    // Coarse to fine (the ends, the middle, the quarters, ...): a failing stretch shows early.
+    const int samples = v.samples(T_a, T_b);
+    int stride = 1;
+    while (2 * stride <= samples) stride *= 2;
+    std::vector<int> order{0};
+    for (; stride >= 1; stride /= 2) {
+      for (int k = stride; k <= samples; k += stride) {
+        if (k % (2 * stride) != 0 || 2 * stride > samples) order.push_back(k);
+      }
+    }
+    for (const int k : order) {
+      const double s = static_cast<double>(k) / samples;
+      const Pose T = v.at(T_a, T_b, s);
+      if (shapes_penetrate_environment(ctx_.object.boxes(), T, ctx_.environment, 1e-6)) {
+        return Failure{ConfigChangeStatus::motion_failed,
+                       std::string("the object enters a structure at ") + std::to_string(s) +
+                           " of the slide"};
+      }
+      if (!stable(environment_contacts_at(ctx_.object, ctx_.environment, T), {&contact}, T)) {
+        return Failure{ConfigChangeStatus::no_transfer_grasp,
+                       std::string("the object is not stable under gravity at ") +
+                           std::to_string(s) + " of the slide"};
+      }
+    }
+    return std::nullopt;
+  }
+
+  // Can `contact` slide the object from T_a to T_b along some slide variant (slide_path_fails)?
+  // The site table asks before its tip-path IK: the stability along the object's own path
+  // depends on the contact and the two placements alone.
+  bool slide_path_holds(const Pose& T_a, const Pose& T_b, const RobotContact& contact) {
+    for (const SlideVariant& v : slide_variants(T_a, T_b)) {
+      if (!slide_path_fails(v, T_a, T_b, contact)) return true;
+    }
+    return false;
+  }
+
   // The sliding transfer: the grasping arm drags the object along its support from the current
   // placement to `to`'s; the grasp and the supports the object has at each instant hold it.
   bool slide(TransferOption& o, const Candidate& to) {
@@ -1308,26 +1408,11 @@ class Planner {
     for (const SlideVariant& v : variants) {
       const auto T_object = [&](double s) { return v.at(T_a, T_b, s); };
       const std::string label = what + " (" + v.name + ")";
-      // Out of the structures and stable under gravity along the whole slide (1 cm / 1 degree
-      // samples), the supports recomputed from geometry at each sample: the object's own path,
-      // before any IK for the arm that drags it.
-      const int samples = v.samples(T_a, T_b);
-      bool stable_all = true;
-      for (int k = 0; k <= samples && stable_all; ++k) {
-        const double s = static_cast<double>(k) / samples;
-        const Pose T = T_object(s);
-        if (shapes_penetrate_environment(ctx_.object.boxes(), T, ctx_.environment, 1e-6)) {
-          note(ConfigChangeStatus::motion_failed,
-               label + ": the object enters a structure at " + std::to_string(s) + " of the slide");
-          stable_all = false;
-        } else if (!stable(environment_contacts_at(ctx_.object, ctx_.environment, T), {&o.contact}, T)) {
-          note(ConfigChangeStatus::no_transfer_grasp,
-               label + ": the object is not stable under gravity at " + std::to_string(s) +
-                   " of the slide");
-          stable_all = false;
-        }
+      // The object's own path first, before any IK for the arm that drags it.
+      if (const std::optional<Failure> path_failure = slide_path_fails(v, T_a, T_b, o.contact)) {
+        note(path_failure->status, label + ": " + path_failure->message);
+        continue;
       }
-      if (!stable_all) continue;
       const int pieces = slide_pieces(distance_m, angle_rad) * (v.direct ? 1 : 2);
       auto path = tip_path(arm, state_.q[ai], [&](double s) { return T_object(s) * T_object_tip; },
                            pieces, 0.025 * s_.straight_tolerance_m, true);  // within plan_check's 1e-4 m hold
@@ -1442,18 +1527,19 @@ class Planner {
   // frames (plan_check's match tolerance, 1e-6), so each arm's tip error must be far below it.
   std::optional<ArmVector> ik_tight(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
                                     bool allow_restarts) {
-    const std::optional<IkSettings> ik = next_ik(arm, T_world_tip, 0xD0A1ULL, allow_restarts);
-    if (!ik) return std::nullopt;
-    const IkResult coarse = solve_ik(chain(arm), T_world_tip, *ik, seed_q);
-    if (!coarse.solved()) return std::nullopt;
-    // Refined from the solution (no restarts: the same branch).
-    IkSettings fine = *ik;
-    fine.max_restarts = 0;
-    fine.position_tolerance_m = 1e-9;
-    fine.orientation_tolerance_rad = 1e-9;
-    const IkResult r = solve_ik(chain(arm), T_world_tip, fine, coarse.q);
-    if (!r.solved()) return std::nullopt;
-    return r.q;
+    return cached_ik(arm, T_world_tip, seed_q, 0xD0A1ULL, allow_restarts,
+                     [&](const IkSettings& settings) -> std::optional<ArmVector> {
+                       const IkResult coarse = solve_ik(chain(arm), T_world_tip, settings, seed_q);
+                       if (!coarse.solved()) return std::nullopt;
+                       // Refined from the solution (no restarts: the same branch).
+                       IkSettings fine = settings;
+                       fine.max_restarts = 0;
+                       fine.position_tolerance_m = 1e-9;
+                       fine.orientation_tolerance_rad = 1e-9;
+                       const IkResult r = solve_ik(chain(arm), T_world_tip, fine, coarse.q);
+                       if (!r.solved()) return std::nullopt;
+                       return r.q;
+                     });
   }
 
   // Grasp-site pairs (left, right) that hold the object alone with both grasps at both
@@ -1885,7 +1971,10 @@ class Planner {
                     : ", and no grasp or press with IK at both placements slides it (stable with "
                       "the supports at both ends, fingers clear of them)") +
                " (" + site_scan_text() + "); " + dual.message);
-      failure_->status = dual.status;
+      // A slide that loses the object on the way fails for the two placements alone, as it did
+      // when slide() found it (after the contact's IK).
+      failure_->status = site_scan_.slide_path_unstable > 0 ? ConfigChangeStatus::no_transfer_grasp
+                                                            : dual.status;
       return false;
     }
     const State saved_state = state_;

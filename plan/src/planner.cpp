@@ -452,6 +452,8 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
                               sampled.sites, sampled.settings.gripper,
                               &q0.T_world_object};
   context.placement_cache = &placement_cache;
+  IkCache ik_cache;  // restarting IK results shared by the changes
+  context.ik_cache = &ik_cache;
   const MotionStageInputs motion_inputs{
       context, sampled.candidates, q0, options.manipulation, options.threads, motion_clock};
   std::map<std::pair<int, int>, ChangeRecord> memo;   // the changes the sequences asked for

@@ -265,6 +265,24 @@ ManipulationSettings test_settings() {
   return s;
 }
 
+// Two results of one change are the same, step for step.
+void expect_same_change(const ConfigChangeResult& a, const ConfigChangeResult& b,
+                        const std::string& what) {
+  ASSERT_EQ(to_string(a.status), std::string(to_string(b.status))) << what;
+  EXPECT_EQ(a.message, b.message) << what;
+  EXPECT_EQ(a.motions, b.motions) << what;
+  EXPECT_EQ(a.stability_solves, b.stability_solves) << what;
+  ASSERT_EQ(a.steps.size(), b.steps.size()) << what;
+  for (std::size_t k = 0; k < a.steps.size(); ++k) {
+    ASSERT_EQ(a.steps[k].points.size(), b.steps[k].points.size()) << what << ", step " << k;
+    for (std::size_t n = 0; n < a.steps[k].points.size(); ++n) {
+      EXPECT_EQ(a.steps[k].points[n].q_left, b.steps[k].points[n].q_left) << what;
+      EXPECT_EQ(a.steps[k].points[n].q_right, b.steps[k].points[n].q_right) << what;
+      EXPECT_EQ(a.steps[k].points[n].t_s, b.steps[k].points[n].t_s) << what;
+    }
+  }
+}
+
 class ManipulationTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ManipulationTest, SamePlacementDifferentContacts) {
@@ -372,20 +390,7 @@ TEST_P(ManipulationTest, DeterministicForTheSeed) {
     if (a.status == ConfigChangeStatus::planned) break;
   }
   ASSERT_EQ(a.status, ConfigChangeStatus::planned) << a.message;
-  const ConfigChangeResult b = plan_configuration_change(context_of(d), *from, *to, s);
-  ASSERT_EQ(a.status, b.status);
-  EXPECT_EQ(a.motions, b.motions);
-  EXPECT_EQ(a.stability_solves, b.stability_solves);
-  EXPECT_EQ(a.message, b.message);
-  ASSERT_EQ(a.steps.size(), b.steps.size());
-  for (std::size_t k = 0; k < a.steps.size(); ++k) {
-    ASSERT_EQ(a.steps[k].points.size(), b.steps[k].points.size()) << k;
-    for (std::size_t i = 0; i < a.steps[k].points.size(); ++i) {
-      EXPECT_EQ(a.steps[k].points[i].q_left, b.steps[k].points[i].q_left);
-      EXPECT_EQ(a.steps[k].points[i].q_right, b.steps[k].points[i].q_right);
-      EXPECT_EQ(a.steps[k].points[i].t_s, b.steps[k].points[i].t_s);
-    }
-  }
+  expect_same_change(a, plan_configuration_change(context_of(d), *from, *to, s), "repeat");
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, ManipulationTest, ::testing::Values("stool", "rectangle_cut"));
@@ -417,22 +422,62 @@ TEST(ManipulationRoutes, ABorrowedThreadGivesTheSameChange) {
     lent.spare_threads = &spare;
     const ConfigChangeResult b = plan_configuration_change(lent, from, to, test_settings());
     EXPECT_EQ(spare.load(), 1) << i << " -> " << j;
-    ASSERT_EQ(to_string(a.status), std::string(to_string(b.status))) << i << " -> " << j;
-    EXPECT_EQ(a.message, b.message);
-    EXPECT_EQ(a.motions, b.motions);
-    EXPECT_EQ(a.stability_solves, b.stability_solves);
-    ASSERT_EQ(a.steps.size(), b.steps.size());
-    for (std::size_t k = 0; k < a.steps.size(); ++k) {
-      ASSERT_EQ(a.steps[k].points.size(), b.steps[k].points.size()) << k;
-      for (std::size_t n = 0; n < a.steps[k].points.size(); ++n) {
-        EXPECT_EQ(a.steps[k].points[n].q_left, b.steps[k].points[n].q_left);
-        EXPECT_EQ(a.steps[k].points[n].q_right, b.steps[k].points[n].q_right);
-        EXPECT_EQ(a.steps[k].points[n].t_s, b.steps[k].points[n].t_s);
-      }
-    }
+    expect_same_change(a, b, std::to_string(i) + " -> " + std::to_string(j));
     if (with_routes >= 2) break;
   }
   EXPECT_GE(with_routes, 1) << "no change of " << pairs.size() << " pairs went through several routes";
+}
+
+// Changes sharing an IkCache (as plan_task's do) give the results they give alone: a
+// restarting IK call takes its seed from its target and start joints, so an entry another
+// change made is the one this change would compute. Transfers between placements, in both
+// directions, so that the second of each pair meets the first one's targets; the cache is used.
+TEST(ManipulationIkCache, ChangesSharingTheCacheGiveTheirResultsAlone) {
+  const SceneData& d = scene_data("stool");
+  const auto pairs = pairs_where(d, 5, 3, [](const Candidate& a, const Candidate& b) {
+    return !same_placement(a, b);
+  });
+  ASSERT_FALSE(pairs.empty());
+  IkCache cache;
+  ManipulationContext shared = context_of(d);
+  shared.ik_cache = &cache;
+  for (const auto& [i, j] : pairs) {
+    for (const auto& [f, t] : {std::pair<int, int>{i, j}, std::pair<int, int>{j, i}}) {
+      const Candidate& from = d.sampled.candidates[static_cast<std::size_t>(f)];
+      const Candidate& to = d.sampled.candidates[static_cast<std::size_t>(t)];
+      const std::string what = std::to_string(f) + " -> " + std::to_string(t);
+      const ConfigChangeResult alone = plan_configuration_change(context_of(d), from, to, test_settings());
+      expect_same_change(alone, plan_configuration_change(shared, from, to, test_settings()),
+                         what + " (shared cache)");
+      expect_same_change(alone, plan_configuration_change(shared, from, to, test_settings()),
+                         what + " (its own entries)");
+    }
+  }
+  EXPECT_GT(cache.size(), 0u);
+}
+
+// A slide whose contact loses the object on the way (unstable under gravity at some sample of
+// the object's path) is turned down before any IK, and the change fails for its placements
+// (no_transfer_grasp, which removes every link between them) when nothing else moves it.
+TEST(ManipulationSlide, ContactLosingTheObjectOnTheWayIsTurnedDown) {
+  const SceneData& d = scene_data("wave_cut");
+  const auto pairs = pairs_where(d, 7, 6, [](const Candidate& a, const Candidate& b) {
+    return !same_placement(a, b) && slidable(a, b);
+  });
+  int lost = 0;
+  for (const auto& [i, j] : pairs) {
+    const ConfigChangeResult r =
+        plan_configuration_change(context_of(d), d.sampled.candidates[static_cast<std::size_t>(i)],
+                                  d.sampled.candidates[static_cast<std::size_t>(j)], test_settings());
+    const std::size_t at = r.message.find(" contacts lost it along the slide)");
+    if (at == std::string::npos || r.message.compare(0, 10, "transfer: ") != 0) continue;
+    const std::size_t open = r.message.rfind('(', at);
+    if (std::stoi(r.message.substr(open + 1, at - open - 1)) == 0) continue;
+    EXPECT_EQ(std::string(to_string(r.status)), "no_transfer_grasp") << i << " -> " << j << ": " << r.message;
+    ++lost;
+    break;
+  }
+  EXPECT_EQ(lost, 1) << "no change of " << pairs.size() << " slidable pairs lost the object along a slide";
 }
 
 // A box over the target placement (from just above the object to 0.4 m higher, 0.3 m around

@@ -84,11 +84,13 @@
 //    midpoints where the joint interpolation strays by > straight_tolerance_m or 1 degree),
 //    checked by check_arm_path (1 cm / 1 degree, intended touches as kTouch), timed by
 //    time_arm_path at straight_velocity_scale. Gripper changes take |delta| / gripper_speed_mps.
-//  - Seeds: each motion and IK call derives its seed from motion.seed and a call counter
-//    (an IK target farther than the arm's chain length is not solved, its count still taken).
+//  - Seeds: each motion derives its seed from motion.seed and a call counter, as do the
+//    scattered start joints of a contact's IK (an IK target farther than the arm's chain length
+//    is not solved, its count still taken); an IK call with random restarts derives its seed
+//    from motion.seed, its target and its start joints (IkCache).
 //
-// Thread-safety: the context is only read (its spare_threads counter and placement_cache are
-// thread-safe); calls may run in parallel threads.
+// Thread-safety: the context is only read (its spare_threads counter, placement_cache and
+// ik_cache are thread-safe); calls may run in parallel threads.
 
 #include <atomic>
 #include <cstdint>
@@ -200,6 +202,25 @@ class PlacementCache {
   std::map<std::vector<double>, Entry> entries_;
 };
 
+/// Results of the restarting IK calls of configuration changes (an arm's joints for a tip pose
+/// from a start q, or none), keyed by arm, target, start joints and settings. Such a call's
+/// restart seeds come from its key, not from the change, so its result is the same in every
+/// change that asks: most of these calls fail (random restarts over the whole joint space find
+/// nothing) and the same targets come back in many changes. Shared like PlacementCache;
+/// thread-safe. The results are the same with or without it.
+class IkCache {
+ public:
+  /// The result for `key` (no value inside: the IK found no joints), if computed.
+  [[nodiscard]] std::optional<std::optional<ArmVector>> find(const std::vector<double>& key) const;
+  void insert(const std::vector<double>& key, const std::optional<ArmVector>& q);
+  /// The number of results held.
+  [[nodiscard]] std::size_t size() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::vector<double>, std::optional<ArmVector>> entries_;
+};
+
 /// What a configuration change reads; everything outlives the calls.
 struct ManipulationContext {
   const RobotModel& robot;
@@ -219,6 +240,8 @@ struct ManipulationContext {
   std::atomic<int>* spare_threads = nullptr;
   /// Placement-only sub-results shared by the changes (see PlacementCache), or nullptr.
   PlacementCache* placement_cache = nullptr;
+  /// Restarting IK results shared by the changes (see IkCache), or nullptr.
+  IkCache* ik_cache = nullptr;
 };
 
 enum class ConfigChangeStatus {
