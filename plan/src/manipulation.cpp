@@ -1074,26 +1074,24 @@ class Planner {
     const auto drags = [&](const RobotContact& c) {
       return c.mu * c.max_normal_force_N > mu_support * (c.max_normal_force_N + weight_N);
     };
-    // A slide also needs the object's own path to hold with the contact (slide_path_holds),
-    // checked before any IK (the wave_cut task at fine size: most press slides failed there
-    // after their IK, 0.5-1 s each). It depends on the contact's site alone: both arms share it.
-    std::map<std::pair<int, int>, bool> path_holds;  // (kind, site) -> slide_path_holds
     const auto usable = [&](const RobotContact& c, bool& slide) {
       slide = false;
       if (c.kind == RobotContactKind::grasp && stable({}, {&c}, T_a) && stable({}, {&c}, T_b)) return true;
-      if (!can_slide || !(c.kind == RobotContactKind::grasp || drags(c)) ||
-          !stable(env_a, {&c}, T_a) || !stable(env_b, {&c}, T_b)) {
-        return false;
-      }
+      slide = can_slide && (c.kind == RobotContactKind::grasp || drags(c)) &&
+              stable(env_a, {&c}, T_a) && stable(env_b, {&c}, T_b);
+      return slide;
+    };
+    // A slide also needs the object's own path to hold with the contact (slide_path_holds),
+    // checked last before any IK (the wave_cut task at fine size: most press slides failed
+    // there after their IK, 0.5-1 s each). It depends on the contact's site alone: both arms
+    // share it.
+    std::map<std::pair<int, int>, bool> path_holds;  // (kind, site) -> slide_path_holds
+    const auto path_holds_for = [&](const RobotContact& c) {
       const std::pair<int, int> key{static_cast<int>(c.kind), c.site};
       auto holds = path_holds.find(key);
       if (holds == path_holds.end()) holds = path_holds.emplace(key, slide_path_holds(T_a, T_b, c)).first;
-      if (!holds->second) {
-        ++site_scan_.slide_path_unstable;
-        return false;
-      }
-      slide = true;
-      return true;
+      if (!holds->second) ++site_scan_.slide_path_unstable;
+      return holds->second;
     };
     const auto q_of = [](const Candidate& c, int a) { return a == 0 ? c.q_left : c.q_right; };
     const auto grip_of = [](const Candidate& c, int a) { return a == 0 ? c.gripper_left_m : c.gripper_right_m; };
@@ -1163,7 +1161,7 @@ class Planner {
         } else {
           continue;
         }
-        if (usable(o.contact, o.slide)) add(std::move(o));
+        if (usable(o.contact, o.slide) && (!o.slide || path_holds_for(o.contact))) add(std::move(o));
       }
     }
     // 4. The site table: grasp sites (and, for a slide, press sites on an upward face) with IK
@@ -1219,6 +1217,10 @@ class Planner {
         for (int k = 1; k < 10 && !blocked; ++k) blocked = blocked_at(interpolate(T_a, T_b, 0.1 * k));
         if (blocked) {
           ++site_scan_.blocked;
+          continue;
+        }
+        if (!path_holds_for(contact)) {
+          ++site_scan_.unstable;
           continue;
         }
       }
