@@ -1090,7 +1090,7 @@ class Planner {
       const std::pair<int, int> key{static_cast<int>(c.kind), c.site};
       auto holds = path_holds.find(key);
       if (holds == path_holds.end()) holds = path_holds.emplace(key, slide_path_holds(T_a, T_b, c)).first;
-      if (!holds->second) ++site_scan_.slide_path_unstable;
+      if (!holds->second) site_scan_.slide_path_lost = true;
       return holds->second;
     };
     const auto q_of = [](const Candidate& c, int a) { return a == 0 ? c.q_left : c.q_right; };
@@ -1221,6 +1221,7 @@ class Planner {
         }
         if (!path_holds_for(contact)) {
           ++site_scan_.unstable;
+          ++site_scan_.slide_path_unstable;
           continue;
         }
       }
@@ -1272,7 +1273,8 @@ class Planner {
   // Counts of the last transfer_options() site-table scan, for the failure message.
   struct SiteScan {
     int scanned = 0, blocked = 0, unstable = 0, ik_tries = 0, ik_failed = 0;
-    int slide_path_unstable = 0;  ///< contacts (any pass) whose slide loses the object on the way
+    int slide_path_unstable = 0;  ///< of `unstable`: the slide loses the object on the way
+    bool slide_path_lost = false;  ///< some contact's slide (site table or not) loses it
     bool slide_paths_blocked = false;  ///< slidable placements, every slide path in a structure
   };
   SiteScan site_scan_;
@@ -1281,7 +1283,7 @@ class Planner {
     return "site table: of " + std::to_string(site_scan_.scanned) + " (arm, site) choices, " +
            std::to_string(site_scan_.blocked) + " had fingers in a support, " +
            std::to_string(site_scan_.unstable) + " did not hold it (" +
-           std::to_string(site_scan_.slide_path_unstable) + " contacts lost it along the slide), " +
+           std::to_string(site_scan_.slide_path_unstable) + " of them lost it along the slide), " +
            std::to_string(site_scan_.ik_failed) + " of " + std::to_string(site_scan_.ik_tries) +
            " had no collision-free IK (or pre-contact pose) at both placements";
   }
@@ -1975,8 +1977,7 @@ class Planner {
                " (" + site_scan_text() + "); " + dual.message);
       // A slide that loses the object on the way fails for the two placements alone, as it did
       // when slide() found it (after the contact's IK).
-      failure_->status = site_scan_.slide_path_unstable > 0 ? ConfigChangeStatus::no_transfer_grasp
-                                                            : dual.status;
+      failure_->status = site_scan_.slide_path_lost ? ConfigChangeStatus::no_transfer_grasp : dual.status;
       return false;
     }
     const State saved_state = state_;

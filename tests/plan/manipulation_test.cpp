@@ -469,7 +469,7 @@ TEST(ManipulationSlide, ContactLosingTheObjectOnTheWayIsTurnedDown) {
     const ConfigChangeResult r =
         plan_configuration_change(context_of(d), d.sampled.candidates[static_cast<std::size_t>(i)],
                                   d.sampled.candidates[static_cast<std::size_t>(j)], test_settings());
-    const std::size_t at = r.message.find(" contacts lost it along the slide)");
+    const std::size_t at = r.message.find(" of them lost it along the slide)");
     if (at == std::string::npos || r.message.compare(0, 10, "transfer: ") != 0) continue;
     const std::size_t open = r.message.rfind('(', at);
     if (std::stoi(r.message.substr(open + 1, at - open - 1)) == 0) continue;
