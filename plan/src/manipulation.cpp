@@ -298,7 +298,12 @@ class Planner {
     Eigen::VectorXd q = robot_q();
     set_arm_joint_values(chain(Arm::left), s_.park_left, q);
     set_arm_joint_values(chain(Arm::right), s_.park_right, q);
-    forward_kinematics(ctx_.robot, rest_check_->kinematics, q);
+    // The parked robot is the same from call to call (a slide path's pose checks: millions on
+    // wave_cut) unless a gripper opening changed: its kinematics are kept until then.
+    if (rest_check_->q_robot.size() != q.size() || rest_check_->q_robot != q) {
+      forward_kinematics(ctx_.robot, rest_check_->kinematics, q);
+      rest_check_->q_robot = q;
+    }
     scene_body_poses(ctx_.collision, rest_check_->kinematics, T, rest_check_->poses);
     return !in_collision(ctx_.collision, rest_check_->collision, rest_check_->poses, resting_).colliding;
   }
@@ -367,10 +372,17 @@ class Planner {
       return std::sqrt(dp * dp + dr * dr);
     };
     std::vector<EnvironmentContact> env;
+    // clear_on_support and resting alone (near the ends: on the supports only), the robot test
+    // last: most poses the path search tries fail at the rest (wave_cut, fine: 461 k of 800 k
+    // against 22 k that hit the parked robot).
     const auto valid = [&](const Pose& T) {
-      if (!clear_on_support(T, env)) return false;
-      return scaled_distance(T, T_a) < s_.slide_end_zone_m || scaled_distance(T, T_b) < s_.slide_end_zone_m ||
-             stable(env, {}, T);
+      env = environment_contacts_at(ctx_.object, ctx_.environment, T);
+      if (env.empty() || shapes_penetrate_environment(ctx_.object.boxes(), T, ctx_.environment, 1e-6)) {
+        return false;
+      }
+      const bool near_end = scaled_distance(T, T_a) < s_.slide_end_zone_m ||
+                            scaled_distance(T, T_b) < s_.slide_end_zone_m;
+      return (near_end || stable(env, {}, T)) && clear_of_robot(T);
     };
     SlidePathSettings ps = s_.slide_path;
     ps.seed = mix_seed(seed, 0x511DEULL + static_cast<std::uint64_t>(extra));
@@ -2069,6 +2081,7 @@ class Planner {
     KinematicsWorkspace kinematics;
     CollisionWorkspace collision;
     std::vector<Pose> poses;
+    Eigen::VectorXd q_robot;  ///< the robot q `kinematics` holds (empty: none yet)
   };
   std::optional<RestCheck> rest_check_;
   std::array<std::vector<int>, 2> hands_;
