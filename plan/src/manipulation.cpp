@@ -279,18 +279,17 @@ class Planner {
                                         T_world_object * T_object_gripper, ctx_.environment, 1e-6);
   }
 
-  // Does the object at T touch a support (its contacts into `env`) without entering a structure,
-  // clear of the robot with both arms parked?
-  bool clear_on_support(const Pose& T, std::vector<EnvironmentContact>& env) {
+  // Does the object at T touch a support (its contacts into `env`) without entering a structure?
+  bool on_support(const Pose& T, std::vector<EnvironmentContact>& env) const {
     env = environment_contacts_at(ctx_.object, ctx_.environment, T);
-    return !env.empty() && !shapes_penetrate_environment(ctx_.object.boxes(), T, ctx_.environment, 1e-6) &&
-           clear_of_robot(T);
+    return !env.empty() && !shapes_penetrate_environment(ctx_.object.boxes(), T, ctx_.environment, 1e-6);
   }
 
-  // ...and does it rest there alone (Eq. 2, gravity): a rest placement to slide through?
+  // ...and, clear of the robot with both arms parked, does it rest there alone (Eq. 2,
+  // gravity): a rest placement to slide through?
   bool rests_alone(const Pose& T) {
     std::vector<EnvironmentContact> env;
-    return clear_on_support(T, env) && stable(env, {}, T);
+    return on_support(T, env) && clear_of_robot(T) && stable(env, {}, T);
   }
 
   bool clear_of_robot(const Pose& T) {
@@ -372,14 +371,11 @@ class Planner {
       return std::sqrt(dp * dp + dr * dr);
     };
     std::vector<EnvironmentContact> env;
-    // clear_on_support and resting alone (near the ends: on the supports only), the robot test
-    // last: most poses the path search tries fail at the rest (wave_cut, fine: 461 k of 800 k
-    // against 22 k that hit the parked robot).
+    // rests_alone (near the ends: on the supports only), the robot test last: most poses the
+    // path search tries fail at the rest (wave_cut, fine: 461 k of 800 k against 22 k that hit
+    // the parked robot).
     const auto valid = [&](const Pose& T) {
-      env = environment_contacts_at(ctx_.object, ctx_.environment, T);
-      if (env.empty() || shapes_penetrate_environment(ctx_.object.boxes(), T, ctx_.environment, 1e-6)) {
-        return false;
-      }
+      if (!on_support(T, env)) return false;
       const bool near_end = scaled_distance(T, T_a) < s_.slide_end_zone_m ||
                             scaled_distance(T, T_b) < s_.slide_end_zone_m;
       return (near_end || stable(env, {}, T)) && clear_of_robot(T);
@@ -541,9 +537,11 @@ class Planner {
   // its restart seed from its key (ik_key) and its result from the context's IkCache: these
   // are the expensive calls, most of them failures that other changes ask for again. Without
   // restarts the seed is not used.
+  // (`solve` is a template parameter: this is on every IK call's path, hundreds of thousands per
+  // plan.)
+  template <typename Solve>
   std::optional<ArmVector> cached_ik(Arm arm, const Pose& T_world_tip, const ArmVector& seed_q,
-                                     std::uint64_t stream, bool allow_restarts,
-                                     const std::function<std::optional<ArmVector>(const IkSettings&)>& solve) {
+                                     std::uint64_t stream, bool allow_restarts, const Solve& solve) {
     ++ik_calls_;
     if (out_of_reach(arm, T_world_tip)) return std::nullopt;
     IkSettings ik;
