@@ -269,7 +269,9 @@ class Planner {
     build_stability_problem(profile, ctx_.object.faces(), mass, Wrench{}, Pose::Identity(),
                             problem_);
     ++result_.stability_solves;
-    return check_stability(problem_, s_.stability, stability_ws_).stable();
+    StabilityQuery verdict;
+    verdict.want_residual = false;  // a level rest is decided without a solve
+    return check_stability(problem_, s_.stability, stability_ws_, verdict).stable();
   }
 
   // Does a gripper at the site frame T_object_gripper, jaws at opening_m, enter a support with

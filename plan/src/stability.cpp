@@ -96,6 +96,9 @@ struct StabilityBuffers {
   std::vector<Eigen::Vector2d> patch_uv;
   std::vector<double> patch_angle;
   std::vector<int> patch_order;
+  // Level rest (StabilityQuery::want_residual): contact points in the plane, their convex hull.
+  std::vector<Eigen::Vector2d> level_uv;
+  std::vector<Eigen::Vector2d> level_hull;
   // Twist model: per contact, the first of its patch's two twist rows (-1: none), its arm
   // r - c from the patch centroid and its reach s |r - c| (the bound's weight on its N).
   std::vector<int> twist_row;
@@ -147,6 +150,8 @@ struct StabilityBuffers {
     patch_uv.assign(contacts, Eigen::Vector2d::Zero());
     patch_angle.assign(contacts, 0.0);
     patch_order.assign(contacts, 0);
+    level_uv.assign(contacts, Eigen::Vector2d::Zero());
+    level_hull.assign(2 * contacts + 1, Eigen::Vector2d::Zero());
     twist_row.assign(contacts, -1);
     twist_arm.assign(contacts, Eigen::Vector3d::Zero());
     twist_reach.assign(contacts, 0.0);
@@ -247,6 +252,66 @@ bool problem_is_finite(const StabilityProblem& p) {
     if (c.friction_point_m && !finite(*c.friction_point_m)) return false;
   }
   return true;
+}
+
+// A level rest decided from the COM's projection and the contacts' convex hull
+// (StabilityQuery::want_residual): +1 stable, -1 unstable, 0 not a level rest or too close to
+// the hull's boundary to tell (the solver decides). No allocation (workspace buffers).
+int level_rest_verdict(const StabilityProblem& p, detail::StabilityBuffers& buf) {
+  const int n = static_cast<int>(p.contacts.size());
+  const double g = p.gravity_mps2.stableNorm();
+  if (n < 3 || !(p.mass_kg > 0.0) || !(g > 0.0) || !p.wrench_at_point.force_N.isZero(0.0) ||
+      !p.wrench_at_point.torque_Nm.isZero(0.0))
+    return 0;
+  const Eigen::Vector3d up = -p.gravity_mps2 / g;
+  double length = 0.0;
+  for (const PointContact& c : p.contacts) length = std::max(length, (c.position_m - p.com_m).stableNorm());
+  if (!(length > 1e-12)) return 0;
+  const Eigen::Vector3d e1 = up.unitOrthogonal();
+  const Eigen::Vector3d e2 = up.cross(e1);
+  const double height = p.contacts[0].position_m.dot(up);
+  for (int i = 0; i < n; ++i) {
+    const PointContact& c = p.contacts[i];
+    if (c.max_normal_force_N || c.normal.stableNormalized().dot(up) < 1.0 - 1e-12 ||
+        std::abs(c.position_m.dot(up) - height) > 1e-9 * length)
+      return 0;
+    const Eigen::Vector3d r = c.position_m - p.com_m;
+    buf.level_uv[i] = Eigen::Vector2d(r.dot(e1), r.dot(e2));  // the COM at the origin
+  }
+  // Convex hull, counter-clockwise (monotone chain; collinear points dropped).
+  const auto first = buf.level_uv.begin();
+  std::sort(first, first + n, [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  const auto turn = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d>& hull = buf.level_hull;
+  int m = 0;
+  for (int i = 0; i < n; ++i) {  // lower chain
+    while (m >= 2 && turn(hull[m - 2], hull[m - 1], buf.level_uv[i]) <= 0.0) --m;
+    hull[m++] = buf.level_uv[i];
+  }
+  for (int i = n - 2, lower = m + 1; i >= 0; --i) {  // upper chain
+    while (m >= lower && turn(hull[m - 2], hull[m - 1], buf.level_uv[i]) <= 0.0) --m;
+    hull[m++] = buf.level_uv[i];
+  }
+  --m;  // the last point repeats the first
+  if (m < 3) return 0;  // collinear: resting on an edge, the solver's case
+  // Signed distance of the COM (origin) from each edge, positive inside. Beyond one edge's line
+  // by more than eps is beyond the hull by more than eps.
+  const double eps = 1e-6 * length;
+  double inside = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < m; ++i) {
+    const Eigen::Vector2d& a = hull[i];
+    const Eigen::Vector2d& b = hull[i + 1];
+    const double edge = (b - a).norm();
+    if (!(edge > 0.0)) continue;
+    const double d = turn(a, b, Eigen::Vector2d::Zero()) / edge;
+    if (d < -eps) return -1;
+    inside = std::min(inside, d);
+  }
+  return inside > eps ? 1 : 0;
 }
 
 void validate(const StabilityProblem& p, const StabilitySettings& s) {
@@ -1030,6 +1095,14 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
   const int n = static_cast<int>(problem.contacts.size());
   workspace.reserve(n, k);
   detail::StabilityBuffers& buf = workspace.buffers();
+  if (!query.want_residual && !query.want_forces && !query.want_margin && !query.want_margin_forces &&
+      !query.want_interior_forces) {
+    if (const int level = level_rest_verdict(problem, buf); level != 0) {
+      result.status = level > 0 ? StabilityStatus::stable : StabilityStatus::unstable;
+      result.residual_N = level > 0 ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+      return result;
+    }
+  }
   if (buf.trig_k != k) {
     for (int j = 0; j <= k; ++j) {
       buf.cos_t[j] = std::cos(2.0 * kPi * (j % k) / k);

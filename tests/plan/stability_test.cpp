@@ -1264,5 +1264,89 @@ TEST(StabilityPressureModel, WithoutPatchesTwistAndPressureAreTheCornerModel) {
   EXPECT_EQ(margin_of(square.p, pressure_settings()), std::numeric_limits<double>::infinity());
 }
 
+// A level rest (StabilityQuery::want_residual = false): the COM's projection in the contacts'
+// convex hull. Random rests in random frames, the COM anywhere from deep inside to far outside
+// and onto the hull's edges: the verdict without a solve is the solver's every time.
+TEST(StabilityLevelRest, VerdictWithoutASolveIsTheSolvers) {
+  std::mt19937_64 rng(20261224);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  StabilityWorkspace ws;
+  StabilityQuery no_residual;
+  no_residual.want_residual = false;
+  int decided_stable = 0, decided_unstable = 0, by_solver = 0;
+  for (int trial = 0; trial < 10000; ++trial) {
+    const Eigen::Vector3d up = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+    const Eigen::Vector3d e1 = up.unitOrthogonal(), e2 = up.cross(e1);
+    const Eigen::Vector3d origin(u(rng), u(rng), u(rng));
+    StabilityProblem p;
+    p.mass_kg = 0.1 + 5.0 * (u(rng) + 1.0);
+    p.gravity_mps2 = -kG * up;
+    const int n = 3 + static_cast<int>(rng() % 14);
+    for (int i = 0; i < n; ++i)
+      p.contacts.push_back(contact(origin + 0.3 * (u(rng) * e1 + u(rng) * e2), up, 0.5 * (u(rng) + 1.0)));
+    // The COM above a random point, an edge's point or a contact (on or near the boundary).
+    const PointContact& a = p.contacts[rng() % n];
+    const PointContact& b = p.contacts[rng() % n];
+    Eigen::Vector3d foot = origin + 0.4 * (u(rng) * e1 + u(rng) * e2);
+    if (trial % 3 == 1) foot = a.position_m + 0.5 * (u(rng) + 1.0) * (b.position_m - a.position_m);
+    if (trial % 3 == 2) foot = a.position_m + 1e-7 * (u(rng) * e1 + u(rng) * e2);
+    p.com_m = foot + 0.3 * (u(rng) + 1.0) * up;
+    const StabilityResult solved = check_stability(p, {}, ws);
+    const StabilityResult r = check_stability(p, {}, ws, no_residual);
+    ASSERT_NE(solved.status, StabilityStatus::numerical_failure) << trial;
+    ASSERT_EQ(r.status, solved.status) << "trial " << trial;
+    if (std::isnan(r.residual_N)) {
+      EXPECT_FALSE(r.stable());
+      ++decided_unstable;
+    } else if (r.residual_N == 0.0 && solved.residual_N != 0.0) {
+      ++decided_stable;
+    } else {
+      EXPECT_EQ(r.residual_N, solved.residual_N) << trial;  // the solver decided
+      ++by_solver;
+    }
+  }
+  // Each way of deciding happens (the counts are fixed by the seed).
+  EXPECT_GT(decided_stable, 1000);
+  EXPECT_GT(decided_unstable, 1000);
+  EXPECT_GT(by_solver, 100);
+}
+
+TEST(StabilityLevelRest, AnythingElseIsSolved) {
+  StabilityQuery no_residual;
+  no_residual.want_residual = false;
+  const auto same = [&](const StabilityProblem& p, const StabilitySettings& settings = {}) {
+    const StabilityResult solved = check_stability(p, settings);
+    const StabilityResult r = check_stability(p, settings, no_residual);
+    EXPECT_EQ(r.status, solved.status);
+    EXPECT_EQ(r.residual_N, solved.residual_N);  // bit for bit: the same solve
+  };
+  // The COM beyond the footprint, level: decided without a solve (the baseline).
+  StabilityProblem off = box_on_table(2.0, 0.5);
+  off.com_m.x() = 0.15;
+  EXPECT_FALSE(check_stability(off, {}, no_residual).stable());
+  EXPECT_TRUE(std::isnan(check_stability(off, {}, no_residual).residual_N));
+  // ...but an operation, a bounded contact, a tilted normal, a step in height, or forces asked
+  // for: solved.
+  StabilityProblem pushed = off;
+  pushed.wrench_at_point.force_N = {0.0, 0.0, -1.0};
+  same(pushed);
+  StabilityProblem bounded = off;
+  bounded.contacts[0].max_normal_force_N = 100.0;
+  same(bounded);
+  StabilityProblem tilted = off;
+  tilted.contacts[1].normal = Eigen::Vector3d(0.01, 0.0, 1.0).normalized();
+  same(tilted);
+  StabilityProblem stepped = off;
+  stepped.contacts[2].position_m.z() = 0.01;
+  same(stepped);
+  // A box leaning on a wall: the wall's friction holds what the floor alone cannot.
+  StabilityProblem leaning = off;
+  leaning.contacts.push_back(contact({0.2, 0.0, 0.1}, {-1, 0, 0}, 0.5));
+  same(leaning);
+  StabilityQuery forces = no_residual;
+  forces.want_forces = true;
+  EXPECT_FALSE(std::isnan(check_stability(off, {}, forces).residual_N));
+}
+
 }  // namespace
 }  // namespace holdfast

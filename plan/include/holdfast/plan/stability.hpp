@@ -90,6 +90,15 @@ struct StabilityQuery {
   /// A most-interior distribution at s = 1 (StabilityResult::interior_forces): the solution of
   /// max t s.t. (2b), every pyramid generator weight >= t and every bound's slack >= t.
   bool want_interior_forces = false;
+  /// false: the verdict may come without the solve behind it (residual_N 0 when stable, NaN
+  /// when unstable). That lets a level rest be decided geometrically: gravity alone, no
+  /// operation wrench, every contact unbounded and pushing straight up from one plane (a box
+  /// on level supports). Eq. 2b then holds iff the COM's projection on that plane lies in the
+  /// convex hull of the contact points: friction forces at one height sum to zero and make no
+  /// tipping moment, so only the normal forces balance the weight. Within 1e-6 L of the hull's
+  /// boundary (L the largest COM-to-contact distance) the solver still decides, so the
+  /// verdicts are the solver's (tested). Only with nothing else asked for.
+  bool want_residual = true;
 };
 
 struct StabilityResult {
@@ -119,7 +128,8 @@ struct StabilityResult {
   std::vector<Eigen::Vector3d> interior_forces;
   /// The smallest slack t* of interior_forces (N); NaN when not filled.
   double interior_slack_N = std::numeric_limits<double>::quiet_NaN();
-  /// Equilibrium residual of the verdict solve (N, torque rows divided by the length scale).
+  /// Equilibrium residual of the verdict solve (N, torque rows divided by the length scale);
+  /// see StabilityQuery::want_residual for a verdict without a solve.
   double residual_N = 0.0;
 
   [[nodiscard]] bool stable() const { return status == StabilityStatus::stable; }
