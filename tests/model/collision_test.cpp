@@ -119,6 +119,31 @@ TEST(CollisionDistance, CylinderCylinder) {
   EXPECT_NEAR(pair_distance(model, at(0, 0, 0.39)), -0.01, 1e-4);
 }
 
+// in_collision answers a cylinder pair whose capsules are apart without FCL (collision.cpp): on
+// random pairs, most of them near touching, its verdict is the signed distance's every time.
+TEST(CollisionDistance, CylinderPairVerdictsAgreeWithTheirDistance) {
+  std::mt19937_64 rng(1224);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int colliding = 0, free = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const double ra = 0.03 + 0.03 * (u(rng) + 1.0), rb = 0.03 + 0.03 * (u(rng) + 1.0);
+    const double la = 0.05 + 0.2 * (u(rng) + 1.0), lb = 0.05 + 0.2 * (u(rng) + 1.0);
+    const CollisionModel model = two_bodies(cylinder("a", ra, la), cylinder("b", rb, lb));
+    const Pose T_b = at(0.2 * u(rng), 0.2 * u(rng), 0.2 * u(rng), 3.2 * u(rng), 3.2 * u(rng),
+                        3.2 * u(rng));
+    const double d = pair_distance(model, T_b);
+    if (std::abs(d) < 1e-6) continue;  // touching: either answer
+    CollisionWorkspace ws(model);
+    std::vector<Pose> poses = model.default_poses();
+    poses[1] = T_b;
+    const bool hit = in_collision(model, ws, poses).colliding;
+    EXPECT_EQ(hit, d < 0.0) << "trial " << trial << ": distance " << d;
+    (hit ? colliding : free)++;
+  }
+  EXPECT_GT(colliding, 500);
+  EXPECT_GT(free, 500);
+}
+
 TEST(CollisionDistance, BodyPoseMovesItsShapes) {
   // Body b: two boxes, one of them 0.5 away in b's x; b turned 180 deg about z puts that box
   // on a's other side.
