@@ -309,20 +309,35 @@ class Planner {
     return !in_collision(ctx_.collision, rest_check_->collision, rest_check_->poses, resting_).colliding;
   }
 
-  // The rest placements that split a slide from T_a to T_b into legs: the vertices of an object
-  // path on the support plane (plan_slide_path: clear of the structures and of the robot with
-  // its arms parked, on the supports, resting alone except within slide_end_zone_m of either
-  // end) and points between them, so that no leg is longer than slide_leg_max_m or turns more
-  // than slide_leg_max_rad (`extra` more per segment); each one a rest placement
+  // The rest placements that split a slide from T_a to T_b into legs: the vertices of its object
+  // path (slide_path) and points between them, so that no leg is longer than slide_leg_max_m or
+  // turns more than slide_leg_max_rad (`extra` more per segment); each one a rest placement
   // (rests_alone). Empty when one leg will do; nullopt when the placements cannot slide, no
   // path is found or a waypoint does not rest. A long slide can change arms on the way.
   std::optional<std::vector<Pose>> slide_waypoints(const Pose& T_a, const Pose& T_b, int extra) {
     if (!slidable(T_a, T_b)) return std::nullopt;
-    std::vector<double> key{1.0, static_cast<double>(extra)};
+    return cached(slide_key(1.0, extra, T_a, T_b),
+                  [&]() { return compute_slide_waypoints(T_a, T_b, extra); });
+  }
+
+  // The object path of a slide from T_a to T_b on the support plane (plan_slide_path: clear of
+  // the structures and of the robot with its arms parked, on the supports, resting alone except
+  // within slide_end_zone_m of either end): start, vertices, goal; nullopt when none is found.
+  // Each `variant` (the waypoints' `extra`) searches with a seed of its own, taken from the end
+  // poses (and slide_path.seed), not from the change: the same for every change that needs it.
+  std::optional<std::vector<Pose>> slide_path(const Pose& T_a, const Pose& T_b, int variant) {
+    return cached(slide_key(3.0, variant, T_a, T_b), [&]() {
+      return compute_slide_path(T_a, T_b, variant, key_seed(slide_key(1.0, variant, T_a, T_b)));
+    });
+  }
+
+  // PlacementCache key of a slide's result of one kind (1: waypoints, 3: object path).
+  std::vector<double> slide_key(double kind, int variant, const Pose& T_a, const Pose& T_b) const {
+    std::vector<double> key{kind, static_cast<double>(variant)};
     append_pose(T_a, key);
     append_pose(T_b, key);
     append_settings(key);
-    return cached(key, [&]() { return compute_slide_waypoints(T_a, T_b, extra, key_seed(key)); });
+    return key;
   }
 
   // The settings the placement-only results depend on (PlacementCache keys).
@@ -362,10 +377,9 @@ class Planner {
     return out;
   }
 
-  // slide_waypoints without the cache; the path's seed comes from its end poses (and
-  // slide_path.seed), not from the change, so it is the same for every change that needs it.
-  std::optional<std::vector<Pose>> compute_slide_waypoints(const Pose& T_a, const Pose& T_b, int extra,
-                                                           std::uint64_t seed) {
+  // slide_path without the cache.
+  std::optional<std::vector<Pose>> compute_slide_path(const Pose& T_a, const Pose& T_b, int variant,
+                                                      std::uint64_t seed) {
     const double w = s_.slide_path.yaw_weight_m_per_rad;
     const auto scaled_distance = [w](const Pose& x, const Pose& y) {
       const double dp = (x.translation() - y.translation()).norm();
@@ -383,18 +397,34 @@ class Planner {
       return (near_end || stable(env, {}, T)) && clear_of_robot(T);
     };
     SlidePathSettings ps = s_.slide_path;
-    ps.seed = mix_seed(seed, 0x511DEULL + static_cast<std::uint64_t>(extra));
-    const SlidePathResult path = plan_slide_path(T_a, T_b, -gravity_world_, valid, ps);
+    ps.seed = mix_seed(seed, 0x511DEULL + static_cast<std::uint64_t>(variant));
+    SlidePathResult path = plan_slide_path(T_a, T_b, -gravity_world_, valid, ps);
     if (!path.found) return std::nullopt;
+    return std::move(path.poses);
+  }
+
+  // slide_waypoints without the cache. A variant whose predecessor found no path is not
+  // searched: the same problem with the same budget, only another seed (wave_cut, fine: none of
+  // 146 such searches found a path). The predecessor's solves are not counted here: they are
+  // its own waypoints' (asked for first).
+  std::optional<std::vector<Pose>> compute_slide_waypoints(const Pose& T_a, const Pose& T_b, int extra) {
+    for (int variant = 0; variant < extra; ++variant) {
+      const long long counted = result_.stability_solves;
+      const bool none = !slide_path(T_a, T_b, variant);
+      result_.stability_solves = counted;
+      if (none) return std::nullopt;
+    }
+    const std::optional<std::vector<Pose>> path = slide_path(T_a, T_b, extra);
+    if (!path) return std::nullopt;
     std::vector<Pose> out;
-    for (std::size_t i = 1; i < path.poses.size(); ++i) {
-      const Pose& p0 = path.poses[i - 1];
-      const Pose& p1 = path.poses[i];
+    for (std::size_t i = 1; i < path->size(); ++i) {
+      const Pose& p0 = (*path)[i - 1];
+      const Pose& p1 = (*path)[i];
       const double legs = std::max((p1.translation() - p0.translation()).norm() / s_.slide_leg_max_m,
                                    rotation_angle(p0.linear(), p1.linear()) / s_.slide_leg_max_rad);
       const int pieces = std::max(1, static_cast<int>(std::ceil(legs))) + extra;
       for (int k = 1; k < pieces; ++k) out.push_back(interpolate(p0, p1, static_cast<double>(k) / pieces));
-      if (i + 1 < path.poses.size()) out.push_back(p1);
+      if (i + 1 < path->size()) out.push_back(p1);
     }
     for (const Pose& T : out) {
       if (!rests_alone(T)) return std::nullopt;
