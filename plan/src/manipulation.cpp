@@ -274,6 +274,23 @@ class Planner {
     return check_stability(problem_, s_.stability, stability_ws_, verdict).stable();
   }
 
+  // Do the robot contacts alone (no supports) hold the object at T (Eq. 2, gravity), for the
+  // poses of one path in turn (one memo per path, the same contacts)? The problem depends on T
+  // only through gravity's direction in the object frame, so a pose turned like the last one
+  // held (within 1e-12) is held too without a solve: on wave_cut 99 % of the two-arm carries'
+  // samples are translations.
+  struct HeldMemo {
+    bool held = false;
+    Eigen::Vector3d g_object = Eigen::Vector3d::Zero();
+  };
+  bool held_alone(const std::vector<const RobotContact*>& robot, const Pose& T, HeldMemo& memo) {
+    const Eigen::Vector3d g_object = T.linear().transpose() * gravity_world_;
+    if (memo.held && (g_object - memo.g_object).norm() <= 1e-12 * gravity_world_.norm()) return true;
+    memo.held = stable({}, robot, T);
+    memo.g_object = g_object;
+    return memo.held;
+  }
+
   // Does a gripper at the site frame T_object_gripper, jaws at opening_m, enter a support with
   // the object at T_world_object?
   bool fingers_in_support(const Pose& T_world_object, const Pose& T_object_gripper, double opening_m) const {
@@ -1530,8 +1547,9 @@ class Planner {
     step.points.back().T_world_object = to.T_world_object;
     state_.environment = environment_of(to);
     // The grasp alone holds the object at every point of the transfer (its orientation changes).
+    HeldMemo memo;
     for (std::size_t k = first - 1; k < step.points.size(); ++k) {
-      if (!stable({}, {&o.contact}, step.points[k].T_world_object)) {
+      if (!held_alone({&o.contact}, step.points[k].T_world_object, memo)) {
         fail(ConfigChangeStatus::no_transfer_grasp,
              what + ": the grasp alone does not hold the object at point " + std::to_string(k) +
                  " of the carry");
@@ -1759,8 +1777,9 @@ class Planner {
     }
     samples.back() = T_b;
     // Both grasps alone hold the object at every sample (Eq. 2, zero wrench).
+    HeldMemo memo;
     for (std::size_t k = 0; k < samples.size(); ++k) {
-      if (!stable({}, {&o.contact[0], &o.contact[1]}, samples[k])) {
+      if (!held_alone({&o.contact[0], &o.contact[1]}, samples[k], memo)) {
         fail(ConfigChangeStatus::no_transfer_grasp,
              what + ": the two grasps do not hold the object at sample " + std::to_string(k) +
                  " of the carry");
