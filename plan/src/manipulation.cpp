@@ -475,6 +475,13 @@ class Planner {
     const auto fingers_clear = [&](const GraspSite& g, const Pose& T) {
       return !fingers_in_support(T, g.T_object_gripper, g.opening_m);
     };
+    // The sites of one face slide the object along the same direction: the rest at each step
+    // is tested once per direction (wave_cut: 81 % of the tests were repeats).
+    struct Ray {
+      Eigen::Vector3d out;
+      std::vector<char> rests;  // per step tested so far
+    };
+    std::vector<Ray> rays;
     for (std::size_t i = 0; i < ctx_.sites.grasp.size(); ++i) {
       const GraspSite& g = ctx_.sites.grasp[i];
       if (T_other && !fingers_clear(g, *T_other)) continue;
@@ -483,11 +490,16 @@ class Planner {
       out -= out.dot(down) * down;
       if (out.norm() < 0.5) continue;  // a site approached from above or below: no overhang
       out.normalize();
+      auto ray = std::find_if(rays.begin(), rays.end(),
+                              [&](const Ray& r) { return (r.out - out).norm() <= 1e-12; });
+      if (ray == rays.end()) ray = rays.insert(rays.end(), Ray{out, {}});
       const RobotContact contact = grasp_contact(g, static_cast<int>(i), Arm::left, ctx_.object, ctx_.gripper);
-      for (double d = s_.overhang_step_m; d <= s_.overhang_max_m + 1e-9; d += s_.overhang_step_m) {
+      std::size_t step = 0;
+      for (double d = s_.overhang_step_m; d <= s_.overhang_max_m + 1e-9; d += s_.overhang_step_m, ++step) {
         Pose T = T_rest;
-        T.translation() += d * out;
-        if (!rests_alone(T)) break;  // slid off or into a structure: farther is worse
+        T.translation() += d * ray->out;
+        if (step == ray->rests.size()) ray->rests.push_back(rests_alone(T));
+        if (!ray->rests[step]) break;  // slid off or into a structure: farther is worse
         if (!fingers_clear(g, T)) continue;
         if (stable({}, {&contact}, T) && (!T_other || stable({}, {&contact}, *T_other)))
           found.push_back({d, T});
