@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -166,22 +167,27 @@ std::vector<EnvironmentContact> environment_contacts_at(const ObjectModel& objec
     const SupportFace& support = supports[s];
     const Eigen::Vector3d n_s = support.T_world_face.linear().col(2);
     const Eigen::Vector3d o_s = support.T_world_face.translation();
-    const Pose T_support_world = support.T_world_face.inverse();
     const Eigen::Vector2d h = support.half_extents_m;
-    const Polygon2 support_rect{{-h.x(), -h.y()}, {h.x(), -h.y()}, {h.x(), h.y()}, {-h.x(), h.y()}};
+    // Built for the first face that faces this support on its plane (most calls have none).
+    std::optional<Pose> T_support_world;
+    Polygon2 support_rect;
     for (std::size_t f = 0; f < faces.size(); ++f) {
       const BoxFace& face = faces[f];
       const Eigen::Vector3d n_f = T_world_object.linear() * face.normal;
       if (n_f.dot(n_s) > -cos_tol) continue;  // normals must be opposite
       const Eigen::Vector3d c_w = T_world_object * face.centre_m;
       if (std::abs((c_w - o_s).dot(n_s)) > plane_tolerance_m) continue;  // coplanar
+      if (!T_support_world) {
+        T_support_world = support.T_world_face.inverse();
+        support_rect = {{-h.x(), -h.y()}, {h.x(), -h.y()}, {h.x(), h.y()}, {-h.x(), h.y()}};
+      }
       const Eigen::Vector3d u_w = T_world_object.linear() * face.axis_u;
       const Eigen::Vector3d v_w = T_world_object.linear() * face.axis_v;
       const double hu = face.half_extents_m.x(), hv = face.half_extents_m.y();
       Polygon2 face_poly;
       for (const Eigen::Vector2d& k : {Eigen::Vector2d(-1, -1), Eigen::Vector2d(1, -1),
                                        Eigen::Vector2d(1, 1), Eigen::Vector2d(-1, 1)}) {
-        const Eigen::Vector3d p = T_support_world * (c_w + k.x() * hu * u_w + k.y() * hv * v_w);
+        const Eigen::Vector3d p = *T_support_world * (c_w + k.x() * hu * u_w + k.y() * hv * v_w);
         face_poly.emplace_back(p.x(), p.y());
       }
       const Polygon2 overlap = clip_convex_polygon(face_poly, support_rect);
