@@ -31,6 +31,7 @@ holdfast_test(holdfast_model_tests
     model/environment_test.cpp
     model/task_test.cpp
     model/scene_loader_test.cpp
+    model/geometry_test.cpp
     model/collision_test.cpp
     model/scene_collision_test.cpp
     model/fuzz_regression_test.cpp

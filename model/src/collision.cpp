@@ -246,36 +246,6 @@ double box_gap(const Eigen::Vector3d& lo_a, const Eigen::Vector3d& hi_a,
   return gap.norm();
 }
 
-/// Squared distance between the segments [p0, p1] and [q0, q1] (closest points by clamping the
-/// line parameters, degenerate segments handled).
-double segment_distance_squared(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-                                const Eigen::Vector3d& q0, const Eigen::Vector3d& q1) {
-  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  double s = 0.0, t = 0.0;
-  if (a <= 1e-300 && e <= 1e-300) return r.squaredNorm();
-  if (a <= 1e-300) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= 1e-300) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0.0) {
-        t = 0.0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1.0) {
-        t = 1.0;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  return (p0 + s * d1 - (q0 + t * d2)).squaredNorm();
-}
-
 /// Two cylinders whose capsules (same axis segment and radius, which contain them) are apart:
 /// certainly apart, without FCL's GJK (most robot link pairs the sweep passes on).
 bool cylinders_certainly_apart(const ShapeSlot& a, const ShapeSlot& b) {
@@ -284,7 +254,7 @@ bool cylinders_certainly_apart(const ShapeSlot& a, const ShapeSlot& b) {
   const Eigen::Vector3d& ca = a.T_world_shape.translation();
   const Eigen::Vector3d& cb = b.T_world_shape.translation();
   const double reach = a.half_m.x() + b.half_m.x();
-  return segment_distance_squared(ca - ha, ca + ha, cb - hb, cb + hb) > reach * reach * (1.0 + 1e-9);
+  return segment_segment_distance(ca - ha, ca + ha, cb - hb, cb + hb) > reach * (1.0 + 1e-9);
 }
 
 bool shapes_intersect(CollisionWorkspaceImpl& w, const ShapeSlot& a, const ShapeSlot& b) {

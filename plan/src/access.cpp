@@ -64,37 +64,6 @@ double segment_box_distance(const Eigen::Vector3d& a_world, const Eigen::Vector3
   return std::min({f1, f2, f(0.0), f(1.0)});
 }
 
-double segment_segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-                                const Eigen::Vector3d& q0, const Eigen::Vector3d& q1) {
-  // Closest points of two segments: minimise |p0 + s d1 - q0 - t d2| over [0,1]^2.
-  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  constexpr double kEps = 1e-18;
-  double s = 0.0, t = 0.0;
-  if (a <= kEps && e <= kEps) return r.norm();
-  if (a <= kEps) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= kEps) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2);
-      const double denom = a * e - b * b;
-      s = denom > kEps * a * e ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0.0) {
-        t = 0.0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1.0) {
-        t = 1.0;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  return (p0 + s * d1 - (q0 + t * d2)).norm();
-}
-
 bool sweep_hits_shape(const ToolSweep& sweep, const Shape& shape, const Pose& T_world_shape,
                       double tolerance_m) {
   const double r = sweep.radius_m;

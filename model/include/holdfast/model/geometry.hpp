@@ -4,6 +4,7 @@
 // Frames are named in variables: T_a_b is the pose of frame b expressed in frame a, so
 // p_a = T_a_b * p_b. World z points up. Lengths in metres, angles in radians.
 
+#include <algorithm>
 #include <string>
 #include <variant>
 
@@ -69,6 +70,38 @@ inline Wrench transform_wrench(const Pose& T_a_b, const Wrench& wrench_b) {
   wrench_a.torque_Nm =
       T_a_b.linear() * wrench_b.torque_Nm + T_a_b.translation().cross(wrench_a.force_N);
   return wrench_a;
+}
+
+/// Distance (m) between the segments [p0, p1] and [q0, q1]; either may be a point.
+inline double segment_segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                                       const Eigen::Vector3d& q0, const Eigen::Vector3d& q1) {
+  // Closest points of two segments: minimise |p0 + s d1 - q0 - t d2| over [0,1]^2.
+  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  constexpr double kEps = 1e-18;
+  double s = 0.0, t = 0.0;
+  if (a <= kEps && e <= kEps) return r.norm();
+  if (a <= kEps) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kEps) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2);
+      const double denom = a * e - b * b;
+      s = denom > kEps * a * e ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return (p0 + s * d1 - (q0 + t * d2)).norm();
 }
 
 }  // namespace holdfast

@@ -40,11 +40,6 @@ struct ToolSweep {
                                           const Eigen::Vector3d& b_world, const Pose& T_world_box,
                                           const Eigen::Vector3d& size_m);
 
-/// Smallest distance (m) between the segments p0-p1 and q0-q1.
-[[nodiscard]] double segment_segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-                                              const Eigen::Vector3d& q0,
-                                              const Eigen::Vector3d& q1);
-
 /// True when the sweep comes closer than its radius (minus `tolerance_m`) to the shape placed at
 /// T_world_shape. Cylinders are taken as capsules (their axis segment with their radius).
 [[nodiscard]] bool sweep_hits_shape(const ToolSweep& sweep, const Shape& shape,
