@@ -23,6 +23,12 @@ void validate_operation_check_settings(const OperationCheckSettings& s) {
     fail("rotation_tolerance_rad", s.rotation_tolerance_rad, "must be > 0");
   }
   if (!(s.speed_tolerance_mps > 0.0)) fail("speed_tolerance_mps", s.speed_tolerance_mps, "must be > 0");
+  if (s.lost_drift_m != 0.0 && !(s.lost_drift_m >= s.drift_tolerance_m)) {
+    fail("lost_drift_m", s.lost_drift_m, "must be 0 (off) or >= drift_tolerance_m");
+  }
+  if (s.lost_drift_m != 0.0 && !(s.lost_rotation_rad >= s.rotation_tolerance_rad)) {
+    fail("lost_rotation_rad", s.lost_rotation_rad, "must be >= rotation_tolerance_rad");
+  }
 }
 
 OperationCheckResult check_operation(const PhysicsScene& scene, const Pose& T_object_tool,
@@ -57,17 +63,33 @@ OperationCheckResult check_operation(const PhysicsScene& scene, const Pose& T_ob
     const double n = std::max(1.0, std::round(check.settle_s / settings.output_interval_s));
     settings.output_interval_s = check.settle_s / n;
   }
-  const SimulationResult sim = simulate(loaded, settings, t_end);
+  // Lost beyond the limits: as unstable as at the end, and falling objects cost the most steps.
+  StopCondition lost;
+  if (check.lost_drift_m > 0.0) {
+    lost = [T0 = scene.object.T_world_object, check](const ObjectSample& sample) {
+      return (sample.T_world_object.translation() - T0.translation()).norm() > check.lost_drift_m ||
+             rotation_angle_between(T0, sample.T_world_object) > check.lost_rotation_rad;
+    };
+  }
+  const SimulationResult sim = simulate(loaded, settings, t_end, lost);
 
   OperationCheckResult result;
   result.status = sim.status;
   result.message = sim.message;
+  if (sim.status == SimulationStatus::Stopped) {
+    std::ostringstream m;
+    m << "object lost at t = " << sim.final_sample().time_s
+      << " s (beyond lost_drift_m / lost_rotation_rad), not simulated further";
+    result.message = m.str();
+  }
   result.counts = sim.counts;
   std::size_t settled = 0;
   while (settled + 1 < sim.trajectory.size() &&
          sim.trajectory[settled].time_s < t_up - 1e-9) {
     ++settled;
   }
+  // Lost while settling (never reached t_up): the drift counts from where it started.
+  if (sim.trajectory[settled].time_s < t_up - 1e-9) settled = 0;
   const Pose T_settled = sim.trajectory[settled].T_world_object;
   result.T_world_object_settled = T_settled;
   for (std::size_t i = settled; i < sim.trajectory.size(); ++i) {

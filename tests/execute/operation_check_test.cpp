@@ -70,6 +70,30 @@ TEST(OperationCheck, DriftIsMeasuredFromTheSettledPose) {
   EXPECT_NEAR(r.T_world_object_settled.translation().z(), kBoardHalfZ, 1e-6);
 }
 
+// A push of 3x the friction limit slides the board off: past lost_drift_m the simulation
+// stops there (unstable, saying so); with the limit off it runs to the end, unstable alike.
+TEST(OperationCheck, ALostObjectIsUnstableAndNotSimulatedFurther) {
+  const Pose tool = at({-kBoardHalfX, 0.0, 0.0});
+  const Wrench shove = force({3.0 * kMuS * kMass * kG, 0.0, 0.0});
+  const OperationCheckResult stopped =
+      check_operation(table_scene(0.0), tool, shove, OperationCheckSettings{}, IntegratorSettings{});
+  OperationCheckSettings to_the_end;
+  to_the_end.lost_drift_m = 0.0;
+  const OperationCheckResult full =
+      check_operation(table_scene(0.0), tool, shove, to_the_end, IntegratorSettings{});
+  print("shove, stopped when lost", stopped);
+  print("shove, to the end", full);
+  EXPECT_FALSE(stopped.stable);
+  EXPECT_EQ(stopped.status, SimulationStatus::Stopped);
+  EXPECT_NE(stopped.message.find("object lost"), std::string::npos) << stopped.message;
+  EXPECT_GT(stopped.drift_m, 0.05);
+  EXPECT_LT(stopped.drift_m, 0.06);
+  EXPECT_FALSE(full.stable);
+  EXPECT_EQ(full.status, SimulationStatus::Completed);
+  EXPECT_GT(full.drift_m, stopped.drift_m);
+  EXPECT_LT(stopped.counts.rhs_evaluations, full.counts.rhs_evaluations);
+}
+
 TEST(OperationCheck, InvalidSettingsNameTheField) {
   OperationCheckSettings check;
   check.hold_s = 0.0;
@@ -78,6 +102,14 @@ TEST(OperationCheck, InvalidSettingsNameTheField) {
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("hold_s = 0"), std::string::npos) << e.what();
+  }
+  check = OperationCheckSettings{};
+  check.lost_drift_m = 1e-3;  // inside the 2 mm tolerance
+  try {
+    (void)check_operation(table_scene(0.0), Pose::Identity(), Wrench{}, check, IntegratorSettings{});
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lost_drift_m = 0.001"), std::string::npos) << e.what();
   }
 }
 

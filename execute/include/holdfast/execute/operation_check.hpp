@@ -20,10 +20,15 @@ struct OperationCheckSettings {
   double drift_tolerance_m = 2e-3;
   double rotation_tolerance_rad = 0.017453292519943295;  ///< 1 degree
   double speed_tolerance_mps = 5e-3;  ///< of the object origin at the end
+  /// An object farther than this from its starting pose (or turned by more than
+  /// lost_rotation_rad) is lost: unstable whatever follows, so the simulation stops there
+  /// (status Stopped). 0: off (simulated to the end).
+  double lost_drift_m = 0.05;
+  double lost_rotation_rad = 0.3490658503988659;  ///< 20 degrees
 };
 
 /// Throws std::invalid_argument naming the field and value (durations < 0, hold_s <= 0,
-/// tolerances <= 0).
+/// tolerances <= 0, lost limits neither 0 nor beyond the tolerances).
 void validate_operation_check_settings(const OperationCheckSettings& settings);
 
 struct OperationCheckResult {
