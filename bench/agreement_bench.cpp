@@ -199,7 +199,7 @@ int debug_pair(int si, std::size_t c, std::size_t k, double scale) {
     std::printf("limit, tool force component %d only: stable %d drift %.3f mm rot %.3f deg\n", comp,
                 r.stable, 1e3 * r.drift_m, r.rotation_rad * 180 / M_PI);
   }
-  const RobustPressForces rf = robust_press_forces(scene.object, scene.environment, cand, op, scale,
+  const RobustContactForces rf = robust_contact_forces(scene.object, scene.environment, cand, op, scale,
                                                    scene.settings.stability);
   std::printf("robust: ok %d margin %.3f ref_scale %.3f slack0 %.3f N\n", rf.ok, rf.qp_margin,
               rf.reference_scale, rf.gravity_slack_N);
@@ -297,6 +297,8 @@ int trace_pair(int si, std::size_t c, std::size_t k, double target_margin) {
       pads.contact.stiffness_N_per_m3 = std::atof(v) * resolve_contact(base).stiffness_N_per_m3;
     }
     if (const char* v = std::getenv("HOLDFAST_TRACE_PAD_PEN")) pads.pad_penetration_m = std::atof(v);
+    if (const char* v = std::getenv("HOLDFAST_BENCH_GRIPPER_KP")) pads.gripper_kp_N_per_m = std::atof(v);
+    if (std::getenv("HOLDFAST_TRACE_HELD") != nullptr) pads.grasp_force = GraspForce::held;
     if (const char* v = std::getenv("HOLDFAST_TRACE_VT")) {
       pads.contact.transition_speed_mps = std::atof(v);
       integrator.absolute_tolerance_u = std::min(integrator.absolute_tolerance_u,
@@ -320,8 +322,9 @@ int trace_pair(int si, std::size_t c, std::size_t k, double target_margin) {
 }
 
 // agreement_bench forces SCENE CAND OP MARGIN T: the simulated contact forces at time T (s) of
-// the check (limit press forces, the operation ramped as check_operation does), beside the
-// QP's min-norm distribution at the same scale (summed per environment contact / robot pad).
+// the check (limit press forces, grasps commanded, the operation ramped as check_operation
+// does), beside the QP's min-norm distribution at the same scale (summed per environment
+// contact / robot pad).
 int forces_pair(int si, std::size_t c, std::size_t k, double target_margin, double t_s) {
   const OnePair pair = one_pair(si, c, k);
   const Scene& scene = pair.scene;
@@ -360,16 +363,30 @@ int forces_pair(int si, std::size_t c, std::size_t k, double target_margin, doub
     }
   CandidatePadSettings pads;
   pads.press_force = PressForce::limit;
-  PhysicsScene ps = physics_scene_from_candidate(scene.object, scene.environment, cand, pads);
   const OperationCheckSettings check;
+  // The ramp up and hold of check_operation (the simulation stops before the ramp down).
+  auto lambda_at = [check](double t) {
+    const double t_up = check.settle_s, t_hold = t_up + check.ramp_up_s;
+    return t < t_up ? 0.0 : t < t_hold ? (t - t_up) / check.ramp_up_s : 1.0;
+  };
+  // Grasps commanded as check_candidate_operation does (GraspForce::robust).
+  const RobustContactForces commanded =
+      robust_contact_forces(scene.object, scene.environment, cand, op, scale);
+  std::vector<std::function<Eigen::Vector3d(double)>> grasp_forces(cand.profile.robot.size());
+  for (std::size_t r = 0; r < grasp_forces.size() && commanded.ok; ++r) {
+    if (cand.profile.robot[r].kind != RobotContactKind::grasp) continue;
+    grasp_forces[r] = [=](double t) {
+      return Eigen::Vector3d(R * commanded.grasp_force_object_N(r, lambda_at(t) * scale));
+    };
+  }
+  PhysicsScene ps =
+      physics_scene_from_candidate(scene.object, scene.environment, cand, pads, {}, grasp_forces);
   ExternalLoad load;
   load.T_object_tool = op.T_object_tool;
   load.wrench_tool = [=](double t) {
-    const double t_up = check.settle_s, t_hold = t_up + check.ramp_up_s;
-    const double lambda = t < t_up ? 0.0 : t < t_hold ? (t - t_up) / check.ramp_up_s : 1.0;
     Wrench w;
-    w.force_N = lambda * scaled.wrench_tool.force_N;
-    w.torque_Nm = lambda * scaled.wrench_tool.torque_Nm;
+    w.force_N = lambda_at(t) * scaled.wrench_tool.force_N;
+    w.torque_Nm = lambda_at(t) * scaled.wrench_tool.torque_Nm;
     return w;
   };
   ps.loads.push_back(load);
@@ -406,7 +423,7 @@ int verify_modes(const std::string& plan_path, const std::string& scene_path) {
   for (const PlanSegment& seg : plan.segments) {
     const Candidate& cand = plan.configurations.at(static_cast<std::size_t>(seg.configuration)).q;
     for (int k = seg.first_operation; k <= seg.last_operation; ++k) {
-      const RobustPressForces f = robust_press_forces(
+      const RobustContactForces f = robust_contact_forces(
           scene.object, scene.environment, cand, plan.operations.at(static_cast<std::size_t>(k)),
           1.0, scene.settings.stability);
       std::printf("config %d op %2d %s: ok %d margin %.3f ref_scale %.3f slack0 %.3f N", seg.configuration, k,
@@ -485,7 +502,12 @@ int run(int raw_argc, char** raw_argv) {
   // judged beside the corner model; the rest stay positional.
   std::vector<FrictionModel> extra_models;
   std::vector<char*> args;
+  bool grasps_held = false;  // `held`: GraspForce::held (the grasp model before 2026-12-24)
   for (int i = 0; i < raw_argc; ++i) {
+    if (i > 0 && std::string(raw_argv[i]) == "held") {
+      grasps_held = true;
+      continue;
+    }
     const std::optional<FrictionModel> named =
         i > 0 ? friction_model_from_string(raw_argv[i]) : std::nullopt;
     if (named && *named != FrictionModel::corners) {
@@ -526,8 +548,13 @@ int run(int raw_argc, char** raw_argv) {
   // HOLDFAST_BENCH_VT: the checks' friction transition speed (default candidate_check_contact():
   // 1e-5 m/s; the integrator's velocity tolerance, 1e-7, must stay <= vt / 100).
   if (const char* v = std::getenv("HOLDFAST_BENCH_VT")) pads.contact.transition_speed_mps = std::atof(v);
-  std::printf("# check: vt %.1e m/s, pad penetration %.1e m\n", pads.contact.transition_speed_mps,
-              pads.pad_penetration_m);
+  // HOLDFAST_BENCH_GRIPPER_KP: CandidatePadSettings::gripper_kp_N_per_m (a commanded grasp's
+  // position hold).
+  if (const char* v = std::getenv("HOLDFAST_BENCH_GRIPPER_KP")) pads.gripper_kp_N_per_m = std::atof(v);
+  if (grasps_held) pads.grasp_force = GraspForce::held;
+  std::printf("# check: vt %.1e m/s, pad penetration %.1e m, grasps %s (gripper hold %.0f N/m)\n",
+              pads.contact.transition_speed_mps, pads.pad_penetration_m,
+              grasps_held ? "held" : "commanded", pads.gripper_kp_N_per_m);
   std::mt19937_64 rng(seed);
   std::vector<std::vector<PairResult>> results_by_mode(modes.size());
   long infinite_margin = 0, nonpositive_margin = 0, pool_total = 0;

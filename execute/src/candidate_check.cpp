@@ -71,6 +71,9 @@ void validate_candidate_pad_settings(const CandidatePadSettings& p) {
     fail("pad_penetration_m", p.pad_penetration_m, "finite and >= 0");
   if (!(p.force_fraction > 0.0 && p.force_fraction <= 1.0))
     fail("force_fraction", p.force_fraction, "in (0, 1]");
+  if (!(p.gripper_mass_kg > 0.0)) fail("gripper_mass_kg", p.gripper_mass_kg, "> 0");
+  if (!(p.gripper_kp_N_per_m >= 0.0)) fail("gripper_kp_N_per_m", p.gripper_kp_N_per_m, ">= 0");
+  if (!(p.gripper_kd_N_s_per_m >= 0.0)) fail("gripper_kd_N_s_per_m", p.gripper_kd_N_s_per_m, ">= 0");
   if (!(p.grasp_kp_N_per_m >= 0.0)) fail("grasp_kp_N_per_m", p.grasp_kp_N_per_m, ">= 0");
   if (!(p.grasp_kd_N_s_per_m >= 0.0)) fail("grasp_kd_N_s_per_m", p.grasp_kd_N_s_per_m, ">= 0");
   if (!(p.press_kd_N_s_per_m >= 0.0)) fail("press_kd_N_s_per_m", p.press_kd_N_s_per_m, ">= 0");
@@ -81,13 +84,16 @@ void validate_candidate_pad_settings(const CandidatePadSettings& p) {
 PhysicsScene physics_scene_from_candidate(
     const ObjectModel& object, const EnvironmentModel& environment, const Candidate& candidate,
     const CandidatePadSettings& pads,
-    const std::vector<std::function<double(double)>>& robot_force_N) {
+    const std::vector<std::function<double(double)>>& robot_force_N,
+    const std::vector<std::function<Eigen::Vector3d(double)>>& grasp_force_world_N) {
   validate_candidate_pad_settings(pads);
-  if (!robot_force_N.empty() && robot_force_N.size() != candidate.profile.robot.size()) {
-    throw std::invalid_argument("physics_scene_from_candidate: robot_force_N needs " +
-                                std::to_string(candidate.profile.robot.size()) +
-                                " entries (one per robot contact), got " +
-                                std::to_string(robot_force_N.size()));
+  for (const auto& [name, size] : {std::pair<const char*, std::size_t>{"robot_force_N", robot_force_N.size()},
+                                   {"grasp_force_world_N", grasp_force_world_N.size()}}) {
+    if (size != 0 && size != candidate.profile.robot.size()) {
+      throw std::invalid_argument(std::string("physics_scene_from_candidate: ") + name + " needs " +
+                                  std::to_string(candidate.profile.robot.size()) +
+                                  " entries (one per robot contact), got " + std::to_string(size));
+    }
   }
   PhysicsScene scene = physics_scene_from(object, candidate.T_world_object, environment,
                                           pads.dynamic_over_static);
@@ -106,6 +112,21 @@ PhysicsScene physics_scene_from_candidate(
     std::function<double(double)> force = [limit_N](double) { return limit_N; };
     if (!robot_force_N.empty() && robot_force_N[c]) force = robot_force_N[c];
     const std::vector<PadFootprint> footprints = pad_footprints(contact, pads.pad_face_m);
+    // A commanded grasp: its pads ride on a gripper body that pushes with the given force.
+    int gripper = -1;
+    if (contact.kind == RobotContactKind::grasp && !grasp_force_world_N.empty() &&
+        grasp_force_world_N[c]) {
+      PhysicsGripper g;
+      g.name = std::string(to_string(contact.arm)) + "_gripper";
+      for (const PadFootprint& foot : footprints) g.centre_world_m += T_wo * foot.centre_object_m;
+      g.centre_world_m /= static_cast<double>(footprints.size());
+      g.mass_kg = pads.gripper_mass_kg;
+      g.force_world_N = grasp_force_world_N[c];
+      g.kp_N_per_m = pads.gripper_kp_N_per_m;
+      g.kd_N_s_per_m = pads.gripper_kd_N_s_per_m;
+      gripper = static_cast<int>(scene.grippers.size());
+      scene.grippers.push_back(std::move(g));
+    }
     for (std::size_t i = 0; i < footprints.size(); ++i) {
       const PadFootprint& foot = footprints[i];
       const double k_pad =
@@ -132,6 +153,7 @@ PhysicsScene physics_scene_from_candidate(
       pad.friction.mu_static = contact.mu;
       pad.friction.mu_dynamic = pads.dynamic_over_static * contact.mu;
       pad.force_N = force;
+      pad.gripper = gripper;
       if (pads.pad_penetration_m > 0.0) pad.contact_stiffness_N_per_m3 = k_pad;
       if (contact.kind == RobotContactKind::grasp) {
         pad.kp_N_per_m = pads.grasp_kp_N_per_m;  // set point 0: where it started
@@ -190,7 +212,7 @@ PlannedPressForces planned_press_forces(const ObjectModel& object,
   return out;
 }
 
-double RobustPressForces::press_force_N(std::size_t contact, double sigma) const {
+double RobustContactForces::press_force_N(std::size_t contact, double sigma) const {
   const double p0 = gravity_only_N.at(contact);
   if (!(reference_scale > 0.0)) return p0;
   // Convex combination of two feasible points: feasible for sigma x the operation (see header).
@@ -198,27 +220,42 @@ double RobustPressForces::press_force_N(std::size_t contact, double sigma) const
   return p0 + w * (reference_N.at(contact) - p0);
 }
 
-RobustPressForces robust_press_forces(const ObjectModel& object,
+Eigen::Vector3d RobustContactForces::grasp_force_object_N(std::size_t contact, double sigma) const {
+  const Eigen::Vector3d& f0 = gravity_only_grasp_object_N.at(contact);
+  if (!(reference_scale > 0.0)) return f0;
+  const double w = std::clamp(sigma / reference_scale, 0.0, 1.0);
+  return f0 + w * (reference_grasp_object_N.at(contact) - f0);
+}
+
+RobustContactForces robust_contact_forces(const ObjectModel& object,
                                       const EnvironmentModel& environment,
                                       const Candidate& candidate, const Operation& operation,
                                       double max_scale, const StabilitySettings& stability) {
-  RobustPressForces out;
+  RobustContactForces out;
   const std::size_t n_robot = candidate.profile.robot.size();
   out.gravity_only_N.assign(n_robot, 0.0);
   out.reference_N.assign(n_robot, 0.0);
+  out.gravity_only_grasp_object_N.assign(n_robot, Eigen::Vector3d::Zero());
+  out.reference_grasp_object_N.assign(n_robot, Eigen::Vector3d::Zero());
   const double g = environment.gravity_world_m_s2().norm();
   StabilityWorkspace ws;
   std::size_t first_robot_point = 0;
   for (const EnvironmentContact& e : candidate.profile.environment)
     first_robot_point += e.region_face_m.size();
-  // Normal force of each press's first point in a distribution (grasps: 0, they squeeze).
-  auto press_normals = [&](const std::vector<Eigen::Vector3d>& forces, std::vector<double>& out_N) {
+  // A distribution's share of each robot contact: a press's normal force (its first point's)
+  // and a grasp's net force on the object (object frame; its points' forces summed).
+  auto robot_shares = [&](const std::vector<Eigen::Vector3d>& forces, std::vector<double>& press_N,
+                          std::vector<Eigen::Vector3d>& grasp_object_N) {
     std::size_t index = first_robot_point;
     for (std::size_t c = 0; c < n_robot; ++c) {
       const RobotContact& rc = candidate.profile.robot[c];
       if (rc.kind == RobotContactKind::press && !rc.points_object.empty()) {
         const double fn = forces.at(index).dot(rc.points_object[0].normal.normalized());
-        out_N[c] = std::clamp(fn, 0.0, rc.max_normal_force_N);
+        press_N[c] = std::clamp(fn, 0.0, rc.max_normal_force_N);
+      }
+      if (rc.kind == RobotContactKind::grasp) {
+        grasp_object_N[c].setZero();
+        for (std::size_t i = 0; i < rc.points_object.size(); ++i) grasp_object_N[c] += forces.at(index + i);
       }
       index += rc.points_object.size();
     }
@@ -239,7 +276,7 @@ RobustPressForces robust_press_forces(const ObjectModel& object,
   if (!r0.stable() || r0.interior_forces.empty()) return out;  // gravity alone not held
   out.gravity_held = true;
   out.gravity_slack_N = r0.interior_slack_N;
-  press_normals(r0.interior_forces, out.gravity_only_N);
+  robot_shares(r0.interior_forces, out.gravity_only_N, out.gravity_only_grasp_object_N);
   // h*: the margin LP's optimum (holds margin x the operation).
   StabilityQuery margin_query;
   margin_query.want_margin_forces = true;
@@ -249,7 +286,7 @@ RobustPressForces robust_press_forces(const ObjectModel& object,
   if (std::isfinite(r1.margin)) {
     if (r1.margin < 0.0 || r1.margin_forces.empty()) return out;
     out.reference_scale = r1.margin;
-    press_normals(r1.margin_forces, out.reference_N);
+    robot_shares(r1.margin_forces, out.reference_N, out.reference_grasp_object_N);
   } else if (r1.margin > 0.0) {
     // Every scale is resisted: the most-interior distribution at the largest scale commanded.
     Operation scaled = operation;
@@ -259,7 +296,7 @@ RobustPressForces robust_press_forces(const ObjectModel& object,
     const StabilityResult r2 = check_stability(
         build_stability_problem(candidate.profile, object, g, scaled), stability, ws, interior);
     if (!r2.stable() || r2.interior_forces.empty()) return out;
-    press_normals(r2.interior_forces, out.reference_N);
+    robot_shares(r2.interior_forces, out.reference_N, out.reference_grasp_object_N);
   } else {
     return out;  // NaN / -infinity: no distribution to follow
   }
@@ -280,8 +317,12 @@ OperationCheckResult check_candidate_operation(const ObjectModel& object,
                                 std::to_string(scale));
   }
   std::vector<std::function<double(double)>> robot_force_N;
-  bool has_press = false;
-  for (const RobotContact& rc : candidate.profile.robot) has_press |= rc.kind == RobotContactKind::press;
+  std::vector<std::function<Eigen::Vector3d(double)>> grasp_force_world_N;
+  bool has_press = false, has_grasp = false;
+  for (const RobotContact& rc : candidate.profile.robot) {
+    has_press |= rc.kind == RobotContactKind::press;
+    has_grasp |= rc.kind == RobotContactKind::grasp;
+  }
   // The operation's ramp fraction lambda(t), as check_operation applies it.
   auto ramp_fraction = [check](double t) {
     const double t_up = check.settle_s;
@@ -293,17 +334,29 @@ OperationCheckResult check_candidate_operation(const ObjectModel& object,
     if (t >= t_down && t < t_off) return 1.0 - (t - t_down) / check.ramp_down_s;
     return 0.0;
   };
-  if (pads.press_force == PressForce::robust && has_press && pads.include_robot_contacts) {
-    const RobustPressForces robust =
-        robust_press_forces(object, environment, candidate, operation, scale, stability);
+  const bool command_presses = pads.press_force == PressForce::robust && has_press;
+  const bool command_grasps = pads.grasp_force == GraspForce::robust && has_grasp;
+  if ((command_presses || command_grasps) && pads.include_robot_contacts) {
+    const RobustContactForces robust =
+        robust_contact_forces(object, environment, candidate, operation, scale, stability);
     if (robust.ok) {
       validate_operation_check_settings(check);
-      robot_force_N.resize(candidate.profile.robot.size());
-      for (std::size_t c = 0; c < candidate.profile.robot.size(); ++c) {
-        if (candidate.profile.robot[c].kind != RobotContactKind::press) continue;
-        robot_force_N[c] = [robust, c, scale, ramp_fraction](double t) {
-          return robust.press_force_N(c, ramp_fraction(t) * scale);
-        };
+      const std::size_t n = candidate.profile.robot.size();
+      if (command_presses) robot_force_N.resize(n);
+      if (command_grasps) grasp_force_world_N.resize(n);
+      const Eigen::Matrix3d R_wo = candidate.T_world_object.linear();
+      for (std::size_t c = 0; c < n; ++c) {
+        const RobotContactKind kind = candidate.profile.robot[c].kind;
+        if (kind == RobotContactKind::press && command_presses) {
+          robot_force_N[c] = [robust, c, scale, ramp_fraction](double t) {
+            return robust.press_force_N(c, ramp_fraction(t) * scale);
+          };
+        }
+        if (kind == RobotContactKind::grasp && command_grasps) {
+          grasp_force_world_N[c] = [robust, c, scale, ramp_fraction, R_wo](double t) {
+            return Eigen::Vector3d(R_wo * robust.grasp_force_object_N(c, ramp_fraction(t) * scale));
+          };
+        }
       }
     }
   }
@@ -333,7 +386,8 @@ OperationCheckResult check_candidate_operation(const ObjectModel& object,
     }
   }
   const PhysicsScene scene =
-      physics_scene_from_candidate(object, environment, candidate, pads, robot_force_N);
+      physics_scene_from_candidate(object, environment, candidate, pads, robot_force_N,
+                                   grasp_force_world_N);
   Wrench wrench;
   wrench.force_N = scale * operation.wrench_tool.force_N;
   wrench.torque_Nm = scale * operation.wrench_tool.torque_Nm;

@@ -48,8 +48,24 @@ void validate_physics_scene(const PhysicsScene& scene) {
     check_size("supports[" + s.box.name + "].size_m", s.box.size_m);
     check_friction("supports[" + s.box.name + "].friction", s.friction);
   }
+  for (const PhysicsGripper& g : scene.grippers) {
+    if (!(g.mass_kg > 0.0)) fail("grippers[" + g.name + "].mass_kg", "must be positive, got " + str(g.mass_kg));
+    if (!(g.kp_N_per_m >= 0.0) || !(g.kd_N_s_per_m >= 0.0)) {
+      fail("grippers[" + g.name + "].kp/kd", "gains must be >= 0, got kp " + str(g.kp_N_per_m) +
+                                                 ", kd " + str(g.kd_N_s_per_m));
+    }
+    if (!g.centre_world_m.allFinite()) fail("grippers[" + g.name + "].centre_world_m", "must be finite");
+  }
   for (const PhysicsFingerPad& p : scene.pads) {
     check_size("pads[" + p.name + "].size_m", p.size_m);
+    if (p.gripper < -1 || p.gripper >= static_cast<int>(scene.grippers.size())) {
+      fail("pads[" + p.name + "].gripper", "must be -1 or a grippers index below " +
+                                               std::to_string(scene.grippers.size()) + ", got " +
+                                               std::to_string(p.gripper));
+    }
+    if (p.gripper >= 0 && p.carrier_motion_world) {
+      fail("pads[" + p.name + "].gripper", "a pad on a gripper cannot also have a carrier motion");
+    }
     check_friction("pads[" + p.name + "].friction", p.friction);
     if (!(p.mass_kg > 0.0)) fail("pads[" + p.name + "].mass_kg", "must be positive, got " + str(p.mass_kg));
     if (std::abs(p.press_direction_world.norm() - 1.0) > 1e-9) {

@@ -383,16 +383,16 @@ struct Run {
                          t + op.ramp_up_s + op.hold_s + op.ramp_down_s, t + window});
       t += window;
     }
-    // Presses: the QP-derived commanded force of PressForce::robust (candidate_check.hpp), per
-    // operation window along its ramp, h0's force between windows (h0 does not depend on the
-    // operation, so the force is continuous); the limit when the QP gives no such force.
-    const std::vector<std::function<double(double)>> press_forces = robust_press_schedule(
-        cand, segment, [&](std::size_t j) {
-          const Window& w = windows[j];
-          return std::array<double, 4>{w.t_up, w.t_hold, w.t_down, w.t_off};
-        });
-    PhysicsScene physics = physics_scene_from_candidate(scene.object, scene.environment, cand,
-                                                        settings.pads, press_forces);
+    // Presses and grasps: the QP-derived commanded forces of PressForce::robust and
+    // GraspForce::robust (candidate_check.hpp), per operation window along its ramp, h0's
+    // between windows (h0 does not depend on the operation, so the force is continuous); a
+    // press's limit / a position-held grasp when the QP gives no such force.
+    const RobustSchedule commanded = robust_schedule(cand, segment, [&](std::size_t j) {
+      const Window& w = windows[j];
+      return std::array<double, 4>{w.t_up, w.t_hold, w.t_down, w.t_off};
+    });
+    PhysicsScene physics = physics_scene_from_candidate(
+        scene.object, scene.environment, cand, settings.pads, commanded.press_N, commanded.grasp_world_N);
     t = op.settle_s;
     for (int k = segment.first_operation; k <= segment.last_operation; ++k) {
       const Operation& operation = plan.operations[static_cast<std::size_t>(k)];
@@ -499,55 +499,84 @@ struct Run {
     for (OperationVerdict& v : verdicts) report.operations.push_back(std::move(v));
   }
 
-  // Press force functions for physics_scene_from_candidate over a segment (empty: the default,
-  // the limit). window_times(j) = {t_up, t_hold, t_down, t_off} of the segment's j-th operation.
-  std::vector<std::function<double(double)>> robust_press_schedule(
+  // The commanded forces of physics_scene_from_candidate over a segment (empty: the defaults,
+  // a press's limit, a position-held grasp).
+  struct RobustSchedule {
+    std::vector<std::function<double(double)>> press_N;
+    std::vector<std::function<Eigen::Vector3d(double)>> grasp_world_N;
+  };
+  // window_times(j) = {t_up, t_hold, t_down, t_off} of the segment's j-th operation.
+  RobustSchedule robust_schedule(
       const Candidate& cand, const PlanSegment& segment,
       const std::function<std::array<double, 4>(std::size_t)>& window_times) const {
-    std::vector<std::function<double(double)>> out;
-    if (settings.pads.press_force != PressForce::robust || !settings.pads.include_robot_contacts)
+    RobustSchedule out;
+    bool has_press = false, has_grasp = false;
+    for (const RobotContact& rc : cand.profile.robot) {
+      has_press |= rc.kind == RobotContactKind::press;
+      has_grasp |= rc.kind == RobotContactKind::grasp;
+    }
+    const bool presses = settings.pads.press_force == PressForce::robust && has_press;
+    const bool grasps = settings.pads.grasp_force == GraspForce::robust && has_grasp;
+    if (!(presses || grasps) || !settings.pads.include_robot_contacts ||
+        segment.last_operation < segment.first_operation)
       return out;
-    bool has_press = false;
-    for (const RobotContact& rc : cand.profile.robot) has_press |= rc.kind == RobotContactKind::press;
-    if (!has_press || segment.last_operation < segment.first_operation) return out;
     struct Entry {
       std::array<double, 4> times;
-      RobustPressForces forces;
+      RobustContactForces forces;
     };
     std::vector<Entry> entries;
     for (int k = segment.first_operation; k <= segment.last_operation; ++k) {
       const std::size_t j = static_cast<std::size_t>(k - segment.first_operation);
       entries.push_back({window_times(j),
-                         robust_press_forces(scene.object, scene.environment, cand,
+                         robust_contact_forces(scene.object, scene.environment, cand,
                                              plan.operations[static_cast<std::size_t>(k)],
                                              settings.force_scale, scene.settings.stability)});
     }
     // h0 (gravity only) is the same for every operation; take it from any that has it.
-    const RobustPressForces* base = nullptr;
+    const RobustContactForces* base = nullptr;
     for (const Entry& e : entries) {
       if (e.forces.gravity_held) {
         base = &e.forces;
         break;
       }
     }
-    if (base == nullptr) return out;  // gravity alone is not held: keep the limit
-    const std::vector<double> p0 = base->gravity_only_N;
+    if (base == nullptr) return out;  // gravity alone is not held: keep the defaults
+    const RobustContactForces h0 = *base;  // its gravity-only shares
     const double scale = settings.force_scale;
     auto shared = std::make_shared<const std::vector<Entry>>(std::move(entries));
-    out.resize(cand.profile.robot.size());
-    for (std::size_t c = 0; c < out.size(); ++c) {
-      if (cand.profile.robot[c].kind != RobotContactKind::press) continue;
-      out[c] = [shared, p0, c, scale](double time) {
-        for (const Entry& e : *shared) {
-          const auto& w = e.times;
-          if (time < w[0] || time >= w[3]) continue;
-          double lambda = 1.0;  // the ramp / hold / ramp-down profile
-          if (time < w[1]) lambda = (time - w[0]) / (w[1] - w[0]);
-          else if (time >= w[2]) lambda = 1.0 - (time - w[2]) / (w[3] - w[2]);
-          return e.forces.ok ? e.forces.press_force_N(c, lambda * scale) : p0[c];
-        }
-        return p0[c];
-      };
+    // The entry whose window holds `time` and its ramp fraction, or nullptr between windows.
+    auto at = [shared](double time, double& lambda) -> const Entry* {
+      for (const Entry& e : *shared) {
+        const auto& w = e.times;
+        if (time < w[0] || time >= w[3]) continue;
+        lambda = 1.0;  // the ramp / hold / ramp-down profile
+        if (time < w[1]) lambda = (time - w[0]) / (w[1] - w[0]);
+        else if (time >= w[2]) lambda = 1.0 - (time - w[2]) / (w[3] - w[2]);
+        return e.forces.ok ? &e : nullptr;
+      }
+      return nullptr;
+    };
+    const std::size_t n = cand.profile.robot.size();
+    if (presses) out.press_N.resize(n);
+    if (grasps) out.grasp_world_N.resize(n);
+    const Eigen::Matrix3d R_wo = cand.T_world_object.linear();
+    for (std::size_t c = 0; c < n; ++c) {
+      const RobotContactKind kind = cand.profile.robot[c].kind;
+      if (kind == RobotContactKind::press && presses) {
+        out.press_N[c] = [at, h0, c, scale](double time) {
+          double lambda = 0.0;
+          const Entry* e = at(time, lambda);
+          return e ? e->forces.press_force_N(c, lambda * scale) : h0.gravity_only_N[c];
+        };
+      }
+      if (kind == RobotContactKind::grasp && grasps) {
+        out.grasp_world_N[c] = [at, h0, c, scale, R_wo](double time) {
+          double lambda = 0.0;
+          const Entry* e = at(time, lambda);
+          return Eigen::Vector3d(R_wo * (e ? e->forces.grasp_force_object_N(c, lambda * scale)
+                                           : h0.gravity_only_grasp_object_N[c]));
+        };
+      }
     }
     return out;
   }

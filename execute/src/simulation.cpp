@@ -74,6 +74,8 @@ struct Model {
   SimTK::SimbodyMatterSubsystem matter{system};
   SimTK::GeneralForceSubsystem forces{system};
   SimTK::MobilizedBody::Free object;
+  std::vector<SimTK::MobilizedBody::Translation> grippers;  // body frame = world at q = 0
+  std::vector<double> gripper_load_kg;                      // each gripper with its pads
   std::vector<SimTK::MobilizedBody::Slider> pads;
   std::vector<PlacedBox> pad_boxes;  // each pad's box in its own body frame (identity pose)
   std::vector<ContactLaw> support_laws;
@@ -237,6 +239,16 @@ class SceneForce : public SimTK::Force::Custom::Implementation {
       }
     }
     const double t = state.getTime();
+    for (std::size_t g = 0; g < model_.grippers.size(); ++g) {
+      // Commanded force + position hold + gravity compensation of the gripper and its pads.
+      const PhysicsGripper& gripper = scene_.grippers[g];
+      const Eigen::Vector3d x = from_simtk(model_.grippers[g].getQ(state));
+      const Eigen::Vector3d v = from_simtk(model_.grippers[g].getU(state));
+      Eigen::Vector3d f = gripper.force_world_N ? gripper.force_world_N(t) : Eigen::Vector3d::Zero();
+      f += -gripper.kp_N_per_m * x - gripper.kd_N_s_per_m * v -
+           model_.gripper_load_kg[g] * scene_.gravity_world_mps2;
+      for (int i = 0; i < 3; ++i) model_.grippers[g].applyOneMobilityForce(state, i, f[i], mobility_forces);
+    }
     for (std::size_t p = 0; p < model_.pads.size(); ++p) {
       const PhysicsFingerPad& pad = scene_.pads[p];
       const double q = model_.pads[p].getOneQ(state, 0);
@@ -294,6 +306,12 @@ Model::Model(const PhysicsScene& scene) {
   for (const PhysicsSupport& s : scene.supports) {
     support_laws.push_back(make_law(rc, vt, o.friction, s.friction));
   }
+  for (const PhysicsGripper& g : scene.grippers) {
+    const SimTK::Body::Rigid gripper_body(detail::mass_properties(
+        g.mass_kg, g.centre_world_m, solid_box_inertia(g.mass_kg, Eigen::Vector3d::Constant(0.05))));
+    grippers.emplace_back(matter.Ground(), SimTK::Transform(), gripper_body, SimTK::Transform());
+    gripper_load_kg.push_back(g.mass_kg);
+  }
   for (const PhysicsFingerPad& p : scene.pads) {
     const SimTK::Body::Rigid pad_body(detail::mass_properties(
         p.mass_kg, Eigen::Vector3d::Zero(), solid_box_inertia(p.mass_kg, p.size_m)));
@@ -303,7 +321,14 @@ Model::Model(const PhysicsScene& scene) {
     const SimTK::Transform X_BM(SimTK::Rotation(SimTK::UnitVec3(to_simtk(axis_pad)), SimTK::XAxis),
                                 SimTK::Vec3(0));
     const SimTK::Transform X_GF = to_simtk(p.T_world_pad) * X_BM;
-    pads.emplace_back(matter.Ground(), X_GF, pad_body, X_BM);
+    // On a gripper the slider's frame is the same: the gripper's body frame is the world's at
+    // its start.
+    if (p.gripper >= 0) {
+      pads.emplace_back(grippers[static_cast<std::size_t>(p.gripper)], X_GF, pad_body, X_BM);
+      gripper_load_kg[static_cast<std::size_t>(p.gripper)] += p.mass_kg;
+    } else {
+      pads.emplace_back(matter.Ground(), X_GF, pad_body, X_BM);
+    }
     PlacedBox box;
     box.name = p.name;
     box.size_m = p.size_m;

@@ -276,7 +276,7 @@ TEST(CandidateCheck, PlannedPressForceFollowsTheQp) {
 TEST(CandidateCheck, RobustPressForceIsWithinTheLimitAndFollowsTheQp) {
   const OverhangCase c;
   EXPECT_EQ(CandidatePadSettings{}.press_force, PressForce::robust);
-  const RobustPressForces f = robust_press_forces(c.board, c.environment, c.candidate, c.push, 1.0);
+  const RobustContactForces f = robust_contact_forces(c.board, c.environment, c.candidate, c.push, 1.0);
   ASSERT_TRUE(f.ok);
   ASSERT_TRUE(f.gravity_held);
   ASSERT_EQ(f.gravity_only_N.size(), 1u);
@@ -315,7 +315,7 @@ TEST(CandidateCheck, RobustPressOnTheOverhangDoesNotTipTheBoardWhereTheLimitDoes
   site.point_object_m = Eigen::Vector3d(0.23, 0.0, 0.005);  // world x = 1.28, 0.08 beyond the edge
   c.candidate.profile.robot = {press_contact(site, 0, Arm::left, c.board, GripperGeometry{})};
   // Nothing but gravity is applied (scale 0): the operation only names the point.
-  const RobustPressForces f = robust_press_forces(c.board, c.environment, c.candidate, c.push, 0.0);
+  const RobustContactForces f = robust_contact_forces(c.board, c.environment, c.candidate, c.push, 0.0);
   ASSERT_TRUE(f.gravity_held);
   const double tip_N = 0.25 * 9.81 * 0.15 / (0.08 - 0.5 * 0.01);
   EXPECT_GT(f.gravity_only_N[0], 0.0);
@@ -333,6 +333,103 @@ TEST(CandidateCheck, RobustPressOnTheOverhangDoesNotTipTheBoardWhereTheLimitDoes
       check_candidate_operation(c.board, c.environment, c.candidate, c.push, 0.0, limit);
   EXPECT_FALSE(tipped.stable);
   EXPECT_GT(tipped.rotation_rad, 5.0 * M_PI / 180.0);
+}
+
+// A grasp at the +x end of a board hanging beside a wall (its +x face on the wall's, mu 0.8),
+// pinching the top and bottom faces, and a push down at the grasp. The pinch alone carries what
+// its lower pad's bound allows; the QP adds the wall's friction by squeezing the board into the
+// wall with the pads' friction, an internal force: a commanded grasp (GraspForce::robust) makes
+// it, a held one does not.
+struct WallSqueezeCase {
+  ObjectModel board = ObjectModel::from_mass(
+      "board", {box("board", {0.50, 0.40, 0.01}, Eigen::Vector3d::Zero())}, 0.25,
+      Material{"rubber_board", 0.8});
+  EnvironmentModel environment{[] {
+    Structure wall;
+    wall.name = "wall";
+    wall.material = Material{"rubber", 0.8};
+    wall.boxes.push_back(box("face", {0.10, 1.40, 0.20}, {1.35, 0.0, -0.095}));
+    return std::vector<Structure>{wall};
+  }()};
+  Candidate candidate;
+  Operation push;
+
+  WallSqueezeCase() {
+    candidate.T_world_object.translation() = Eigen::Vector3d(1.05, 0.0, -0.095);  // +x face at 1.30
+    candidate.profile.environment =
+        environment_contacts_at(board, environment, candidate.T_world_object);
+    int top = -1;
+    for (std::size_t f = 0; f < board.faces().size(); ++f) {
+      if (board.faces()[f].side == BoxSide::pos_z) top = static_cast<int>(f);
+    }
+    GraspSite site;
+    site.face_a = top;
+    const BoxFace& face = board.faces()[static_cast<std::size_t>(top)];
+    site.edge = std::abs(face.axis_u.x()) > 0.5 ? (face.axis_u.x() > 0.0 ? 0 : 1)
+                                                : (face.axis_v.x() > 0.0 ? 2 : 3);
+    site.pad_a_object_m = Eigen::Vector3d(0.20, 0.0, 0.005);
+    site.pad_b_object_m = Eigen::Vector3d(0.20, 0.0, -0.005);
+    site.T_object_gripper.linear().col(0) = -Eigen::Vector3d::UnitY();
+    site.T_object_gripper.linear().col(1) = Eigen::Vector3d::UnitZ();
+    site.T_object_gripper.linear().col(2) = -Eigen::Vector3d::UnitX();
+    site.T_object_gripper.translation() = Eigen::Vector3d(0.20, 0.0, 0.0);
+    candidate.profile.robot = {grasp_contact(site, 0, Arm::right, board, GripperGeometry{})};
+    push.kind = OperationKind::custom;
+    push.label = "push down";
+    push.T_object_tool.translation() = Eigen::Vector3d(0.20, 0.0, 0.005);
+    push.T_object_tool.linear() = rotation_from_rpy({M_PI, 0.0, 0.0});  // tool z = -z
+    push.wrench_tool.force_N = Eigen::Vector3d(0.0, 0.0, 1.0);           // 1 N, scaled
+  }
+
+  double margin(const ContactProfile& profile) const {
+    StabilityQuery q;
+    q.want_margin = true;
+    return check_stability(build_stability_problem(profile, board, 9.81, push), {}, q).margin;
+  }
+};
+
+TEST(CandidateCheck, ACommandedGraspSqueezesTheBoardAgainstAWallAHeldOneDoesNot) {
+  const WallSqueezeCase c;
+  ASSERT_EQ(c.candidate.profile.environment.size(), 1u);
+  ContactProfile grasp_only = c.candidate.profile;
+  grasp_only.environment.clear();
+  const double with_wall = c.margin(c.candidate.profile);
+  const double pinch_alone = c.margin(grasp_only);
+  // The wall adds a fifth: 14.9 N against 11.9 N of push (the pinch's capacity is shared with
+  // the board's weight and its moment about the pads).
+  ASSERT_GT(with_wall, 1.2 * pinch_alone) << with_wall << " vs " << pinch_alone;
+  CandidatePadSettings held;
+  held.grasp_force = GraspForce::held;
+  // At QP margin 1.2 (the pinch alone: 0.95): the commanded grasp holds, the held one drops it.
+  const double scale = with_wall / 1.2;
+  const OperationCheckResult commanded =
+      check_candidate_operation(c.board, c.environment, c.candidate, c.push, scale);
+  EXPECT_TRUE(commanded.stable) << "drift " << commanded.drift_m << " m, rotation "
+                                << commanded.rotation_rad;
+  const OperationCheckResult dropped =
+      check_candidate_operation(c.board, c.environment, c.candidate, c.push, scale, held);
+  EXPECT_FALSE(dropped.stable);
+  EXPECT_GT(dropped.drift_m, 10e-3);
+  // Beyond the QP's margin the commanded grasp fails too.
+  EXPECT_FALSE(check_candidate_operation(c.board, c.environment, c.candidate, c.push,
+                                         with_wall / 0.95)
+                   .stable);
+  // The scene: both pads on one gripper body pushing with the QP's grasp force.
+  const RobustContactForces f = robust_contact_forces(c.board, c.environment, c.candidate, c.push, scale);
+  ASSERT_TRUE(f.ok);
+  const Eigen::Vector3d squeeze = f.grasp_force_object_N(0, scale);
+  EXPECT_GT(squeeze.x(), 1.0) << squeeze.transpose();  // into the wall (+x)
+  const PhysicsScene scene = physics_scene_from_candidate(
+      c.board, c.environment, c.candidate, {}, {}, {[squeeze](double) { return squeeze; }});
+  ASSERT_EQ(scene.grippers.size(), 1u);
+  EXPECT_EQ(scene.grippers[0].name, "right_gripper");
+  EXPECT_TRUE(scene.grippers[0].force_world_N(0.0).isApprox(squeeze));
+  ASSERT_EQ(scene.pads.size(), 2u);
+  for (const PhysicsFingerPad& pad : scene.pads) EXPECT_EQ(pad.gripper, 0);
+  EXPECT_TRUE(physics_scene_from_candidate(c.board, c.environment, c.candidate).grippers.empty());
+  EXPECT_THROW((void)physics_scene_from_candidate(c.board, c.environment, c.candidate, {}, {},
+                                                  {nullptr, nullptr}),
+               std::invalid_argument);
 }
 
 TEST(CandidateCheck, RejectsBadSettingsNamingTheField) {

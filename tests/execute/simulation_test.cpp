@@ -161,6 +161,33 @@ TEST_P(Pinch, HoldsBelowAndSlipsAboveTheFrictionCapacity) {
 
 INSTANTIATE_TEST_SUITE_P(Ratios, Pinch, ::testing::Values(0.97, 1.03));
 
+// The pinch of pinch_scene on a gripper body (PhysicsGripper): held by its impedance alone the
+// board sags by m g / kp (the gripper's and pads' own weight is compensated); commanded to push
+// the board's weight up it stays where it started.
+TEST(Simulation, AGripperSagsByItsHoldUnlessCommandedToCarryTheWeight) {
+  constexpr double kp_N_per_m = 2e3;
+  const double sag_m = kMass * kG / kp_N_per_m;  // 2.45 mm
+  for (const bool commanded : {false, true}) {
+    PhysicsScene scene = pinch_scene(0.25);
+    scene.contact.transition_speed_mps = 1e-5;  // the pads' friction creep well below 1 %
+    PhysicsGripper gripper;
+    gripper.kp_N_per_m = kp_N_per_m;
+    if (commanded) {
+      gripper.force_world_N = [](double) { return Eigen::Vector3d(0.0, 0.0, kMass * kG); };
+    }
+    scene.grippers.push_back(gripper);
+    for (PhysicsFingerPad& pad : scene.pads) pad.gripper = 0;
+    const SimulationResult r = run(scene, 1.0);
+    const double z_m = r.final_sample().T_world_object.translation().z();
+    if (commanded) {
+      EXPECT_NEAR(z_m, 0.0, 0.01 * sag_m);
+    } else {
+      EXPECT_NEAR(z_m, -sag_m, 0.03 * sag_m);
+    }
+    EXPECT_LT(r.final_sample().linear_velocity_world_mps.norm(), 1e-4);
+  }
+}
+
 TEST(Simulation, CvodeAgreesWithSimbodyCPodes) {
   PhysicsScene scene = table_scene(0.0);
   ExternalLoad push;
@@ -202,6 +229,26 @@ TEST(Simulation, InvalidInputNamesTheField) {
   }
   scene.contact.transition_speed_mps = 1e-2;
   EXPECT_THROW((void)simulate(scene, IntegratorSettings{}, 1.0), std::invalid_argument);
+  // A pad on a gripper that is not there, on a gripper and a carrier, a massless gripper.
+  PhysicsScene pinch = pinch_scene(0.5);
+  pinch.pads[0].gripper = 0;
+  try {
+    (void)simulate(pinch, IntegratorSettings{}, 1.0);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pads[pad_left].gripper"), std::string::npos) << e.what();
+  }
+  pinch.grippers.emplace_back();
+  pinch.pads[0].carrier_motion_world = [](double) { return Pose(Pose::Identity()); };
+  EXPECT_THROW((void)simulate(pinch, IntegratorSettings{}, 1.0), std::invalid_argument);
+  pinch.pads[0].carrier_motion_world = nullptr;
+  pinch.grippers[0].mass_kg = 0.0;
+  try {
+    (void)simulate(pinch, IntegratorSettings{}, 1.0);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("grippers[gripper].mass_kg"), std::string::npos) << e.what();
+  }
   EXPECT_THROW((void)simulate(table_scene(0.0), IntegratorSettings{}, 0.0), std::invalid_argument);
 }
 

@@ -24,7 +24,7 @@
 //    intermediate commanded force is feasible for the intermediate load (falls back to F when
 //    the QP has no distribution). Measured: the min-norm press sits ON the tipping boundary
 //    (no robustness), so it agrees worse than the limit (bench/agreement_bench.cpp).
-//  - PressForce::robust (the default; robust_press_forces below): a commanded press force
+//  - PressForce::robust (the default; robust_contact_forces below): a commanded press force
 //    feasible with slack, derived from the QP. The set of feasible (s, h) (scale of the
 //    operation, distribution) is convex. Take h0, feasible under gravity alone (s = 0), and
 //    h*, the margin LP's optimum (s = s*, the margin). Then
@@ -49,6 +49,23 @@
 //    clamp: measured, grasp-only candidates then held 2x their QP margin (e.g. rectangle_cut
 //    candidate 114, a grasp resisting tipping about a table edge; the QP bounds each grasp point
 //    by max_normal_force_N). With the cap the axial capacity is the QP's: F.
+//  - commanded grasp (GraspForce::robust, the default in check_candidate_operation and for
+//    verify_plan's operations): the two pads' sliders ride on a gripper body that translates
+//    (its orientation held rigidly), held where it started by an impedance of
+//    gripper_kp_N_per_m and pushing with the grasp's net force in the same convex combination
+//    h(sigma) as a robust press (the sum of the grasp's point forces; h0's between and before
+//    operations). Why: the QP may hold an object by a squeeze of the grasp against a support
+//    (e.g. a board pushed sideways by the pads' friction into a side face whose friction then
+//    carries it, wave_cut candidate 62 op 7), a force internal to the object that a purely
+//    position-held gripper never makes. That pair's simulated limit, as the QP margin at the
+//    applied load: held between 2.0 (fails) and 2.5 (holds); commanded with a hold of 2e4 N/m
+//    between 1.22 and 1.3; of 2e3 N/m between 1.0 and 1.1. The hold's stiffness (2e4 N/m, a
+//    20 N/mm arm impedance) is the compromise measured on the agreement bench and the example
+//    plans: at 2e3 N/m the pair agreement was best but a gripper that soft let six operations
+//    of the example plans (QP margins 1.4-2.9) drift 2-19 mm, the commanded force being one
+//    distribution among many the contacts could take (bench/agreement_bench.cpp; README).
+//    Falls back to the held grasp when the QP gives no distribution (as presses fall back to
+//    the limit).
 // Pad stiffness: the QP is rigid-body statics (paper Sec. IV-A); the penalty contact stands in
 // for rigidity with a k sized so the object's weight on its largest face sinks 10 nm
 // (shared/notes/simbody-contact.md). With that one k a pad at its 20 N limit sank 29 um (grasp
@@ -88,6 +105,12 @@
 
 namespace holdfast {
 
+/// How a grasp's gripper acts besides its squeeze (see "commanded grasp" above).
+enum class GraspForce {
+  robust,  ///< on a gripper body pushing with the grasp's net force in h(sigma): the default
+  held,    ///< position-held only: the pads fixed laterally to the ground (the model before)
+};
+
 enum class PressForce {
   robust,   ///< h0 -> margin-LP optimum along the ramp (see above): the default
   planned,  ///< the QP's min-norm press force, following the operation's ramp (see above)
@@ -123,6 +146,11 @@ struct CandidatePadSettings {
   bool include_robot_contacts = true;
   /// Used by check_candidate_operation (and by verify_plan for operations).
   PressForce press_force = PressForce::robust;
+  /// Used by check_candidate_operation (and by verify_plan for operations).
+  GraspForce grasp_force = GraspForce::robust;
+  double gripper_mass_kg = 0.1;  ///< the body carrying a commanded grasp's pads
+  double gripper_kp_N_per_m = 2e4;   ///< its position hold (world translation; "commanded grasp")
+  double gripper_kd_N_s_per_m = 200.0;
   /// true: each grasp pad pushes at most max_normal_force_N however far the object drives it
   /// back (see "grasp" above); false: the earlier model, a PD spring without a cap.
   bool cap_grasp_at_limit = true;
@@ -157,12 +185,16 @@ void validate_candidate_pad_settings(const CandidatePadSettings& settings);
 /// No loads. `robot_force_N` (empty, or one entry per profile.robot contact; an empty function
 /// keeps the default) overrides the commanded push of that contact's pads as a function of time;
 /// the default is the constant force_fraction * max_normal_force_N. Pads start at the
-/// penetration of their force at t = 0. Throws std::invalid_argument for bad settings, a robot
-/// contact without points, or a robot_force_N of the wrong size (expected vs actual).
+/// penetration of their force at t = 0. `grasp_force_world_N` (empty, or one entry per robot
+/// contact): a non-empty function for a grasp puts its pads on a gripper body ("<arm>_gripper",
+/// at the pads' mean centre) pushing with that force (world axes, N) as a function of time.
+/// Throws std::invalid_argument for bad settings, a robot contact without points, or a
+/// robot_force_N / grasp_force_world_N of the wrong size (expected vs actual).
 [[nodiscard]] PhysicsScene physics_scene_from_candidate(
     const ObjectModel& object, const EnvironmentModel& environment, const Candidate& candidate,
     const CandidatePadSettings& pads = {},
-    const std::vector<std::function<double(double)>>& robot_force_N = {});
+    const std::vector<std::function<double(double)>>& robot_force_N = {},
+    const std::vector<std::function<Eigen::Vector3d(double)>>& grasp_force_world_N = {});
 
 /// The planned press forces of check_candidate_operation under PressForce::planned, per
 /// profile.robot contact (0 for grasps): normal force of the contact's first point in the
@@ -180,13 +212,14 @@ struct PlannedPressForces {
                                                       const Operation& operation, double scale,
                                                       const StabilitySettings& stability = {});
 
-/// The commanded press forces of PressForce::robust, per profile.robot contact (grasps: 0):
-/// normal force of the contact's first point in h0 (most-interior, gravity only) and in the
+/// The commanded forces of PressForce::robust and GraspForce::robust, per profile.robot contact:
+/// a press's normal force (its first point's; grasps: 0) and a grasp's net force (its points'
+/// forces summed, object frame; presses: 0) in h0 (most-interior, gravity only) and in the
 /// reference distribution h_ref (the margin LP's optimum at reference_scale = margin; for an
-/// infinite margin the most-interior one at reference_scale = max(max_scale, 1)). Each value is
-/// within [0, max_normal_force_N]. ok = false when gravity alone is not held or the margin is
-/// negative or NaN (the caller then keeps the limit).
-struct RobustPressForces {
+/// infinite margin the most-interior one at reference_scale = max(max_scale, 1)). Each press
+/// value is within [0, max_normal_force_N]. ok = false when gravity alone is not held or the
+/// margin is negative or NaN (the caller then keeps the limit / the held grasp).
+struct RobustContactForces {
   bool ok = false;
   bool gravity_held = false;           ///< h0 exists (gravity_only_N valid even when !ok)
   std::vector<double> gravity_only_N;  ///< h0's press normal forces
@@ -194,12 +227,16 @@ struct RobustPressForces {
   double reference_scale = 0.0;        ///< the operation scale h_ref holds
   double qp_margin = std::numeric_limits<double>::quiet_NaN();  ///< at scale 1
   double gravity_slack_N = 0.0;        ///< h0's smallest weight / bound slack
+  std::vector<Eigen::Vector3d> gravity_only_grasp_object_N;  ///< h0's net grasp forces (presses: 0)
+  std::vector<Eigen::Vector3d> reference_grasp_object_N;     ///< h_ref's net grasp forces
   /// Commanded normal force of robot contact `contact` when sigma x the operation is applied
   /// (sigma >= 0): h0 + min(sigma / reference_scale, 1) (h_ref - h0). Throws std::out_of_range
   /// for a bad index.
   [[nodiscard]] double press_force_N(std::size_t contact, double sigma) const;
+  /// The same for a grasp's net force on the object (object frame, N).
+  [[nodiscard]] Eigen::Vector3d grasp_force_object_N(std::size_t contact, double sigma) const;
 };
-[[nodiscard]] RobustPressForces robust_press_forces(const ObjectModel& object,
+[[nodiscard]] RobustContactForces robust_contact_forces(const ObjectModel& object,
                                                     const EnvironmentModel& environment,
                                                     const Candidate& candidate,
                                                     const Operation& operation, double max_scale,

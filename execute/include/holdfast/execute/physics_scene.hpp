@@ -59,6 +59,23 @@ struct PhysicsSupport {
   FrictionCoefficients friction;
 };
 
+/// A gripper body carrying finger pads (PhysicsFingerPad::gripper): a body that translates
+/// freely (its orientation fixed, i.e. held rigidly by the arm), driven by
+///   f = force_world_N(t) - kp x - kd x_dot + (gravity compensation of it and its pads),
+/// x being its displacement (world axes) from where it starts: an arm's Cartesian impedance
+/// with a force fed forward. The commanded force is what the arm pushes the grasped object with
+/// through the pads, e.g. the grasp's share of a contact force distribution, which may press
+/// the object against a support (an internal force a purely position-held gripper does not
+/// make).
+struct PhysicsGripper {
+  std::string name = "gripper";
+  Eigen::Vector3d centre_world_m = Eigen::Vector3d::Zero();  ///< its centre of mass at x = 0
+  double mass_kg = 0.1;
+  std::function<Eigen::Vector3d(double)> force_world_N;  ///< empty: 0
+  double kp_N_per_m = 2e4;
+  double kd_N_s_per_m = 200.0;
+};
+
 /// A finger pad: a box body on a slider along press_direction_world, driven by
 ///   f = force_N(t) + kp (position_m(t) - q) - kd q_dot + (gravity compensation along the axis),
 /// q being the slider displacement (m) from the initial pose T_world_pad.
@@ -94,6 +111,9 @@ struct PhysicsFingerPad {
   /// > 0: k of this pad's contact with the object (Pa/m) instead of the scene's
   /// (ContactSettings::stiffness_N_per_m3, sized for the object's weight on its largest face).
   double contact_stiffness_N_per_m3 = 0.0;
+  /// >= 0: the slider's base is PhysicsScene::grippers[gripper] instead of the ground (the
+  /// slider and its drive then act relative to the gripper); -1: the ground (or a carrier).
+  int gripper = -1;
 };
 
 /// An external wrench on the object: wrench_tool(t) in the tool frame, applied at the tool
@@ -142,6 +162,7 @@ struct PhysicsRobot {
 struct PhysicsScene {
   PhysicsObject object;
   std::vector<PhysicsSupport> supports;
+  std::vector<PhysicsGripper> grippers;
   std::vector<PhysicsFingerPad> pads;
   std::vector<ExternalLoad> loads;
   std::optional<PhysicsRobot> robot;

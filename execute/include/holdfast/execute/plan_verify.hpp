@@ -17,7 +17,10 @@
 // (pads.press_force = PressForce::robust) push with the QP-derived force of
 // candidate_check.hpp: h0's (most-interior, gravity only) between operations and during
 // settling, h0 -> the margin LP's optimum along each operation's ramp (force_scale included);
-// PressForce::planned is treated as the limit here. Motions keep the limit; the arms' joints
+// PressForce::planned is treated as the limit here. Grasps during operations likewise push
+// with the same distributions' net grasp force from a gripper body on an impedance
+// (pads.grasp_force = GraspForce::robust, candidate_check.hpp; GraspForce::held: the pads fixed
+// laterally, as in motions). Motions keep the limit; the arms' joints
 // reported in ExecutionSample are the PLANNED ones (configuration joints during operations, the
 // trajectory interpolated during motions).
 //
