@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "execute/wall_squeeze_case.hpp"
 #include "test_shapes.hpp"
 
 #include "holdfast/model/environment.hpp"
@@ -335,61 +336,8 @@ TEST(CandidateCheck, RobustPressOnTheOverhangDoesNotTipTheBoardWhereTheLimitDoes
   EXPECT_GT(tipped.rotation_rad, 5.0 * M_PI / 180.0);
 }
 
-// A grasp at the +x end of a board hanging beside a wall (its +x face on the wall's, mu 0.8),
-// pinching the top and bottom faces, and a push down at the grasp. The pinch alone carries what
-// its lower pad's bound allows; the QP adds the wall's friction by squeezing the board into the
-// wall with the pads' friction, an internal force: a commanded grasp (GraspForce::robust) makes
-// it, a held one does not.
-struct WallSqueezeCase {
-  ObjectModel board = ObjectModel::from_mass(
-      "board", {box("board", {0.50, 0.40, 0.01}, Eigen::Vector3d::Zero())}, 0.25,
-      Material{"rubber_board", 0.8});
-  EnvironmentModel environment{[] {
-    Structure wall;
-    wall.name = "wall";
-    wall.material = Material{"rubber", 0.8};
-    wall.boxes.push_back(box("face", {0.10, 1.40, 0.20}, {1.35, 0.0, -0.095}));
-    return std::vector<Structure>{wall};
-  }()};
-  Candidate candidate;
-  Operation push;
-
-  WallSqueezeCase() {
-    candidate.T_world_object.translation() = Eigen::Vector3d(1.05, 0.0, -0.095);  // +x face at 1.30
-    candidate.profile.environment =
-        environment_contacts_at(board, environment, candidate.T_world_object);
-    int top = -1;
-    for (std::size_t f = 0; f < board.faces().size(); ++f) {
-      if (board.faces()[f].side == BoxSide::pos_z) top = static_cast<int>(f);
-    }
-    GraspSite site;
-    site.face_a = top;
-    const BoxFace& face = board.faces()[static_cast<std::size_t>(top)];
-    site.edge = std::abs(face.axis_u.x()) > 0.5 ? (face.axis_u.x() > 0.0 ? 0 : 1)
-                                                : (face.axis_v.x() > 0.0 ? 2 : 3);
-    site.pad_a_object_m = Eigen::Vector3d(0.20, 0.0, 0.005);
-    site.pad_b_object_m = Eigen::Vector3d(0.20, 0.0, -0.005);
-    site.T_object_gripper.linear().col(0) = -Eigen::Vector3d::UnitY();
-    site.T_object_gripper.linear().col(1) = Eigen::Vector3d::UnitZ();
-    site.T_object_gripper.linear().col(2) = -Eigen::Vector3d::UnitX();
-    site.T_object_gripper.translation() = Eigen::Vector3d(0.20, 0.0, 0.0);
-    candidate.profile.robot = {grasp_contact(site, 0, Arm::right, board, GripperGeometry{})};
-    push.kind = OperationKind::custom;
-    push.label = "push down";
-    push.T_object_tool.translation() = Eigen::Vector3d(0.20, 0.0, 0.005);
-    push.T_object_tool.linear() = rotation_from_rpy({M_PI, 0.0, 0.0});  // tool z = -z
-    push.wrench_tool.force_N = Eigen::Vector3d(0.0, 0.0, 1.0);           // 1 N, scaled
-  }
-
-  double margin(const ContactProfile& profile) const {
-    StabilityQuery q;
-    q.want_margin = true;
-    return check_stability(build_stability_problem(profile, board, 9.81, push), {}, q).margin;
-  }
-};
-
 TEST(CandidateCheck, ACommandedGraspSqueezesTheBoardAgainstAWallAHeldOneDoesNot) {
-  const WallSqueezeCase c;
+  const test::WallSqueezeCase c;
   ASSERT_EQ(c.candidate.profile.environment.size(), 1u);
   ContactProfile grasp_only = c.candidate.profile;
   grasp_only.environment.clear();

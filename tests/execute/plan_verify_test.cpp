@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "execute/wall_squeeze_case.hpp"
 #include "test_shapes.hpp"
 
 #include "holdfast/model/scene_loader.hpp"
@@ -245,6 +246,33 @@ TEST(PlanVerify, AGraspFingerPushesNoHarderThanItsLimit) {
   EXPECT_FALSE(lifted.operations[0].stable);
   s.pads.cap_grasp_at_limit = false;  // the earlier model: a rigid clamp
   EXPECT_TRUE(verify_plan(c.plan, c.scene, c.robot, s).operations[0].stable);
+}
+
+// The wall squeeze of execute/wall_squeeze_case.hpp as a one-configuration plan: at QP margin
+// 1.2 (the pinch alone: 0.95) the commanded grasp squeezes the board into the wall and holds,
+// the held grasp (GraspForce::held) drops it.
+TEST(PlanVerify, ACommandedGraspSqueezesTheBoardAgainstAWall) {
+  const test::WallSqueezeCase c;
+  OverhangPlan p;
+  p.scene.object = c.board;
+  p.scene.environment = c.environment;
+  p.scene.task.operations = {c.push};
+  p.plan.operations = {c.push};
+  p.plan.configurations[0].q = c.candidate;
+  p.plan.configurations[0].q.profile.robot.clear();
+  p.plan.configurations[1].q = c.candidate;
+  const double margin_1N = c.margin(c.candidate.profile);
+  p.plan.segments[0].margins = {margin_1N};
+  PlanVerifySettings s;
+  s.replay_trajectories = false;
+  s.force_scale = margin_1N / 1.2;
+  const PlanVerifyReport commanded = verify_plan(p.plan, p.scene, p.robot, s);
+  ASSERT_EQ(commanded.operations.size(), 1u);
+  EXPECT_TRUE(commanded.operations[0].stable) << commanded.operations[0].message;
+  s.pads.grasp_force = GraspForce::held;
+  const PlanVerifyReport held = verify_plan(p.plan, p.scene, p.robot, s);
+  EXPECT_FALSE(held.operations[0].stable);
+  EXPECT_GT(held.operations[0].drift_m, 10e-3);
 }
 
 TEST(PlanVerify, ATransferHoldsWithItsGraspAndDropsWithout) {
