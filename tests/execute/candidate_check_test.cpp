@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "execute/wall_squeeze_case.hpp"
+#include "execute/board_cases.hpp"
 #include "test_shapes.hpp"
 
 #include "holdfast/model/environment.hpp"
@@ -122,23 +122,7 @@ TEST(CandidateCheck, RemovingTheNeededPressMakesItUnstable) {
 // friction 2 x 0.5 x 20 N holds it, the table's 0.4 x 2.45 N alone does not.
 TEST(CandidateCheck, AGraspHoldsAPushTheTableAloneCannot) {
   OverhangCase c;
-  int top = -1;
-  for (std::size_t f = 0; f < c.board.faces().size(); ++f) {
-    if (c.board.faces()[f].side == BoxSide::pos_z) top = static_cast<int>(f);
-  }
-  GraspSite site;
-  site.face_a = top;
-  const BoxFace& face = c.board.faces()[static_cast<std::size_t>(top)];
-  site.edge = std::abs(face.axis_u.x()) > 0.5 ? (face.axis_u.x() > 0.0 ? 0 : 1)   // the +x edge:
-                                              : (face.axis_v.x() > 0.0 ? 2 : 3);  // +-u, then +-v
-  site.pad_a_object_m = Eigen::Vector3d(0.23, 0.0, 0.005);
-  site.pad_b_object_m = Eigen::Vector3d(0.23, 0.0, -0.005);
-  // The gripper frame of a site (contact_regions.cpp): y the closing axis (the top face's
-  // normal), z the approach (-x, into the board), x = y cross z.
-  site.T_object_gripper.linear().col(0) = -Eigen::Vector3d::UnitY();
-  site.T_object_gripper.linear().col(1) = Eigen::Vector3d::UnitZ();
-  site.T_object_gripper.linear().col(2) = -Eigen::Vector3d::UnitX();
-  site.T_object_gripper.translation() = Eigen::Vector3d(0.23, 0.0, 0.0);
+  const GraspSite site = test::end_pinch_site(c.board, 0.23);
   c.candidate.profile.robot = {grasp_contact(site, 0, Arm::right, c.board, GripperGeometry{})};
   for (const PointContact& p : c.candidate.profile.robot[0].points_object)  // corners on the board
     ASSERT_LE(std::abs(p.position_m.x()), 0.25 + 1e-12) << p.position_m.transpose();

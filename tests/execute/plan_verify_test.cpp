@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "execute/wall_squeeze_case.hpp"
+#include "execute/board_cases.hpp"
 #include "test_shapes.hpp"
 
 #include "holdfast/model/scene_loader.hpp"
@@ -248,7 +248,7 @@ TEST(PlanVerify, AGraspFingerPushesNoHarderThanItsLimit) {
   EXPECT_TRUE(verify_plan(c.plan, c.scene, c.robot, s).operations[0].stable);
 }
 
-// The wall squeeze of execute/wall_squeeze_case.hpp as a one-configuration plan: at QP margin
+// The wall squeeze of execute/board_cases.hpp as a one-configuration plan: at QP margin
 // 1.2 (the pinch alone: 0.95) the commanded grasp squeezes the board into the wall and holds,
 // the held grasp (GraspForce::held) drops it.
 TEST(PlanVerify, ACommandedGraspSqueezesTheBoardAgainstAWall) {

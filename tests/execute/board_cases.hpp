@@ -1,5 +1,5 @@
 #pragma once
-// The wall squeeze, shared by the candidate check's and the plan check's tests.
+// Board cases shared by the candidate check's and the plan check's tests.
 
 #include <cmath>
 #include <vector>
@@ -15,6 +15,28 @@
 #include "holdfast/plan/stability.hpp"
 
 namespace holdfast::test {
+
+// A pinch of a board's top and bottom faces (at z = +-half_z_m) at object (x_m, 0) from its +x
+// edge, as the sampler makes it: the gripper frame's y the closing axis (the top face's normal),
+// z the approach (-x, into the board), x = y cross z (contact_regions.cpp).
+inline GraspSite end_pinch_site(const ObjectModel& board, double x_m, double half_z_m = 0.005) {
+  int top = -1;
+  for (std::size_t f = 0; f < board.faces().size(); ++f) {
+    if (board.faces()[f].side == BoxSide::pos_z) top = static_cast<int>(f);
+  }
+  GraspSite site;
+  site.face_a = top;
+  const BoxFace& face = board.faces()[static_cast<std::size_t>(top)];
+  site.edge = std::abs(face.axis_u.x()) > 0.5 ? (face.axis_u.x() > 0.0 ? 0 : 1)   // the +x edge:
+                                              : (face.axis_v.x() > 0.0 ? 2 : 3);  // +-u, then +-v
+  site.pad_a_object_m = Eigen::Vector3d(x_m, 0.0, half_z_m);
+  site.pad_b_object_m = Eigen::Vector3d(x_m, 0.0, -half_z_m);
+  site.T_object_gripper.linear().col(0) = -Eigen::Vector3d::UnitY();
+  site.T_object_gripper.linear().col(1) = Eigen::Vector3d::UnitZ();
+  site.T_object_gripper.linear().col(2) = -Eigen::Vector3d::UnitX();
+  site.T_object_gripper.translation() = Eigen::Vector3d(x_m, 0.0, 0.0);
+  return site;
+}
 
 // A grasp at the +x end of a board hanging beside a wall (its +x face on the wall's, mu 0.8),
 // pinching the top and bottom faces, and a push down at the grasp. The pinch alone carries what
@@ -39,21 +61,7 @@ struct WallSqueezeCase {
     candidate.T_world_object.translation() = Eigen::Vector3d(1.05, 0.0, -0.095);  // +x face at 1.30
     candidate.profile.environment =
         environment_contacts_at(board, environment, candidate.T_world_object);
-    int top = -1;
-    for (std::size_t f = 0; f < board.faces().size(); ++f) {
-      if (board.faces()[f].side == BoxSide::pos_z) top = static_cast<int>(f);
-    }
-    GraspSite site;
-    site.face_a = top;
-    const BoxFace& face = board.faces()[static_cast<std::size_t>(top)];
-    site.edge = std::abs(face.axis_u.x()) > 0.5 ? (face.axis_u.x() > 0.0 ? 0 : 1)
-                                                : (face.axis_v.x() > 0.0 ? 2 : 3);
-    site.pad_a_object_m = Eigen::Vector3d(0.20, 0.0, 0.005);
-    site.pad_b_object_m = Eigen::Vector3d(0.20, 0.0, -0.005);
-    site.T_object_gripper.linear().col(0) = -Eigen::Vector3d::UnitY();
-    site.T_object_gripper.linear().col(1) = Eigen::Vector3d::UnitZ();
-    site.T_object_gripper.linear().col(2) = -Eigen::Vector3d::UnitX();
-    site.T_object_gripper.translation() = Eigen::Vector3d(0.20, 0.0, 0.0);
+    const GraspSite site = end_pinch_site(board, 0.20);
     candidate.profile.robot = {grasp_contact(site, 0, Arm::right, board, GripperGeometry{})};
     push.kind = OperationKind::custom;
     push.label = "push down";
