@@ -92,11 +92,8 @@ struct OverhangPlan {
 
   // A pinch of the board's top and bottom faces at object (x, 0).
   RobotContact grasp(Arm arm, double x_m = 0.23) const {
-    GraspSite site;
-    site.face_a = face_of(scene.object, BoxSide::pos_z);
-    site.pad_a_object_m = Eigen::Vector3d(x_m, 0.0, 0.005);
-    site.pad_b_object_m = Eigen::Vector3d(x_m, 0.0, -0.005);
-    return grasp_contact(site, 0, arm, scene.object, GripperGeometry{});
+    return grasp_contact(test::end_pinch_site(scene.object, x_m), 0, arm, scene.object,
+                         GripperGeometry{});
   }
 };
 
