@@ -61,9 +61,10 @@
 //    applied load: held between 2.0 (fails) and 2.5 (holds); commanded with a hold of 2e4 N/m
 //    between 1.22 and 1.3; of 2e3 N/m between 1.0 and 1.1. The hold's stiffness (2e4 N/m, a
 //    20 N/mm arm impedance) is the compromise measured on the agreement bench and the example
-//    plans: at 2e3 N/m the pair agreement was best but a gripper that soft let six operations
-//    of the example plans (QP margins 1.4-2.9) drift 2-19 mm, the commanded force being one
-//    distribution among many the contacts could take (bench/agreement_bench.cpp; README).
+//    plans: at 2e3 N/m the pair agreement was best but a gripper that soft made six operations
+//    of the example plans unstable (four of stool_on_stand's, QP margins 1.43-2.86, drifting
+//    2.5-19 mm; two of the stool's), the commanded force being one distribution among many the
+//    contacts could take (bench/agreement_bench.cpp; README).
 //    Falls back to the held grasp when the QP gives no distribution (as presses fall back to
 //    the limit).
 // Pad stiffness: the QP is rigid-body statics (paper Sec. IV-A); the penalty contact stands in
