@@ -87,8 +87,9 @@ PhysicsScene physics_scene_from_candidate(
     const std::vector<std::function<double(double)>>& robot_force_N,
     const std::vector<std::function<Eigen::Vector3d(double)>>& grasp_force_world_N) {
   validate_candidate_pad_settings(pads);
-  for (const auto& [name, size] : {std::pair<const char*, std::size_t>{"robot_force_N", robot_force_N.size()},
-                                   {"grasp_force_world_N", grasp_force_world_N.size()}}) {
+  using Sized = std::pair<const char*, std::size_t>;
+  for (const auto& [name, size] : {Sized{"robot_force_N", robot_force_N.size()},
+                                   Sized{"grasp_force_world_N", grasp_force_world_N.size()}}) {
     if (size != 0 && size != candidate.profile.robot.size()) {
       throw std::invalid_argument(std::string("physics_scene_from_candidate: ") + name + " needs " +
                                   std::to_string(candidate.profile.robot.size()) +
@@ -255,7 +256,8 @@ RobustContactForces robust_contact_forces(const ObjectModel& object,
       }
       if (rc.kind == RobotContactKind::grasp) {
         grasp_object_N[c].setZero();
-        for (std::size_t i = 0; i < rc.points_object.size(); ++i) grasp_object_N[c] += forces.at(index + i);
+        for (std::size_t i = 0; i < rc.points_object.size(); ++i)
+          grasp_object_N[c] += forces.at(index + i);
       }
       index += rc.points_object.size();
     }

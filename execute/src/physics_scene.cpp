@@ -49,12 +49,16 @@ void validate_physics_scene(const PhysicsScene& scene) {
     check_friction("supports[" + s.box.name + "].friction", s.friction);
   }
   for (const PhysicsGripper& g : scene.grippers) {
-    if (!(g.mass_kg > 0.0)) fail("grippers[" + g.name + "].mass_kg", "must be positive, got " + str(g.mass_kg));
+    if (!(g.mass_kg > 0.0)) {
+      fail("grippers[" + g.name + "].mass_kg", "must be positive, got " + str(g.mass_kg));
+    }
     if (!(g.kp_N_per_m >= 0.0) || !(g.kd_N_s_per_m >= 0.0)) {
       fail("grippers[" + g.name + "].kp/kd", "gains must be >= 0, got kp " + str(g.kp_N_per_m) +
                                                  ", kd " + str(g.kd_N_s_per_m));
     }
-    if (!g.centre_world_m.allFinite()) fail("grippers[" + g.name + "].centre_world_m", "must be finite");
+    if (!g.centre_world_m.allFinite()) {
+      fail("grippers[" + g.name + "].centre_world_m", "must be finite");
+    }
   }
   for (const PhysicsFingerPad& p : scene.pads) {
     check_size("pads[" + p.name + "].size_m", p.size_m);

@@ -391,8 +391,9 @@ struct Run {
       const Window& w = windows[j];
       return std::array<double, 4>{w.t_up, w.t_hold, w.t_down, w.t_off};
     });
-    PhysicsScene physics = physics_scene_from_candidate(
-        scene.object, scene.environment, cand, settings.pads, commanded.press_N, commanded.grasp_world_N);
+    PhysicsScene physics = physics_scene_from_candidate(scene.object, scene.environment, cand,
+                                                        settings.pads, commanded.press_N,
+                                                        commanded.grasp_world_N);
     t = op.settle_s;
     for (int k = segment.first_operation; k <= segment.last_operation; ++k) {
       const Operation& operation = plan.operations[static_cast<std::size_t>(k)];
@@ -529,8 +530,8 @@ struct Run {
       const std::size_t j = static_cast<std::size_t>(k - segment.first_operation);
       entries.push_back({window_times(j),
                          robust_contact_forces(scene.object, scene.environment, cand,
-                                             plan.operations[static_cast<std::size_t>(k)],
-                                             settings.force_scale, scene.settings.stability)});
+                                               plan.operations[static_cast<std::size_t>(k)],
+                                               settings.force_scale, scene.settings.stability)});
     }
     // h0 (gravity only) is the same for every operation; take it from any that has it.
     const RobustContactForces* base = nullptr;

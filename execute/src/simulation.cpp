@@ -244,10 +244,13 @@ class SceneForce : public SimTK::Force::Custom::Implementation {
       const PhysicsGripper& gripper = scene_.grippers[g];
       const Eigen::Vector3d x = from_simtk(model_.grippers[g].getQ(state));
       const Eigen::Vector3d v = from_simtk(model_.grippers[g].getU(state));
-      Eigen::Vector3d f = gripper.force_world_N ? gripper.force_world_N(t) : Eigen::Vector3d::Zero();
+      Eigen::Vector3d f =
+          gripper.force_world_N ? gripper.force_world_N(t) : Eigen::Vector3d::Zero();
       f += -gripper.kp_N_per_m * x - gripper.kd_N_s_per_m * v -
            model_.gripper_load_kg[g] * scene_.gravity_world_mps2;
-      for (int i = 0; i < 3; ++i) model_.grippers[g].applyOneMobilityForce(state, i, f[i], mobility_forces);
+      for (int i = 0; i < 3; ++i) {
+        model_.grippers[g].applyOneMobilityForce(state, i, f[i], mobility_forces);
+      }
     }
     for (std::size_t p = 0; p < model_.pads.size(); ++p) {
       const PhysicsFingerPad& pad = scene_.pads[p];
@@ -307,8 +310,10 @@ Model::Model(const PhysicsScene& scene) {
     support_laws.push_back(make_law(rc, vt, o.friction, s.friction));
   }
   for (const PhysicsGripper& g : scene.grippers) {
+    // (it only translates: its inertia, that of a 5 cm cube, never acts)
     const SimTK::Body::Rigid gripper_body(detail::mass_properties(
-        g.mass_kg, g.centre_world_m, solid_box_inertia(g.mass_kg, Eigen::Vector3d::Constant(0.05))));
+        g.mass_kg, g.centre_world_m,
+        solid_box_inertia(g.mass_kg, Eigen::Vector3d::Constant(0.05))));
     grippers.emplace_back(matter.Ground(), SimTK::Transform(), gripper_body, SimTK::Transform());
     gripper_load_kg.push_back(g.mass_kg);
   }
