@@ -372,12 +372,14 @@ int forces_pair(int si, std::size_t c, std::size_t k, double target_margin, doub
   // Grasps commanded as check_candidate_operation does (GraspForce::robust).
   const RobustContactForces commanded =
       robust_contact_forces(scene.object, scene.environment, cand, op, scale);
-  std::vector<std::function<Eigen::Vector3d(double)>> grasp_forces(cand.profile.robot.size());
-  for (std::size_t r = 0; r < grasp_forces.size() && commanded.ok; ++r) {
-    if (cand.profile.robot[r].kind != RobotContactKind::grasp) continue;
-    grasp_forces[r] = [=](double t) {
-      return Eigen::Vector3d(R * commanded.grasp_force_object_N(r, lambda_at(t) * scale));
-    };
+  std::vector<std::function<Eigen::Vector3d(double)>> grasp_forces;
+  if (commanded.ok) {
+    grasp_forces = commanded_forces(cand, false, true, commanded,
+                                    [commanded, lambda_at, scale](double t, double& sigma) {
+                                      sigma = lambda_at(t) * scale;
+                                      return &commanded;
+                                    })
+                       .grasp_world_N;
   }
   PhysicsScene ps =
       physics_scene_from_candidate(scene.object, scene.environment, cand, pads, {}, grasp_forces);

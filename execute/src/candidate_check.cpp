@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -229,9 +230,9 @@ Eigen::Vector3d RobustContactForces::grasp_force_object_N(std::size_t contact, d
 }
 
 RobustContactForces robust_contact_forces(const ObjectModel& object,
-                                      const EnvironmentModel& environment,
-                                      const Candidate& candidate, const Operation& operation,
-                                      double max_scale, const StabilitySettings& stability) {
+                                          const EnvironmentModel& environment,
+                                          const Candidate& candidate, const Operation& operation,
+                                          double max_scale, const StabilitySettings& stability) {
   RobustContactForces out;
   const std::size_t n_robot = candidate.profile.robot.size();
   out.gravity_only_N.assign(n_robot, 0.0);
@@ -306,6 +307,35 @@ RobustContactForces robust_contact_forces(const ObjectModel& object,
   return out;
 }
 
+CommandedForces commanded_forces(const Candidate& candidate, bool presses, bool grasps,
+                                 const RobustContactForces& base, ForcesAt at) {
+  CommandedForces out;
+  const std::size_t n = candidate.profile.robot.size();
+  if (presses) out.press_N.resize(n);
+  if (grasps) out.grasp_world_N.resize(n);
+  const auto shared_at = std::make_shared<const ForcesAt>(std::move(at));
+  const Eigen::Matrix3d R_wo = candidate.T_world_object.linear();
+  for (std::size_t c = 0; c < n; ++c) {
+    const RobotContactKind kind = candidate.profile.robot[c].kind;
+    if (kind == RobotContactKind::press && presses) {
+      out.press_N[c] = [shared_at, p0 = base.gravity_only_N.at(c), c](double t) {
+        double sigma = 0.0;
+        const RobustContactForces* f = (*shared_at)(t, sigma);
+        return f ? f->press_force_N(c, sigma) : p0;
+      };
+    }
+    if (kind == RobotContactKind::grasp && grasps) {
+      out.grasp_world_N[c] = [shared_at, f0 = base.gravity_only_grasp_object_N.at(c), c,
+                              R_wo](double t) {
+        double sigma = 0.0;
+        const RobustContactForces* f = (*shared_at)(t, sigma);
+        return Eigen::Vector3d(R_wo * (f ? f->grasp_force_object_N(c, sigma) : f0));
+      };
+    }
+  }
+  return out;
+}
+
 OperationCheckResult check_candidate_operation(const ObjectModel& object,
                                                const EnvironmentModel& environment,
                                                const Candidate& candidate,
@@ -318,8 +348,7 @@ OperationCheckResult check_candidate_operation(const ObjectModel& object,
     throw std::invalid_argument("check_candidate_operation: scale must be finite and >= 0, got " +
                                 std::to_string(scale));
   }
-  std::vector<std::function<double(double)>> robot_force_N;
-  std::vector<std::function<Eigen::Vector3d(double)>> grasp_force_world_N;
+  CommandedForces commanded;
   bool has_press = false, has_grasp = false;
   for (const RobotContact& rc : candidate.profile.robot) {
     has_press |= rc.kind == RobotContactKind::press;
@@ -343,23 +372,11 @@ OperationCheckResult check_candidate_operation(const ObjectModel& object,
         robust_contact_forces(object, environment, candidate, operation, scale, stability);
     if (robust.ok) {
       validate_operation_check_settings(check);
-      const std::size_t n = candidate.profile.robot.size();
-      if (command_presses) robot_force_N.resize(n);
-      if (command_grasps) grasp_force_world_N.resize(n);
-      const Eigen::Matrix3d R_wo = candidate.T_world_object.linear();
-      for (std::size_t c = 0; c < n; ++c) {
-        const RobotContactKind kind = candidate.profile.robot[c].kind;
-        if (kind == RobotContactKind::press && command_presses) {
-          robot_force_N[c] = [robust, c, scale, ramp_fraction](double t) {
-            return robust.press_force_N(c, ramp_fraction(t) * scale);
-          };
-        }
-        if (kind == RobotContactKind::grasp && command_grasps) {
-          grasp_force_world_N[c] = [robust, c, scale, ramp_fraction, R_wo](double t) {
-            return Eigen::Vector3d(R_wo * robust.grasp_force_object_N(c, ramp_fraction(t) * scale));
-          };
-        }
-      }
+      commanded = commanded_forces(candidate, command_presses, command_grasps, robust,
+                                   [robust, scale, ramp_fraction](double t, double& sigma) {
+                                     sigma = ramp_fraction(t) * scale;
+                                     return &robust;
+                                   });
     }
   }
   if (pads.press_force == PressForce::planned && has_press && pads.include_robot_contacts) {
@@ -367,29 +384,18 @@ OperationCheckResult check_candidate_operation(const ObjectModel& object,
         planned_press_forces(object, environment, candidate, operation, scale, stability);
     if (planned.ok) {
       validate_operation_check_settings(check);
-      // The operation's ramp fraction lambda(t), as check_operation applies it.
-      const double t_up = check.settle_s;
-      const double t_hold = t_up + check.ramp_up_s;
-      const double t_down = t_hold + check.hold_s;
-      const double t_off = t_down + check.ramp_down_s;
-      robot_force_N.resize(candidate.profile.robot.size());
+      commanded.press_N.resize(candidate.profile.robot.size());
       for (std::size_t c = 0; c < candidate.profile.robot.size(); ++c) {
         if (candidate.profile.robot[c].kind != RobotContactKind::press) continue;
         const double f0 = planned.gravity_only_N[c];
         const double f1 = planned.loaded_N[c];
-        robot_force_N[c] = [=](double t) {
-          double lambda = 0.0;
-          if (t >= t_up && t < t_hold) lambda = (t - t_up) / check.ramp_up_s;
-          else if (t >= t_hold && t < t_down) lambda = 1.0;
-          else if (t >= t_down && t < t_off) lambda = 1.0 - (t - t_down) / check.ramp_down_s;
-          return f0 + lambda * (f1 - f0);
-        };
+        commanded.press_N[c] = [=](double t) { return f0 + ramp_fraction(t) * (f1 - f0); };
       }
     }
   }
   const PhysicsScene scene =
-      physics_scene_from_candidate(object, environment, candidate, pads, robot_force_N,
-                                   grasp_force_world_N);
+      physics_scene_from_candidate(object, environment, candidate, pads, commanded.press_N,
+                                   commanded.grasp_world_N);
   Wrench wrench;
   wrench.force_N = scale * operation.wrench_tool.force_N;
   wrench.torque_Nm = scale * operation.wrench_tool.torque_Nm;

@@ -387,7 +387,7 @@ struct Run {
     // GraspForce::robust (candidate_check.hpp), per operation window along its ramp, h0's
     // between windows (h0 does not depend on the operation, so the force is continuous); a
     // press's limit / a position-held grasp when the QP gives no such force.
-    const RobustSchedule commanded = robust_schedule(cand, segment, [&](std::size_t j) {
+    const CommandedForces commanded = robust_schedule(cand, segment, [&](std::size_t j) {
       const Window& w = windows[j];
       return std::array<double, 4>{w.t_up, w.t_hold, w.t_down, w.t_off};
     });
@@ -501,16 +501,12 @@ struct Run {
   }
 
   // The commanded forces of physics_scene_from_candidate over a segment (empty: the defaults,
-  // a press's limit, a position-held grasp).
-  struct RobustSchedule {
-    std::vector<std::function<double(double)>> press_N;
-    std::vector<std::function<Eigen::Vector3d(double)>> grasp_world_N;
-  };
-  // window_times(j) = {t_up, t_hold, t_down, t_off} of the segment's j-th operation.
-  RobustSchedule robust_schedule(
+  // a press's limit, a position-held grasp). window_times(j) = {t_up, t_hold, t_down, t_off} of
+  // the segment's j-th operation.
+  CommandedForces robust_schedule(
       const Candidate& cand, const PlanSegment& segment,
       const std::function<std::array<double, 4>(std::size_t)>& window_times) const {
-    RobustSchedule out;
+    CommandedForces out;
     bool has_press = false, has_grasp = false;
     for (const RobotContact& rc : cand.profile.robot) {
       has_press |= rc.kind == RobotContactKind::press;
@@ -544,42 +540,23 @@ struct Run {
     if (base == nullptr) return out;  // gravity alone is not held: keep the defaults
     const RobustContactForces h0 = *base;  // its gravity-only shares
     const double scale = settings.force_scale;
-    auto shared = std::make_shared<const std::vector<Entry>>(std::move(entries));
-    // The entry whose window holds `time` and its ramp fraction, or nullptr between windows.
-    auto at = [shared](double time, double& lambda) -> const Entry* {
-      for (const Entry& e : *shared) {
-        const auto& w = e.times;
-        if (time < w[0] || time >= w[3]) continue;
-        lambda = 1.0;  // the ramp / hold / ramp-down profile
-        if (time < w[1]) lambda = (time - w[0]) / (w[1] - w[0]);
-        else if (time >= w[2]) lambda = 1.0 - (time - w[2]) / (w[3] - w[2]);
-        return e.forces.ok ? &e : nullptr;
-      }
-      return nullptr;
-    };
-    const std::size_t n = cand.profile.robot.size();
-    if (presses) out.press_N.resize(n);
-    if (grasps) out.grasp_world_N.resize(n);
-    const Eigen::Matrix3d R_wo = cand.T_world_object.linear();
-    for (std::size_t c = 0; c < n; ++c) {
-      const RobotContactKind kind = cand.profile.robot[c].kind;
-      if (kind == RobotContactKind::press && presses) {
-        out.press_N[c] = [at, h0, c, scale](double time) {
-          double lambda = 0.0;
-          const Entry* e = at(time, lambda);
-          return e ? e->forces.press_force_N(c, lambda * scale) : h0.gravity_only_N[c];
-        };
-      }
-      if (kind == RobotContactKind::grasp && grasps) {
-        out.grasp_world_N[c] = [at, h0, c, scale, R_wo](double time) {
-          double lambda = 0.0;
-          const Entry* e = at(time, lambda);
-          return Eigen::Vector3d(R_wo * (e ? e->forces.grasp_force_object_N(c, lambda * scale)
-                                           : h0.gravity_only_grasp_object_N[c]));
-        };
-      }
-    }
-    return out;
+    // The forces of the window that holds `time` and the scale along its ramp; nullptr (h0's)
+    // between windows and in a window without forces.
+    return commanded_forces(
+        cand, presses, grasps, h0,
+        [entries = std::move(entries), scale](double time,
+                                              double& sigma) -> const RobustContactForces* {
+          for (const Entry& e : entries) {
+            const auto& w = e.times;
+            if (time < w[0] || time >= w[3]) continue;
+            double lambda = 1.0;  // the ramp / hold / ramp-down profile
+            if (time < w[1]) lambda = (time - w[0]) / (w[1] - w[0]);
+            else if (time >= w[2]) lambda = 1.0 - (time - w[2]) / (w[3] - w[2]);
+            sigma = lambda * scale;
+            return e.forces.ok ? &e.forces : nullptr;
+          }
+          return nullptr;
+        });
   }
 
   // A transfer whose object touches a support at every waypoint: a slide, not a lift.

@@ -238,10 +238,25 @@ struct RobustContactForces {
   [[nodiscard]] Eigen::Vector3d grasp_force_object_N(std::size_t contact, double sigma) const;
 };
 [[nodiscard]] RobustContactForces robust_contact_forces(const ObjectModel& object,
-                                                    const EnvironmentModel& environment,
-                                                    const Candidate& candidate,
-                                                    const Operation& operation, double max_scale,
-                                                    const StabilitySettings& stability = {});
+                                                      const EnvironmentModel& environment,
+                                                      const Candidate& candidate,
+                                                      const Operation& operation, double max_scale,
+                                                      const StabilitySettings& stability = {});
+
+/// The commanded forces of physics_scene_from_candidate (its robot_force_N and
+/// grasp_force_world_N) that follow robust contact forces in time: at time t, `at(t, sigma)`
+/// gives the forces in effect and sets sigma, the operation scale applied then; nullptr: h0's
+/// (`base.gravity_only_*`). Presses (if `presses`) push with press_force_N(c, sigma), grasps (if
+/// `grasps`) with grasp_force_object_N(c, sigma) turned into world axes at the candidate's pose;
+/// the other entries stay empty (the defaults). `at` is kept by the functions.
+struct CommandedForces {
+  std::vector<std::function<double(double)>> press_N;
+  std::vector<std::function<Eigen::Vector3d(double)>> grasp_world_N;
+};
+using ForcesAt = std::function<const RobustContactForces*(double t_s, double& sigma)>;
+[[nodiscard]] CommandedForces commanded_forces(const Candidate& candidate, bool presses,
+                                               bool grasps, const RobustContactForces& base,
+                                               ForcesAt at);
 
 /// check_operation on physics_scene_from_candidate(...) with the operation's wrench_tool
 /// multiplied by `scale` (>= 0, else std::invalid_argument), at its T_object_tool. Presses push
