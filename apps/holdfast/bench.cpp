@@ -12,6 +12,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -162,7 +163,7 @@ std::string describe_sequence(const Scene& scene, const SampledCandidates& sampl
 }
 
 Row run_row(const Scene& scene, const RobotModel& robot, const std::string& task, const Size& size,
-            int repeat, std::uint64_t seed, int threads) {
+            int repeat, std::uint64_t seed, int threads, FrictionModel friction_model) {
   Row row;
   row.task = task;
   row.size = size.label;
@@ -187,6 +188,7 @@ Row run_row(const Scene& scene, const RobotModel& robot, const std::string& task
   auto run_method = [&](FindStableMethod method, MethodFigures& figures) {
     StableSequenceSettings settings;
     settings.stability = scene.settings.stability;
+    settings.stability.friction_model = friction_model;
     settings.find_stable.method = method;
     settings.find_stable.seed = seed;
     settings.measure_fewest_solves = method == FindStableMethod::containment;
@@ -267,11 +269,13 @@ nlohmann::json row_json(const Row& row) {
   };
 }
 
-std::string markdown(const std::vector<Row>& rows, const std::string& machine, int repeat) {
+std::string markdown(const std::vector<Row>& rows, const std::string& machine, int repeat,
+                     FrictionModel friction_model) {
   std::ostringstream md;
   char cell[160];
   md << "Machine: " << machine << "; times are medians of " << repeat
-     << " runs, single-threaded graph building.\n\n";
+     << " runs, single-threaded graph building; friction model " << to_string(friction_model)
+     << ".\n\n";
   md << "**Table I: configuration changes, baseline vs proposed**\n\n"
      << "| task | Q_s size | candidates | baseline | proposed |\n|---|---|---|---|---|\n";
   for (const Row& r : rows) {
@@ -331,6 +335,7 @@ Command register_bench(CLI::App& app) {
     std::string json_path;
     std::string markdown_path;
     bool show_plan = false;
+    std::string friction_model = "corners";
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -350,6 +355,10 @@ Command register_bench(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--json", opt->json_path, "Also write the rows as JSON to this file");
   sub->add_option("--markdown", opt->markdown_path, "Also write the tables to this file");
+  sub->add_option("--friction-model", opt->friction_model,
+                  "Friction model of the stability checks: corners (the paper's Eq. 2, which the "
+                  "tables reproduce), patch, twist or pressure (the planner's default)")
+      ->capture_default_str();
   sub->add_flag("--show-plan", opt->show_plan,
                 "Also print each row's proposed sequence of configurations and the operations "
                 "each one holds");
@@ -366,6 +375,13 @@ Command register_bench(CLI::App& app) {
             const std::vector<std::string> tasks = split_list(opt->tasks);
             if (tasks.empty()) throw InputError("", "--tasks", "no task given");
             if (sizes.empty()) throw InputError("", "--sizes", "no size given");
+            const std::optional<FrictionModel> friction_model =
+                friction_model_from_string(opt->friction_model);
+            if (!friction_model) {
+              throw InputError("", "--friction-model",
+                               "'" + opt->friction_model +
+                                   "' is not one of corners, patch, twist, pressure");
+            }
 
             const std::string machine = machine_description();
             std::vector<Row> rows;
@@ -375,10 +391,10 @@ Command register_bench(CLI::App& app) {
               const RobotModel robot = load_urdf_file(scene.urdf_path.string());
               for (const Size& size : sizes) {
                 rows.push_back(run_row(scene, robot, task, size, opt->repeat, opt->seed,
-                                       opt->threads));
+                                       opt->threads, *friction_model));
               }
             }
-            const std::string tables = markdown(rows, machine, opt->repeat);
+            const std::string tables = markdown(rows, machine, opt->repeat, *friction_model);
             std::cout << tables;
             if (opt->show_plan) {
               for (const Row& row : rows) {
@@ -390,7 +406,9 @@ Command register_bench(CLI::App& app) {
             if (!opt->markdown_path.empty()) write_file_atomically(opt->markdown_path, tables);
             if (!opt->json_path.empty()) {
               nlohmann::json out = {{"machine", machine}, {"repeat", opt->repeat},
-                                    {"seed", opt->seed}, {"rows", nlohmann::json::array()}};
+                                    {"seed", opt->seed},
+                                    {"friction_model", std::string(to_string(*friction_model))},
+                                    {"rows", nlohmann::json::array()}};
               for (const Row& row : rows) out["rows"].push_back(row_json(row));
               write_file_atomically(opt->json_path, out.dump(2) + "\n");
             }

@@ -292,6 +292,18 @@ const RobotContact* robot_contact_of(const std::vector<RobotContact>& contacts, 
   return nullptr;
 }
 
+// The contact grasp / press step k of `trajectory` makes: the one the next step holds with that
+// arm (a change may make contacts on its way, e.g. the press of a slide, that the target
+// configuration does not have), else the target configuration's.
+const RobotContact* contact_made(const Trajectory& trajectory, std::size_t k,
+                                 const ContactProfile& target) {
+  const Arm arm = trajectory.steps[k].arm;
+  if (k + 1 < trajectory.steps.size()) {
+    if (const RobotContact* next = robot_contact_of(trajectory.steps[k + 1].holding, arm)) return next;
+  }
+  return robot_contact_of(target.robot, arm);
+}
+
 void validate(const PlanVerifySettings& s) {
   validate_operation_check_settings(s.operation);
   validate_integrator_settings(s.integrator, ContactSettings{});
@@ -839,19 +851,18 @@ struct Run {
         if (released != nullptr && robot_contact_of(before, step.arm) == nullptr) before.push_back(*released);
       }
       std::vector<RobotContact> after = step.holding;
-      if (step.kind == StepKind::grasp || step.kind == StepKind::press) {
-        const RobotContact* made = robot_contact_of(target.robot, step.arm);
-        if (made != nullptr) after.push_back(*made);
-      }
+      const RobotContact* made = step.kind == StepKind::grasp || step.kind == StepKind::press
+                                     ? contact_made(trajectory, k, target)
+                                     : nullptr;
+      if (made != nullptr) after.push_back(*made);
       verify_step(index, static_cast<int>(k), step, before, after);
       // Follow the contacts through the steps.
       if (step.kind == StepKind::release) {
         current.erase(std::remove_if(current.begin(), current.end(),
                                      [&](const RobotContact& c) { return c.arm == step.arm; }),
                       current.end());
-      } else if (step.kind == StepKind::grasp || step.kind == StepKind::press) {
-        const RobotContact* made = robot_contact_of(target.robot, step.arm);
-        if (made != nullptr) current.push_back(*made);
+      } else if (made != nullptr) {
+        current.push_back(*made);
       }
     }
   }

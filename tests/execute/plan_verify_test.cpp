@@ -347,6 +347,54 @@ TEST(PlanVerify, ReleaseTransitAndGraspStepsLeaveTheRestingBoardInPlace) {
   EXPECT_NEAR(r.simulated_s, 0.95 + 3 * (0.05 + 0.3), 1e-9);
 }
 
+// A change may make contacts on its way that the target configuration does not have (the press
+// of a slide): a press step makes the contact the next step holds with that arm, and only the
+// last one the target's. Here the right fingertip first presses 0.30 m inside the table's edge
+// (the next step holds it), is released, and then presses the target's site on the overhang,
+// 0.08 m beyond the edge, where its full 20 N tips the board (stool plan, 2026-12-24: three
+// press steps drifted 13-20 mm while the target's site was simulated in place of the slide's).
+TEST(PlanVerify, APressStepMakesTheContactTheNextStepHolds) {
+  OverhangPlan c;
+  const auto press_at = [&](double x_m) {
+    PressSite site;
+    site.face = face_of(c.scene.object, BoxSide::pos_z);
+    site.point_object_m = Eigen::Vector3d(x_m, 0.0, 0.005);
+    return press_contact(site, 0, Arm::right, c.scene.object, GripperGeometry{});
+  };
+  const RobotContact inside = press_at(-0.15);  // world x = 0.90
+  const RobotContact beyond = press_at(0.23);   // world x = 1.28
+  Operation light = c.plan.operations[0];       // the board resting alone holds it
+  light.T_object_tool.translation() = Eigen::Vector3d(0.0, 0.0, 0.005);
+  light.wrench_tool.force_N = Eigen::Vector3d(0.0, 0.0, 1.0);
+  c.plan.operations = {light};
+  c.scene.task.operations = {light};
+  c.plan.configurations[1].q.profile.robot.clear();
+  c.plan.segments[0].margins = {c.margin(c.plan.configurations[1].q)};
+  PlannedConfiguration q2 = c.plan.configurations[1];
+  q2.q.profile.robot = {beyond};
+  c.plan.configurations.push_back(q2);
+  const Pose T = c.plan.configurations[1].q.T_world_object;
+  Trajectory tr;
+  tr.from = 1;
+  tr.to = 2;
+  tr.steps = {step_of(StepKind::press, Arm::right, T, T, 0.3),
+              step_of(StepKind::transit, Arm::left, T, T, 0.3),
+              step_of(StepKind::release, Arm::right, T, T, 0.3),
+              step_of(StepKind::transit, Arm::right, T, T, 0.3),
+              step_of(StepKind::press, Arm::right, T, T, 0.3)};
+  tr.steps[1].holding = {inside};
+  c.plan.trajectories = {tr};
+  const PlanVerifyReport r = verify_plan(c.plan, c.scene, c.robot);
+  ASSERT_EQ(r.motions.size(), 5u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_TRUE(r.motions[k].stable) << k << " " << to_string(r.motions[k].kind) << ": "
+                                     << r.motions[k].message;
+    EXPECT_LT(r.motions[k].drift_m, 5e-4) << k;
+  }
+  EXPECT_FALSE(r.motions[4].stable);  // the target's press, beyond the edge, tips the board
+  EXPECT_GT(r.motions[4].rotation_rad, 2.0 * M_PI / 180.0);
+}
+
 TEST(PlanVerify, SamplesCarryTheConfigurationOperationAndVerdict) {
   const OverhangPlan c;
   int with_operation = 0, stable_verdicts = 0;
