@@ -274,6 +274,27 @@ class Planner {
     return check_stability(problem_, s_.stability, stability_ws_, verdict).stable();
   }
 
+  // Does the press `c` pushing with its full force (what a slide needs to drag the object, see
+  // transfer_options' `drags`) tip the object off these supports at T? Eq. 2 with the supports
+  // alone and the press's push as the wrench; stable() lets the QP choose any press force in
+  // [0, limit], so a push on an overhang that tips the object at its limit passes there.
+  bool press_tips(const std::vector<EnvironmentContact>& environment, const RobotContact& c,
+                  const Pose& T_world_object) {
+    if (c.kind != RobotContactKind::press || c.points_object.empty()) return false;
+    ContactProfile profile;
+    profile.environment = environment;
+    profile.gravity_dir_object = T_world_object.linear().transpose() * gravity_world_.normalized();
+    const ObjectMass mass{ctx_.object.mass_kg(), ctx_.object.com_object_m(), gravity_world_.norm()};
+    const PointContact& tip = c.points_object.front();
+    Pose T_object_tool = Pose::Identity();
+    T_object_tool.translation() = tip.position_m;
+    Wrench push;
+    push.force_N = c.max_normal_force_N * tip.normal;  // the normal points into the object
+    build_stability_problem(profile, ctx_.object.faces(), mass, push, T_object_tool, problem_);
+    ++result_.stability_solves;
+    return !check_stability(problem_, s_.stability, stability_ws_, StabilityQuery{}).stable();
+  }
+
   // Do the robot contacts alone (no supports) hold the object at T (Eq. 2, gravity), for the
   // poses of one path in turn (one memo per path, the same contacts)? The problem depends on T
   // only through gravity's direction in the object frame, so a pose turned like the last one
@@ -1136,7 +1157,8 @@ class Planner {
     const std::vector<EnvironmentContact> env_b = environment_of(to);
     // A press can only slide the object, and only if its fingertip friction at the largest
     // pressing force beats the supports' friction under that force plus the weight
-    // (quasi-static drag of a translation; the yaw part of a slide is not analysed).
+    // (quasi-static drag of a translation; the yaw part of a slide is not analysed); pushing
+    // with that force, it must not tip the object off its supports either (press_tips).
     double mu_support = 0.0;
     for (const auto* env : {&env_a, &env_b}) {
       for (const EnvironmentContact& e : *env) mu_support = std::max(mu_support, e.mu);
@@ -1149,7 +1171,8 @@ class Planner {
       slide = false;
       if (c.kind == RobotContactKind::grasp && stable({}, {&c}, T_a) && stable({}, {&c}, T_b)) return true;
       slide = can_slide && (c.kind == RobotContactKind::grasp || drags(c)) &&
-              stable(env_a, {&c}, T_a) && stable(env_b, {&c}, T_b);
+              stable(env_a, {&c}, T_a) && stable(env_b, {&c}, T_b) &&
+              !press_tips(env_a, c, T_a) && !press_tips(env_b, c, T_b);
       return slide;
     };
     // A slide also needs the object's own path to hold with the contact (slide_path_holds),
@@ -1442,9 +1465,16 @@ class Planner {
                        std::string("the object enters a structure at ") + std::to_string(s) +
                            " of the slide"};
       }
-      if (!stable(environment_contacts_at(ctx_.object, ctx_.environment, T), {&contact}, T)) {
+      const std::vector<EnvironmentContact> supports =
+          environment_contacts_at(ctx_.object, ctx_.environment, T);
+      if (!stable(supports, {&contact}, T)) {
         return Failure{ConfigChangeStatus::no_transfer_grasp,
                        std::string("the object is not stable under gravity at ") +
+                           std::to_string(s) + " of the slide"};
+      }
+      if (press_tips(supports, contact, T)) {
+        return Failure{ConfigChangeStatus::no_transfer_grasp,
+                       std::string("the press at its full force tips the object at ") +
                            std::to_string(s) + " of the slide"};
       }
     }

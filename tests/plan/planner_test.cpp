@@ -17,6 +17,8 @@
 #include "holdfast/model/scene_loader.hpp"
 #include "holdfast/plan/plan_check.hpp"
 #include "holdfast/plan/plan_io.hpp"
+#include "holdfast/plan/stability.hpp"
+#include "holdfast/plan/candidate.hpp"
 
 namespace holdfast {
 namespace {
@@ -355,6 +357,63 @@ TEST(PlanTask, TheWaveCutTaskPlansAndPassesTheIndependentCheck) {
 TEST(PlanTask, TheChairTaskPlansAndPassesTheIndependentCheck) {
   const PlanResult result = plan_and_check("chair_assembly", SamplerResolution::fine);
   EXPECT_LT(result.plan.statistics.configuration_changes, result.plan.statistics.baseline_changes);
+}
+
+// Does `press`, pushing with its full force, tip the object at T off the supports its pose
+// makes? Eq. 2 with those supports alone and the press's push as the wrench (built here, apart
+// from the planner's own check).
+bool press_tips(const Scene& scene, const RobotContact& press, const Pose& T_world_object) {
+  ContactProfile supports;
+  supports.environment = environment_contacts_at(scene.object, scene.environment, T_world_object);
+  const Eigen::Vector3d g = scene.environment.gravity_world_m_s2();
+  supports.gravity_dir_object = T_world_object.linear().transpose() * g.normalized();
+  const PointContact& tip = press.points_object.front();
+  Pose T_object_tool = Pose::Identity();
+  T_object_tool.translation() = tip.position_m;
+  Wrench push;
+  push.force_N = press.max_normal_force_N * tip.normal;
+  const ObjectMass mass{scene.object.mass_kg(), scene.object.com_object_m(), g.norm()};
+  StabilityProblem problem;
+  build_stability_problem(supports, scene.object.faces(), mass, push, T_object_tool, problem);
+  return !check_stability(problem, scene.settings.stability).stable();
+}
+
+// A slide by one fingertip needs its full force to drag the object (the planner's drag rule),
+// so every press the planner makes for a slide, and the slide's every waypoint, must keep the
+// object on its supports with that push (the stool plan of 2026-12-24 pressed its overhang at
+// 20 N and tipped it 12.7 degrees in holdfast verify; the stool-on-stand plan, five steps).
+TEST(PlanTask, APlannedPressPushingWithItsFullForceDoesNotTipTheObject) {
+  const Scene& scene = example_scene("stool_on_stand");
+  PlannerOptions options = small(0);
+  options.resolution = SamplerResolution::fine;
+  options.run_baseline = false;
+  const PlanResult result = plan_task(scene, baxter(), options);
+  ASSERT_EQ(result.status, PlanStatus::planned) << result.message;
+  int checked = 0;
+  for (const Trajectory& trajectory : result.plan.trajectories) {
+    for (std::size_t k = 0; k < trajectory.steps.size(); ++k) {
+      const TrajectoryStep& step = trajectory.steps[k];
+      const std::vector<RobotContact>& holding = step.holding;
+      if (step.kind == StepKind::transfer && holding.size() == 1 &&
+          holding.front().kind == RobotContactKind::press) {
+        for (std::size_t i = 0; i < step.points.size(); ++i) {
+          EXPECT_FALSE(press_tips(scene, holding.front(), step.points[i].T_world_object))
+              << "trajectory " << trajectory.from << " step " << k << " waypoint " << i;
+          ++checked;
+        }
+      }
+      // The press a press step makes, as the next step holds it, where it is made.
+      if (step.kind == StepKind::press && k + 1 < trajectory.steps.size()) {
+        for (const RobotContact& c : trajectory.steps[k + 1].holding) {
+          if (c.arm != step.arm || trajectory.steps[k + 1].kind != StepKind::transfer) continue;
+          EXPECT_FALSE(press_tips(scene, c, step.points.back().T_world_object))
+              << "trajectory " << trajectory.from << " press step " << k;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 0);  // the plan slides with a press
 }
 
 TEST(PlanTask, ProgressReportsEveryStageInOrder) {
