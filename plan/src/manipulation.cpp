@@ -258,19 +258,20 @@ class Planner {
     return environment_contacts_at(ctx_.object, ctx_.environment, c.T_world_object);
   }
 
-  // Eq. 2 with zero operation wrench: does the object stay under gravity with these contacts?
+  // Eq. 2: does the object stay under gravity (and `wrench` applied at T_object_tool) with these
+  // contacts?
   bool stable(const std::vector<EnvironmentContact>& environment,
-              const std::vector<const RobotContact*>& robot, const Pose& T_world_object) {
+              const std::vector<const RobotContact*>& robot, const Pose& T_world_object,
+              const Wrench& wrench = {}, const Pose& T_object_tool = Pose::Identity()) {
     ContactProfile profile;
     profile.environment = environment;
     for (const RobotContact* c : robot) profile.robot.push_back(*c);
     profile.gravity_dir_object = T_world_object.linear().transpose() * gravity_world_.normalized();
     const ObjectMass mass{ctx_.object.mass_kg(), ctx_.object.com_object_m(), gravity_world_.norm()};
-    build_stability_problem(profile, ctx_.object.faces(), mass, Wrench{}, Pose::Identity(),
-                            problem_);
+    build_stability_problem(profile, ctx_.object.faces(), mass, wrench, T_object_tool, problem_);
     ++result_.stability_solves;
     StabilityQuery verdict;
-    verdict.want_residual = false;  // a level rest is decided without a solve
+    verdict.want_residual = false;  // a level rest (no wrench) is decided without a solve
     return check_stability(problem_, s_.stability, stability_ws_, verdict).stable();
   }
 
@@ -281,18 +282,12 @@ class Planner {
   bool press_tips(const std::vector<EnvironmentContact>& environment, const RobotContact& c,
                   const Pose& T_world_object) {
     if (c.kind != RobotContactKind::press || c.points_object.empty()) return false;
-    ContactProfile profile;
-    profile.environment = environment;
-    profile.gravity_dir_object = T_world_object.linear().transpose() * gravity_world_.normalized();
-    const ObjectMass mass{ctx_.object.mass_kg(), ctx_.object.com_object_m(), gravity_world_.norm()};
     const PointContact& tip = c.points_object.front();
     Pose T_object_tool = Pose::Identity();
     T_object_tool.translation() = tip.position_m;
     Wrench push;
     push.force_N = c.max_normal_force_N * tip.normal;  // the normal points into the object
-    build_stability_problem(profile, ctx_.object.faces(), mass, push, T_object_tool, problem_);
-    ++result_.stability_solves;
-    return !check_stability(problem_, s_.stability, stability_ws_, StabilityQuery{}).stable();
+    return !stable(environment, {}, T_world_object, push, T_object_tool);
   }
 
   // Do the robot contacts alone (no supports) hold the object at T (Eq. 2, gravity), for the
