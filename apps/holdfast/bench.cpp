@@ -3,7 +3,9 @@
 // For each task and Q_s size: sample the candidates (Alg. 1 line 1), build the operation graph
 // with naive (Alg. 2) and containment-based (Alg. 3) FindStableConfigs, search it (line 3), and
 // run the paper's baseline on the same columns. Times are medians over --repeat runs; solve
-// counts are deterministic. Motion planning (lines 5-9) is not part of these figures yet.
+// counts are deterministic. Motion planning (lines 5-9) is not part of these figures. The
+// stability checks use the paper's corner friction model unless --friction-model names another
+// (the scenes' own friction_model setting is not used).
 
 #include <algorithm>
 #include <cmath>
@@ -356,8 +358,9 @@ Command register_bench(CLI::App& app) {
   sub->add_option("--json", opt->json_path, "Also write the rows as JSON to this file");
   sub->add_option("--markdown", opt->markdown_path, "Also write the tables to this file");
   sub->add_option("--friction-model", opt->friction_model,
-                  "Friction model of the stability checks: corners (the paper's Eq. 2, which the "
-                  "tables reproduce), patch, twist or pressure (the planner's default)")
+                  "Friction model of the stability checks, in place of the scenes' own "
+                  "settings.stability.friction_model: corners (the paper's Eq. 2, which the "
+                  "tables reproduce), or the opt-in patch, twist or pressure")
       ->capture_default_str();
   sub->add_flag("--show-plan", opt->show_plan,
                 "Also print each row's proposed sequence of configurations and the operations "
