@@ -17,8 +17,8 @@
 #include "holdfast/model/scene_loader.hpp"
 #include "holdfast/plan/plan_check.hpp"
 #include "holdfast/plan/plan_io.hpp"
-#include "holdfast/plan/stability.hpp"
 #include "holdfast/plan/candidate.hpp"
+#include "holdfast/plan/stability.hpp"
 
 namespace holdfast {
 namespace {
@@ -380,8 +380,9 @@ bool press_tips(const Scene& scene, const RobotContact& press, const Pose& T_wor
 
 // A slide by one fingertip needs its full force to drag the object (the planner's drag rule),
 // so every press the planner makes for a slide, and the slide's every waypoint, must keep the
-// object on its supports with that push (the stool plan of 2026-12-24 pressed its overhang at
-// 20 N and tipped it 12.7 degrees in holdfast verify; the stool-on-stand plan, five steps).
+// object on its supports with that push (before the planner checked it, on 2026-12-24, the
+// stool plan pressed its overhang at 20 N and holdfast verify saw the board tip 12.7 degrees;
+// the stool-on-stand plan had five such press and release steps). Fails without the check.
 TEST(PlanTask, APlannedPressPushingWithItsFullForceDoesNotTipTheObject) {
   const Scene& scene = example_scene("stool_on_stand");
   PlannerOptions options = small(0);
