@@ -96,7 +96,6 @@ class Checker {
         collision_ws_(model_),
         kinematics_(robot),
         q_full_(robot.zero_configuration()) {
-    stability_.friction_edges = settings.friction_edges;
     if (robot.arms().size() < 2)
       throw std::invalid_argument("check_plan: the robot needs a left and a right arm, it has " +
                                   std::to_string(robot.arms().size()));
@@ -618,7 +617,7 @@ class Checker {
   KinematicsWorkspace kinematics_;
   Eigen::VectorXd q_full_;
   std::vector<Pose> poses_;
-  StabilitySettings stability_;
+  StabilitySettings stability_ = scene_.settings.stability;  // the planner's (planner.cpp)
   StabilityWorkspace stability_ws_;
   const ArmChain* arms_[2] = {nullptr, nullptr};
   int object_body_ = -1;
@@ -648,9 +647,6 @@ void validate(const PlanCheckSettings& s) {
   non_negative(s.match_tolerance, "match_tolerance");
   non_negative(s.carried_tolerance, "carried_tolerance");
   non_negative(s.margin_tolerance, "margin_tolerance");
-  if (s.friction_edges < 3)
-    throw std::invalid_argument("PlanCheckSettings::friction_edges must be >= 3, got " +
-                                std::to_string(s.friction_edges));
   if (!(s.gravity_residual_share >= 0.0) || !(s.structural_pair_share >= 0.0) ||
       s.structural_pair_share > 1.0)
     throw std::invalid_argument("PlanCheckSettings: gravity_residual_share must be >= 0 and "

@@ -308,6 +308,36 @@ TEST_F(PlanCheck, CatchesAWrongMargin) {
   EXPECT_NE(r.issues[0].what.find("planned margin"), std::string::npos) << r.issues[0].what;
 }
 
+// The margins are re-solved with the scene's own stability settings, as the planner solved
+// them: a scene with a 4-edge pyramid and the pressure friction model gets its plan's margins
+// back, and the same plan checked against the default settings does not (before, the re-check
+// always used the defaults, so a plan of such a scene failed it).
+TEST_F(PlanCheck, MarginsAreReSolvedWithTheScenesStabilitySettings) {
+  Scene scene = world_->scene;
+  scene.settings.stability.friction_edges = 4;
+  scene.settings.stability.friction_model = FrictionModel::pressure;
+  Plan plan = world_->plan;
+  const Candidate& c = plan.configurations[1].q;
+  const double g = scene.environment.gravity_world_m_s2().norm();
+  int differ = 0;
+  for (std::size_t k = 0; k < plan.operations.size(); ++k) {
+    double& m = plan.segments[0].margins[k];
+    const double before = m;
+    m = check_stability(build_stability_problem(c.profile, scene.object, g, plan.operations[k]),
+                        scene.settings.stability, StabilityQuery{false, true})
+            .margin;
+    if (!(std::abs(m - before) <= 1e-6 * std::max(1.0, std::abs(m)))) ++differ;
+  }
+  ASSERT_GT(differ, 0);  // the settings matter for this plan
+  const PlanCheckReport own = check_plan(plan, scene, world_->robot);
+  EXPECT_TRUE(own.ok()) << (own.issues.empty() ? "" : own.issues[0].where + ": " + own.issues[0].what);
+  const PlanCheckReport defaults = check_plan(plan, world_->scene, world_->robot);
+  EXPECT_FALSE(defaults.ok());
+  int margin_issues = 0;
+  for (const PlanIssue& i : defaults.issues) margin_issues += i.what.find("planned margin") != std::string::npos;
+  EXPECT_EQ(margin_issues, differ);
+}
+
 TEST_F(PlanCheck, CatchesStepsThatDoNotJoinOrEndElsewhere) {
   Plan plan = world_->plan;
   // The wave no longer returns to configuration 1.

@@ -30,8 +30,8 @@ struct PlanCheckSettings {
   /// the planner's IK solutions for grasp poses along a transfer are accurate to the IK
   /// tolerance (1e-4 m, inverse_kinematics.hpp defaults), not to machine precision.
   double carried_tolerance = 1e-4;
-  double margin_tolerance = 1e-6;           ///< re-solved margin vs the plan's
-  int friction_edges = 8;
+  double margin_tolerance = 1e-6;           ///< re-solved margin vs the plan's (with the scene's
+                                            ///< settings.stability, as the planner solved it)
   /// Finger joints from a jaw opening: finger = (opening - gripper_closed_gap_m) / 2, clamped to
   /// the finger joint's limits (GripperGeometry::closed_gap_m of the project's Baxter).
   double gripper_closed_gap_m = -0.003;
