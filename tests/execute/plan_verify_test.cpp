@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -94,6 +96,18 @@ struct OverhangPlan {
   RobotContact grasp(Arm arm, double x_m = 0.23) const {
     return grasp_contact(test::end_pinch_site(scene.object, x_m), 0, arm, scene.object,
                          GripperGeometry{});
+  }
+
+  // Configuration 2: q1's pose with the robot contacts `robot`, reached from q1 by `steps`.
+  void add_change(std::vector<RobotContact> robot, std::vector<TrajectoryStep> steps) {
+    PlannedConfiguration q2 = plan.configurations[1];
+    q2.q.profile.robot = std::move(robot);
+    plan.configurations.push_back(q2);
+    Trajectory tr;
+    tr.from = 1;
+    tr.to = 2;
+    tr.steps = std::move(steps);
+    plan.trajectories = {tr};
   }
 };
 
@@ -317,17 +331,10 @@ TEST(PlanVerify, ATransferHoldsWithItsGraspAndDropsWithout) {
 TEST(PlanVerify, ReleaseTransitAndGraspStepsLeaveTheRestingBoardInPlace) {
   OverhangPlan c;
   // The press of q1 is released, the arm moves away, the right arm grasps the overhang: q2.
-  PlannedConfiguration q2 = c.plan.configurations[1];
-  q2.q.profile.robot = {c.grasp(Arm::right)};
-  c.plan.configurations.push_back(q2);
   const Pose T = c.plan.configurations[1].q.T_world_object;
-  Trajectory tr;
-  tr.from = 1;
-  tr.to = 2;
-  tr.steps = {step_of(StepKind::release, Arm::left, T, T, 0.3),
-              step_of(StepKind::transit, Arm::left, T, T, 0.3),
-              step_of(StepKind::grasp, Arm::right, T, T, 0.3)};
-  c.plan.trajectories = {tr};
+  c.add_change({c.grasp(Arm::right)}, {step_of(StepKind::release, Arm::left, T, T, 0.3),
+                                       step_of(StepKind::transit, Arm::left, T, T, 0.3),
+                                       step_of(StepKind::grasp, Arm::right, T, T, 0.3)});
   int samples = 0;
   double last_t = -1.0;
   bool monotonic = true;
@@ -370,20 +377,14 @@ TEST(PlanVerify, APressStepMakesTheContactTheNextStepHolds) {
   c.scene.task.operations = {light};
   c.plan.configurations[1].q.profile.robot.clear();
   c.plan.segments[0].margins = {c.margin(c.plan.configurations[1].q)};
-  PlannedConfiguration q2 = c.plan.configurations[1];
-  q2.q.profile.robot = {beyond};
-  c.plan.configurations.push_back(q2);
   const Pose T = c.plan.configurations[1].q.T_world_object;
-  Trajectory tr;
-  tr.from = 1;
-  tr.to = 2;
-  tr.steps = {step_of(StepKind::press, Arm::right, T, T, 0.3),
-              step_of(StepKind::transit, Arm::left, T, T, 0.3),
-              step_of(StepKind::release, Arm::right, T, T, 0.3),
-              step_of(StepKind::transit, Arm::right, T, T, 0.3),
-              step_of(StepKind::press, Arm::right, T, T, 0.3)};
-  tr.steps[1].holding = {inside};
-  c.plan.trajectories = {tr};
+  std::vector<TrajectoryStep> steps = {step_of(StepKind::press, Arm::right, T, T, 0.3),
+                                       step_of(StepKind::transit, Arm::left, T, T, 0.3),
+                                       step_of(StepKind::release, Arm::right, T, T, 0.3),
+                                       step_of(StepKind::transit, Arm::right, T, T, 0.3),
+                                       step_of(StepKind::press, Arm::right, T, T, 0.3)};
+  steps[1].holding = {inside};
+  c.add_change({beyond}, std::move(steps));
   const PlanVerifyReport r = verify_plan(c.plan, c.scene, c.robot);
   ASSERT_EQ(r.motions.size(), 5u);
   for (std::size_t k = 0; k < 4; ++k) {
