@@ -52,8 +52,14 @@
 // is resisted up to about mu N s R as by a compliant patch pressed there. P depends on the
 // distribution, so the check iterates: the corner model's margin LP, its optimum's centres,
 // the friction points, the margin LP again, until no centre moves by more than 1e-12 L (at most
-// kPressureIterations); verdict, margin and forces then come from the last friction points.
-// A fixed point, not a bound; up to 9 margin LPs per check.
+// kPressureIterations); verdict, margin and forces then come from the last friction points, or,
+// when the centres still move by more than 1e-6 L at the cap (they cycle between distributions),
+// from those of the iteration with the smallest margin. A fixed point, not a bound; up to 9
+// margin LPs per check. Not continuous in its input either: the margin LP's optimum jumps
+// between vertices as the points move. Measured at fine size, one ulp of gravity's direction
+// moved the margin by more than 1e-6 (relative) in 93 of rectangle_cut's 23,440 (candidate,
+// operation) problems and 33 of stool_on_stand's 17,836, by at most 0.48 % (158 and 62, up to
+// 6.4 %, with the last iteration's points in every case).
 
 #include "holdfast/plan/stability.hpp"
 
@@ -104,8 +110,10 @@ struct StabilityBuffers {
   std::vector<int> twist_row;
   std::vector<Eigen::Vector3d> twist_arm;
   std::vector<double> twist_reach;
-  // Pressure model: per contact, the pressure centre its friction point was last scaled about.
+  // Pressure model: per contact, the pressure centre its friction point was last scaled about,
+  // and the friction points of the iteration with the smallest margin (kept if none converges).
   std::vector<Eigen::Vector3d> centre;
+  std::vector<Eigen::Vector3d> r_fric_lowest;
   // cos / sin of the pyramid edge angles 2 pi j / k for the current k (j = 0..k).
   int trig_k = 0;
   std::vector<double> cos_t;
@@ -156,6 +164,7 @@ struct StabilityBuffers {
     twist_arm.assign(contacts, Eigen::Vector3d::Zero());
     twist_reach.assign(contacts, 0.0);
     centre.assign(contacts, Eigen::Vector3d::Zero());
+    r_fric_lowest.assign(contacts, Eigen::Vector3d::Zero());
     trig_k = 0;
     cos_t.assign(edges + 1, 0.0);
     sin_t.assign(edges + 1, 0.0);
@@ -1121,7 +1130,10 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
   // Pressure model: the patch model about each patch's pressure centre in the margin LP's
   // optimum, from the corner model's, re-solved until the centres stay put (header).
   if (settings.friction_model == FrictionModel::pressure) {
-    for (int it = 0; it < kPressureIterations; ++it) {
+    double lowest = std::numeric_limits<double>::infinity();
+    bool settled = false;
+    double last_shift = 0.0;
+    for (int it = 0; it < kPressureIterations && !settled; ++it) {
       bool failed = false;
       const double margin = stability_margin(sys, settings, buf, failed);
       if (failed) {
@@ -1129,7 +1141,14 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
         return result;
       }
       // +-infinity or no operation: no optimum distribution to take the centres from.
-      if (!std::isfinite(margin) || sys.w_op.stableNorm() == 0.0) break;
+      if (!std::isfinite(margin) || sys.w_op.stableNorm() == 0.0) {
+        settled = true;
+        break;
+      }
+      if (it > 0 && margin < lowest) {  // the pressure points this margin was solved with
+        lowest = margin;
+        std::copy_n(buf.r_fric.begin(), n, buf.r_fric_lowest.begin());
+      }
       const double shift = pressure_friction_points(problem, buf, it == 0);
       moved = true;
       sys = build_system(problem, k, true, false, buf);
@@ -1137,7 +1156,15 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
         result.status = StabilityStatus::numerical_failure;
         return result;
       }
-      if (shift <= 1e-12 * sys.length_m) break;
+      settled = shift <= 1e-12 * sys.length_m;
+      last_shift = shift;
+    }
+    // Not settling by the cap: the centres cycle between distributions (measured: two states
+    // 0.11 L apart on a rectangle_cut configuration, margins 1.21045 and 1.21077, the one the
+    // cap stops at changing with the input's last ulp). Take the iteration with the smallest
+    // margin: the conservative one, and less dependent on where the cap cuts the cycle.
+    if (!settled && last_shift > 1e-6 * sys.length_m && std::isfinite(lowest)) {
+      std::copy_n(buf.r_fric_lowest.begin(), n, buf.r_fric.begin());
     }
     sys = build_system(problem, k, moved, false, buf);  // the margin LP overwrote b
   }
