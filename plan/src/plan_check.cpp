@@ -245,9 +245,15 @@ class Checker {
         continue;
       }
       const Candidate& q = plan_.configurations[static_cast<std::size_t>(s.configuration)].q;
+      // The scene's operations, as the planner solved them (check_operations compares the
+      // plan's with them): the plan's tool rotations come back from their quaternions within a
+      // few ulp, and the pressure model's margin can move by 0.4 % with an ulp of its input.
+      const std::vector<Operation>& ops =
+          plan_.operations.size() == scene_.task.operations.size() ? scene_.task.operations
+                                                                   : plan_.operations;
       for (int k = s.first_operation; k <= s.last_operation; ++k)
         check_margin(where + ".margins[" + std::to_string(k - s.first_operation) + "]", q,
-                     plan_.operations[static_cast<std::size_t>(k)],
+                     ops[static_cast<std::size_t>(k)],
                      s.margins[static_cast<std::size_t>(k - s.first_operation)]);
     }
     if (plan_.complete && next != n_ops)

@@ -5,7 +5,7 @@
 // states) and each state checked for collisions; joint positions and velocities against the
 // URDF limits; the object stable under gravity (Eq. 2, zero operation wrench) at every waypoint
 // with the contacts it has there; starts and ends matching the configurations; segments covering
-// every operation once, in order; margins re-solved.
+// every operation once, in order; margins re-solved from the scene's operations.
 
 #include <cstdint>
 #include <limits>
@@ -30,8 +30,9 @@ struct PlanCheckSettings {
   /// the planner's IK solutions for grasp poses along a transfer are accurate to the IK
   /// tolerance (1e-4 m, inverse_kinematics.hpp defaults), not to machine precision.
   double carried_tolerance = 1e-4;
-  double margin_tolerance = 1e-6;           ///< re-solved margin vs the plan's (with the scene's
-                                            ///< settings.stability, as the planner solved it)
+  /// Re-solved margin vs the plan's, relative: re-solved with the scene's operations and
+  /// settings.stability, as the planner solved it (the same inputs bit for bit).
+  double margin_tolerance = 1e-6;
   /// Finger joints from a jaw opening: finger = (opening - gripper_closed_gap_m) / 2, clamped to
   /// the finger joint's limits (GripperGeometry::closed_gap_m of the project's Baxter).
   double gripper_closed_gap_m = -0.003;
