@@ -2368,7 +2368,11 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
   // Each leg is a change of its own, planned from its end configurations alone, so the legs can
   // be planned in any order: the lifts first (ends that cannot slide into each other), which
   // fail far more often than the slides to and from an overhang (wave_cut, fine: 129 of 135
-  // failed routes failed at their lift, after a slide leg that had planned).
+  // failed routes failed at their lift, after a slide leg that had planned); then the leg into
+  // `to`, which must end in the target's contacts (fine size, pressure model: it failed 20 of 23
+  // times planned on rectangle_cut, 54 of 63 on the stool, while the legs between rest
+  // placements mostly plan: rectangle_cut 2.9 -> 1.0 s, stool 4.5 -> 3.5 s, the same plans;
+  // wave_cut 4.5 -> 5.0 s, where it fails later in the motions of nested routes).
   const auto plan_route = [&](std::size_t index, std::vector<PlannedLeg>& planned_legs, RouteOutcome& outcome) {
     const Route& route = routes[index];
     const std::vector<Candidate>& mids = route.mids;
@@ -2377,9 +2381,12 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
     const auto leg_to = [&](std::size_t k) -> const Candidate& { return k < mids.size() ? mids[k] : to; };
     std::vector<std::size_t> order(legs);
     std::iota(order.begin(), order.end(), std::size_t{0});
-    std::stable_partition(order.begin(), order.end(), [&](std::size_t k) {
+    const auto slides = std::stable_partition(order.begin(), order.end(), [&](std::size_t k) {
       return !planner.slidable(leg_from(k).T_world_object, leg_to(k).T_world_object);  // a lift
     });
+    if (slides != order.end() && order.back() == legs - 1) {
+      std::rotate(slides, order.end() - 1, order.end());  // the slide into `to` first
+    }
     std::vector<std::size_t> planned(legs, 0);  // indices into planned_legs (which grows)
     ConfigChangeResult& out = outcome.result;
     out.status = ConfigChangeStatus::planned;
