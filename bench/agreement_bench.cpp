@@ -9,7 +9,8 @@
 // (press force mode, see candidate_check.hpp; compare: every pair simulated with the limit AND
 // the robust press force, both tables printed from the same run);
 // Adding any of the words `patch`, `twist`, `pressure` (issue 10) also computes every pair's
-// QP margin under that opt-in friction model (StabilitySettings::friction_model) and prints the
+// QP margin under that friction model (StabilitySettings::friction_model; pressure is the
+// planner's default, the pairs are drawn with the corner model: corner_scene) and prints the
 // tables for each beside the corner model's, then for the smallest margin of all the models,
 // from the same pairs and the same simulations (the simulation and the pair draw use the
 // scene's settings, unchanged);
@@ -128,10 +129,18 @@ int scene_index(const std::string& text) {
                               "': expected rectangle_cut, stool, chair_assembly, wave_cut or 0-3");
 }
 
+// An example scene with the paper's corner model as its stability settings: the pairs are drawn
+// and stratified by the corner model's margin (and the simulation's commanded grasps take its
+// distribution), as in every figure measured before the planner's default became the pressure
+// model; the words `pressure`, `patch`, `twist` judge the other models on the same pairs.
+Scene corner_scene(const std::string& name) {
+  Scene scene = load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" + name + ".yaml");
+  scene.settings.stability.friction_model = FrictionModel::corners;
+  return scene;
+}
+
 OnePair one_pair(int si, std::size_t c, std::size_t k) {
-  OnePair pair{load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" + kScenes[si] +
-                          ".yaml"),
-               {}};
+  OnePair pair{corner_scene(kScenes[si]), {}};
   const RobotModel robot = load_urdf_file(pair.scene.urdf_path.string());
   CandidateSamplerSettings ss;
   ss.resolution = SamplerResolution::coarse;
@@ -563,8 +572,7 @@ int run(int raw_argc, char** raw_argv) {
 
   for (int si = 0; si < 4; ++si) {
     const std::string name = kScenes[si];
-    const Scene scene =
-        load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" + name + ".yaml");
+    const Scene scene = corner_scene(name);
     const RobotModel robot = load_urdf_file(scene.urdf_path.string());
     CandidateSamplerSettings ss;
     ss.resolution = SamplerResolution::coarse;

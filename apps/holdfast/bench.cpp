@@ -360,7 +360,7 @@ Command register_bench(CLI::App& app) {
   sub->add_option("--friction-model", opt->friction_model,
                   "Friction model of the stability checks, in place of the scenes' own "
                   "settings.stability.friction_model: corners (the paper's Eq. 2, which the "
-                  "tables reproduce), or the opt-in patch, twist or pressure")
+                  "tables reproduce), pressure (the planner's default), patch or twist")
       ->capture_default_str();
   sub->add_flag("--show-plan", opt->show_plan,
                 "Also print each row's proposed sequence of configurations and the operations "

@@ -615,7 +615,7 @@ PlannerSettings read_settings(const Reader& r, const YAML::Node& node) {
       }
       settings.stability.friction_edges = static_cast<int>(edges);
     }
-    if (s.has("friction_model")) {  // issue 10: opt-in patch friction models (settings.hpp)
+    if (s.has("friction_model")) {  // issue 10: patch friction models (settings.hpp)
       const YAML::Node model_node = s.get("friction_model");
       const auto model = friction_model_from_string(r.string(model_node, s.child("friction_model")));
       if (!model) {

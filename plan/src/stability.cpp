@@ -45,7 +45,7 @@
 // its moment about c reaches the bound. Rows only cut the corner model's feasible set, so its
 // verdict implies the corner model's; the rows' slacks join the bounds' (rows 6 + bounds ..).
 //
-// Pressure friction (issue 10, opt-in: FrictionModel::pressure). The patch model's friction
+// Pressure friction (issue 10, the default: FrictionModel::pressure). The patch model's friction
 // points, scaled about each patch's pressure centre P (the centre of its normal forces) instead
 // of its centroid: p_f = P + s (r - P). A push through P then keeps the corner model's sliding
 // margin (friction shared in proportion to N_i has its resultant at P), and twisting about P
@@ -1129,7 +1129,11 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
   }
   // Pressure model: the patch model about each patch's pressure centre in the margin LP's
   // optimum, from the corner model's, re-solved until the centres stay put (header).
-  if (settings.friction_model == FrictionModel::pressure) {
+  // Fewer than two patch members: no patch to take a centre of, the corner model's columns
+  // (problems given point by point, `holdfast check-stability`: no LP spent on them).
+  const auto patch_members = std::count_if(problem.contacts.begin(), problem.contacts.end(),
+                                           [](const PointContact& c) { return c.patch >= 0; });
+  if (settings.friction_model == FrictionModel::pressure && patch_members >= 2) {
     double lowest = std::numeric_limits<double>::infinity();
     bool settled = false;
     double last_shift = 0.0;

@@ -38,7 +38,7 @@ TEST(CheckScene, PrintsASummaryAndExitsZero) {
   EXPECT_TRUE(contains(r.all, "left arm: neutral")) << r.all;
   EXPECT_TRUE(contains(r.all, "right arm: [0.100, -0.200")) << r.all;
   EXPECT_TRUE(contains(r.all, "stability.friction_edges: 6")) << r.all;
-  EXPECT_TRUE(contains(r.all, "stability.friction_model: corners")) << r.all;
+  EXPECT_TRUE(contains(r.all, "stability.friction_model: pressure")) << r.all;
   EXPECT_TRUE(contains(r.all, "sampler.resolution: fine")) << r.all;
   EXPECT_TRUE(contains(r.all, "sampler.seed: 42")) << r.all;
   EXPECT_TRUE(contains(r.all, "scene OK")) << r.all;

@@ -418,9 +418,10 @@ TEST(SceneLoaderErrors, UnreadableFiles) {
   EXPECT_THROW((void)load_scene(kData), InputError);  // a folder
 }
 
-// Issue 10: the opt-in patch friction model (settings.stability.friction_model).
-TEST(SceneLoaderFrictionModel, DefaultCornersAndPatchAccepted) {
-  EXPECT_EQ(parse(kBase).settings.stability.friction_model, FrictionModel::corners);
+// Issue 10: the friction models of contact patches (settings.stability.friction_model).
+TEST(SceneLoaderFrictionModel, DefaultPressureAndEveryModelAccepted) {
+  // The default is the model whose verdicts agree with the simulation (issue 10).
+  EXPECT_EQ(parse(kBase).settings.stability.friction_model, FrictionModel::pressure);
   const Scene patch = parse(std::string(kBase) + "settings: {stability: {friction_model: patch}}\n");
   EXPECT_EQ(patch.settings.stability.friction_model, FrictionModel::patch);
   EXPECT_EQ(patch.settings.stability.friction_edges, 8);

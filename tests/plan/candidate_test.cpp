@@ -152,7 +152,7 @@ TEST(CandidateTest, SyntheticBoardHasTheAdvertisedSize) {
 }
 
 // Issue 10: build_stability_problem numbers the patches (regions, then grasp pads) that the
-// opt-in patch friction model reads; the default model ignores them.
+// patch, twist and pressure friction models read; the corner model ignores them.
 RobotContact two_pad_grasp(Arm arm, double x) {
   RobotContact r;
   r.arm = arm;
@@ -201,15 +201,17 @@ TEST(CandidateTest, ProblemNumbersPatchesForThePatchFrictionModel) {
   EXPECT_FALSE(problem.contacts[0].friction_point_m.has_value());
 
   // The patch model lowers the twisting margin, the corner model is the one without patches.
+  StabilitySettings corners;
+  corners.friction_model = FrictionModel::corners;
   StabilitySettings patch;
   patch.friction_model = FrictionModel::patch;
   StabilityQuery q;
   q.want_margin = true;
-  const double off = check_stability(problem, {}, q).margin;
+  const double off = check_stability(problem, corners, q).margin;
   const double on = check_stability(problem, patch, q).margin;
   StabilityProblem untagged = problem;
   for (PointContact& c : untagged.contacts) c.patch = -1;
-  EXPECT_EQ(check_stability(untagged, {}, q).margin, off);
+  EXPECT_EQ(check_stability(untagged, corners, q).margin, off);
   EXPECT_EQ(check_stability(untagged, patch, q).margin, off);
   ASSERT_TRUE(std::isfinite(off) && std::isfinite(on));
   EXPECT_LT(on, 0.99 * off);

@@ -13,6 +13,9 @@
 namespace holdfast {
 namespace {
 
+using testing::paper_containment;
+using testing::paper_stability;
+
 using Poly = std::vector<Eigen::Vector2d>;
 using testing::synthetic_box_faces;
 
@@ -253,11 +256,11 @@ TEST(ContainmentTest, PropertyContainedPairsKeepStability) {
   Rng rng(20261212);
   const std::vector<BoxFace> faces = synthetic_box_faces(0.3, 0.2, 0.1);
   StabilityWorkspace ws(32, 8);
-  const StabilitySettings settings;
+  const StabilitySettings settings = paper_stability();
   ImplicationCounts counts;
   for (int trial = 0; trial < 12000; ++trial) {
     const RandomPair pair = random_contained_pair(rng, faces);
-    ASSERT_TRUE(is_contained(pair.a, pair.b)) << "trial " << trial;
+    ASSERT_TRUE(is_contained(pair.a, pair.b, paper_containment())) << "trial " << trial;
     ASSERT_TRUE(implication_holds(rng, pair, faces, settings, ws, counts)) << "trial " << trial;
   }
   EXPECT_GE(counts.pairs, 10000);
@@ -297,41 +300,41 @@ TEST(ContainmentTest, PairsDefinitionOneMustReject) {
   ContactProfile a = b;
   a.environment[0].region_face_m = square(-0.05, 0.05);
   a.robot.clear();
-  ASSERT_TRUE(is_contained(a, b));
-  ASSERT_FALSE(is_contained(b, a));  // b has more: not the other way round
+  ASSERT_TRUE(is_contained(a, b, paper_containment()));
+  ASSERT_FALSE(is_contained(b, a, paper_containment()));  // b has more: not the other way round
 
   ContactProfile x = a;
   x.environment[0].mu = 0.6;  // different friction
-  EXPECT_FALSE(is_contained(x, b));
+  EXPECT_FALSE(is_contained(x, b, paper_containment()));
   x = a;
   x.environment[0].material = "foam/steel";
-  EXPECT_FALSE(is_contained(x, b));
+  EXPECT_FALSE(is_contained(x, b, paper_containment()));
   x = a;
   x.environment[0].object_face = 4;  // another object face
-  EXPECT_FALSE(is_contained(x, b));
+  EXPECT_FALSE(is_contained(x, b, paper_containment()));
   x = a;
   x.environment[0].region_face_m = {{-0.05, -0.05}, {0.1 + 1e-6, -0.05}, {0.1 + 1e-6, 0.05},
                                     {-0.05, 0.05}};  // pokes out by 1 um
-  EXPECT_FALSE(is_contained(x, b));
+  EXPECT_FALSE(is_contained(x, b, paper_containment()));
   x = a;
   x.gravity_dir_object = Eigen::Vector3d(0, std::sin(1e-3), -std::cos(1e-3));  // tilted 1 mrad
-  EXPECT_FALSE(is_contained(x, b));
+  EXPECT_FALSE(is_contained(x, b, paper_containment()));
   x = b;  // robot contact with another limit
   x.robot[0].max_normal_force_N = 31;
-  EXPECT_FALSE(is_contained(x, b));
+  EXPECT_FALSE(is_contained(x, b, paper_containment()));
   x = b;
   x.robot[0].site = 3;
-  EXPECT_FALSE(is_contained(x, b));
+  EXPECT_FALSE(is_contained(x, b, paper_containment()));
   x = b;
   x.robot[0].kind = RobotContactKind::press;
-  EXPECT_FALSE(is_contained(x, b));
+  EXPECT_FALSE(is_contained(x, b, paper_containment()));
   x = b;  // the same contact held by the other arm: same wrenches, contained
   x.robot[0].arm = Arm::right;
-  EXPECT_TRUE(is_contained(x, b));
+  EXPECT_TRUE(is_contained(x, b, paper_containment()));
   // Two contacts of a cannot share one contact of b... but each is covered by one: contained.
   x = a;
   x.environment.push_back(a.environment[0]);
-  EXPECT_TRUE(is_contained(x, b));
+  EXPECT_TRUE(is_contained(x, b, paper_containment()));
 }
 
 // The graph's factored relation equals the pairwise Def. 1 test on every pair.
@@ -361,7 +364,7 @@ TEST(ContainmentTest, GraphAgreesWithPairwiseDefinition) {
     }
     profiles.push_back(p);
   }
-  const ContainmentGraph g = ContainmentGraph::build(profiles);
+  const ContainmentGraph g = ContainmentGraph::build(profiles, paper_containment());
   ASSERT_EQ(g.size(), 300);
   EXPECT_EQ(g.stats().orientation_classes, 2);
   std::int64_t relations = 0;
@@ -369,11 +372,11 @@ TEST(ContainmentTest, GraphAgreesWithPairwiseDefinition) {
     int containers = 0, contained = 0;
     for (int b = 0; b < g.size(); ++b) {
       const bool expected = is_contained(profiles[static_cast<std::size_t>(a)],
-                                         profiles[static_cast<std::size_t>(b)]);
+                                         profiles[static_cast<std::size_t>(b)], paper_containment());
       ASSERT_EQ(g.contains(b, a), expected) << "a " << a << " b " << b;
       if (a != b && expected) ++containers;
       if (a != b && is_contained(profiles[static_cast<std::size_t>(b)],
-                                 profiles[static_cast<std::size_t>(a)])) {
+                                 profiles[static_cast<std::size_t>(a)], paper_containment())) {
         ++contained;
       }
     }
@@ -439,7 +442,7 @@ TEST(ContainmentTest, FastBuildMatchesBruteForceOnNestedRegions) {
     profiles.push_back(p);
     if (rng.chance(0.2)) profiles.push_back(p);  // equal profiles on adjacent nodes
   }
-  const ContainmentGraph g = ContainmentGraph::build(profiles);
+  const ContainmentGraph g = ContainmentGraph::build(profiles, paper_containment());
   const int n = g.size();
   ASSERT_EQ(n, static_cast<int>(profiles.size()));
   std::int64_t relations = 0, multi_contact_relations = 0;
@@ -450,10 +453,10 @@ TEST(ContainmentTest, FastBuildMatchesBruteForceOnNestedRegions) {
     for (int b = 0; b < n; ++b) {
       const ContactProfile& pa = profiles[static_cast<std::size_t>(a)];
       const ContactProfile& pb = profiles[static_cast<std::size_t>(b)];
-      const bool expected = is_contained(pa, pb);
+      const bool expected = is_contained(pa, pb, paper_containment());
       ASSERT_EQ(g.contains(b, a), expected) << "a " << a << " b " << b;
       ASSERT_EQ(up.test(b), expected) << "a " << a << " b " << b;
-      ASSERT_EQ(down.test(b), is_contained(pb, pa)) << "a " << a << " b " << b;
+      ASSERT_EQ(down.test(b), is_contained(pb, pa, paper_containment())) << "a " << a << " b " << b;
       if (a != b && expected) {
         ++relations;
         if (pa.environment.size() > 1) ++multi_contact_relations;
@@ -489,7 +492,7 @@ TEST(ContainmentTest, LongNestedChainsMatchThePairwiseDefinition) {
     if (i >= 200 && i % 3 == 0) add(0.5, 0.001 * (i + 1), 1);
   }
   add(0.0, 0.001 * 11, 1);
-  const ContainmentGraph g = ContainmentGraph::build(profiles);
+  const ContainmentGraph g = ContainmentGraph::build(profiles, paper_containment());
   const int n = g.size();
   NodeSet up, down;
   std::int64_t relations = 0;
@@ -498,10 +501,10 @@ TEST(ContainmentTest, LongNestedChainsMatchThePairwiseDefinition) {
     g.contained_in(a, down);
     for (int b = 0; b < n; ++b) {
       const bool expected = is_contained(profiles[static_cast<std::size_t>(a)],
-                                         profiles[static_cast<std::size_t>(b)]);
+                                         profiles[static_cast<std::size_t>(b)], paper_containment());
       ASSERT_EQ(up.test(b), expected) << "a " << a << " b " << b;
       ASSERT_EQ(down.test(b), is_contained(profiles[static_cast<std::size_t>(b)],
-                                           profiles[static_cast<std::size_t>(a)]))
+                                           profiles[static_cast<std::size_t>(a)], paper_containment()))
           << "a " << a << " b " << b;
       if (a != b && expected) ++relations;
     }
@@ -517,7 +520,7 @@ TEST(ContainmentTest, BadRegionsAndGravityAreReported) {
   std::reverse(profiles[1].environment[0].region_face_m.begin(),
                profiles[1].environment[0].region_face_m.end());
   try {
-    (void)ContainmentGraph::build(profiles);
+    (void)ContainmentGraph::build(profiles, paper_containment());
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("candidate 1: environment[0].region_face_m"),
@@ -527,7 +530,7 @@ TEST(ContainmentTest, BadRegionsAndGravityAreReported) {
   profiles[1] = simple_profile();
   profiles[1].gravity_dir_object = Eigen::Vector3d(0, 0, -2);
   try {
-    (void)ContainmentGraph::build(profiles);
+    (void)ContainmentGraph::build(profiles, paper_containment());
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("candidate 1: gravity_dir_object has norm 2"),
@@ -538,7 +541,7 @@ TEST(ContainmentTest, BadRegionsAndGravityAreReported) {
 
 TEST(ContainmentTest, SyntheticBoardStructure) {
   const auto board = testing::make_synthetic_board(testing::synthetic_spec_for(1172));
-  const ContainmentGraph g = ContainmentGraph::build(board.candidates);
+  const ContainmentGraph g = ContainmentGraph::build(board.candidates, paper_containment());
   EXPECT_EQ(g.stats().orientation_classes, 2);
   EXPECT_EQ(g.stats().environment_profiles, 60);
   // The full-face region with both arms contains the same region with one arm and smaller ones.
@@ -578,7 +581,7 @@ TEST(ContainmentTest, NodeSetOperations) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Issue 10: under the opt-in patch friction model (StabilitySettings::friction_model == patch)
+// Issue 10: under the patch friction model (StabilitySettings::friction_model == patch)
 // region subsets are not sound, so containment (ContainmentSettings::friction_model == patch)
 // keeps only equal regions.
 
@@ -624,9 +627,9 @@ TEST(ContainmentPatchFriction, ASmallRegionInABigOnesCornerIsNotContained) {
   op.wrench_tool.force_N = {1.0, 0.0, 0.0};
 
   // Def. 1 as in the paper: contained, and sound (the corner model).
-  ASSERT_TRUE(is_contained(a, b));
-  const double a_corner = margin(a, faces, mass, op, {});
-  const double b_corner = margin(b, faces, mass, op, {});
+  ASSERT_TRUE(is_contained(a, b, paper_containment()));
+  const double a_corner = margin(a, faces, mass, op, paper_stability());
+  const double b_corner = margin(b, faces, mass, op, paper_stability());
   EXPECT_LE(a_corner, b_corner + 1e-9);
   // The patch model: a slides at mu m g (its friction points surround the COM), b's friction
   // points are pulled toward b's centre, far from where its normal force must act: a holds a
@@ -655,7 +658,7 @@ TEST(ContainmentPatchFriction, ASmallRegionInABigOnesCornerIsNotContained) {
   EXPECT_TRUE(is_contained(b, b, twist_containment));
   // The safe rule: not contained under the patch model, in the pair test and in the graph.
   EXPECT_FALSE(is_contained(a, b, patch_containment()));
-  const ContainmentGraph corner_graph = ContainmentGraph::build(std::vector<ContactProfile>{a, b});
+  const ContainmentGraph corner_graph = ContainmentGraph::build(std::vector<ContactProfile>{a, b}, paper_containment());
   const ContainmentGraph patch_graph =
       ContainmentGraph::build(std::vector<ContactProfile>{a, b}, patch_containment());
   EXPECT_TRUE(corner_graph.contains(1, 0));
@@ -740,7 +743,7 @@ TEST(ContainmentPatchFriction, GraphAgreesWithThePairwiseRule) {
     profiles.push_back(p);
   }
   const ContainmentGraph patch = ContainmentGraph::build(profiles, patch_containment());
-  const ContainmentGraph corner = ContainmentGraph::build(profiles);
+  const ContainmentGraph corner = ContainmentGraph::build(profiles, paper_containment());
   for (int a = 0; a < patch.size(); ++a)
     for (int b = 0; b < patch.size(); ++b)
       ASSERT_EQ(patch.contains(b, a), is_contained(profiles[static_cast<std::size_t>(a)],

@@ -10,6 +10,9 @@
 namespace holdfast {
 namespace {
 
+using testing::paper_containment;
+using testing::paper_stability;
+
 using testing::make_synthetic_board;
 using testing::SyntheticBoard;
 using testing::SyntheticBoardSpec;
@@ -61,9 +64,9 @@ void expect_identical_sets(const SyntheticBoard& board, const std::vector<Operat
                            int& middle_solves, int& walk_solves) {
   const int n = static_cast<int>(board.candidates.size());
   const int m = static_cast<int>(ops.size());
-  const ContainmentGraph graph = ContainmentGraph::build(board.candidates);
+  const ContainmentGraph graph = ContainmentGraph::build(board.candidates, paper_containment());
   const OperationVerdictFn verdict =
-      make_stability_verdict(board.candidates, board.faces, board.mass, ops, StabilitySettings{});
+      make_stability_verdict(board.candidates, board.faces, board.mass, ops, paper_stability());
   std::vector<NodeSet> access;
   if (with_access) access.assign(board.accessible.begin(), board.accessible.begin() + m);
   std::vector<std::vector<StableSet>> results;
@@ -143,7 +146,7 @@ std::vector<ContactProfile> nested_chain(int count) {
 // A chain of nested candidates with a threshold: middle bisects (log2 n solves).
 TEST(FindStableTest, MiddleBisectsAChain) {
   const std::vector<ContactProfile> chain = nested_chain(64);
-  const ContainmentGraph graph = ContainmentGraph::build(chain);
+  const ContainmentGraph graph = ContainmentGraph::build(chain, paper_containment());
   for (int threshold : {0, 1, 17, 40, 63, 64}) {
     const VerdictFn verdict = [threshold](int q) {
       return q >= threshold ? Verdict::stable : Verdict::unstable;
@@ -165,7 +168,7 @@ TEST(FindStableTest, MiddleBisectsAChain) {
 TEST(FindStableTest, TwoCandidatesDecideAChain) {
   std::vector<ContactProfile> chain = nested_chain(16);
   chain.push_back(chain[3]);  // 16: equivalent to 3
-  const ContainmentGraph graph = ContainmentGraph::build(chain);
+  const ContainmentGraph graph = ContainmentGraph::build(chain, paper_containment());
   for (int threshold : {0, 3, 4, 9, 16}) {
     NodeSet stable(17);
     for (int q = 0; q < 16; ++q) {
@@ -191,10 +194,10 @@ TEST(FindStableTest, TwoCandidatesDecideAChain) {
 TEST(FindStableTest, DecidingCandidatesBoundEveryPickOrderAndDecideTheColumn) {
   const SyntheticBoard board = small_board();
   const int n = static_cast<int>(board.candidates.size());
-  const ContainmentGraph graph = ContainmentGraph::build(board.candidates);
+  const ContainmentGraph graph = ContainmentGraph::build(board.candidates, paper_containment());
   const std::vector<Operation> ops = random_operations(5, 8);
   const OperationVerdictFn verdict = make_stability_verdict(
-      board.candidates, board.faces, board.mass, ops, StabilitySettings{});
+      board.candidates, board.faces, board.mass, ops, paper_stability());
   FindStableSettings naive;
   naive.method = FindStableMethod::naive;
   const std::vector<StableSet> truth = find_stable_columns(n, 8, verdict, &graph, {}, naive);
@@ -241,7 +244,7 @@ TEST(FindStableTest, DecidingCandidatesBoundEveryPickOrderAndDecideTheColumn) {
 
 TEST(FindStableTest, FailedSolvesPropagateNothing) {
   const std::vector<ContactProfile> chain = nested_chain(8);
-  const ContainmentGraph graph = ContainmentGraph::build(chain);
+  const ContainmentGraph graph = ContainmentGraph::build(chain, paper_containment());
   const VerdictFn verdict = [](int) { return Verdict::failed; };
   FindStableWorkspace ws;
   const StableSet r = find_stable_configs(8, verdict, &graph, nullptr, FindStableSettings{}, ws);
@@ -252,7 +255,7 @@ TEST(FindStableTest, FailedSolvesPropagateNothing) {
 
 TEST(FindStableTest, InaccessibleCandidatesAreNeitherSolvedNorReturned) {
   std::vector<ContactProfile> profiles(10);
-  const ContainmentGraph graph = ContainmentGraph::build(profiles);  // all equal
+  const ContainmentGraph graph = ContainmentGraph::build(profiles, paper_containment());  // all equal
   NodeSet access(10);
   access.set(3);
   access.set(7);
@@ -275,7 +278,7 @@ TEST(FindStableTest, InaccessibleCandidatesAreNeitherSolvedNorReturned) {
 }
 
 TEST(FindStableTest, SizeMismatchesAreProgrammingErrors) {
-  const ContainmentGraph graph = ContainmentGraph::build(std::vector<ContactProfile>(4));
+  const ContainmentGraph graph = ContainmentGraph::build(std::vector<ContactProfile>(4), paper_containment());
   const VerdictFn verdict = [](int) { return Verdict::stable; };
   FindStableWorkspace ws;
   NodeSet access(5);

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -389,10 +390,10 @@ TEST_F(PlanCheck, StructuralPairsAgreeWithThePlannersCollisionRule) {
 // stool_on_stand.yaml: presses, grasps, slides), and, once it plans (issue 6), the paper's first
 // task (skipped until then, saying why).
 void expect_planned_plan_passes(const std::string& scene_name, std::size_t candidates,
-                                FrictionModel model = FrictionModel::corners) {
+                                std::optional<FrictionModel> model = std::nullopt) {
   Scene scene =
       load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" + scene_name + ".yaml");
-  scene.settings.stability.friction_model = model;
+  if (model) scene.settings.stability.friction_model = *model;
   const RobotModel robot = load_urdf_file(scene.urdf_path.string());
   PlannerOptions options;
   options.seed = 1;
@@ -412,16 +413,17 @@ void expect_planned_plan_passes(const std::string& scene_name, std::size_t candi
                plan.configurations.size(), r.waypoints_checked, r.states_checked);
 }
 
+// Under the scene's default friction model, pressure. The margins are re-solved from the
+// scene's operations, the planner's inputs bit for bit: the plan file gives the tool rotations
+// back within a few ulp (docs/plan-format.md), and under the pressure model an ulp of input can
+// move a margin by 0.5 % (stability.cpp). Re-solved from the plan's operations, 4 of this plan's
+// 28 margins failed (9.68292 -> 9.67809 and three more).
 TEST(PlanCheckPlanner, APlannedStoolOnAStandPasses) {
   expect_planned_plan_passes("stool_on_stand", 200);
 }
 
-// The margins are re-solved from the scene's operations, the planner's inputs bit for bit: the
-// plan file gives the tool rotations back within a few ulp (docs/plan-format.md), and under the
-// pressure model an ulp of input can move a margin by 0.5 % (stability.cpp). Re-solved from the
-// plan's operations, 4 of this plan's 28 margins failed (9.68292 -> 9.67809 and three more).
-TEST(PlanCheckPlanner, APlannedStoolOnAStandPassesUnderThePressureModel) {
-  expect_planned_plan_passes("stool_on_stand", 200, FrictionModel::pressure);
+TEST(PlanCheckPlanner, APlannedStoolOnAStandPassesUnderThePapersCornerModel) {
+  expect_planned_plan_passes("stool_on_stand", 200, FrictionModel::corners);
 }
 
 TEST(PlanCheckPlanner, APlannedRectangleCutPasses) {

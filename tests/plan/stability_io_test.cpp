@@ -210,7 +210,9 @@ TEST(StabilityIo, ReadsFrictionPoints) {
       replaced(R"("max_normal_force_N": 20})", R"("max_normal_force_N": 20, "friction_point": null})"),
       "null.json");
   EXPECT_FALSE(n.problem.contacts[1].friction_point_m.has_value());
-  EXPECT_EQ(n.settings.friction_model, FrictionModel::corners);
+  // No friction model is read from a problem file: the library's default (a problem file's
+  // contacts carry no patches, so every model gives the paper's Eq. 2 for them).
+  EXPECT_EQ(n.settings.friction_model, StabilitySettings{}.friction_model);
 }
 
 TEST(StabilityIo, MalformedFrictionPointsNameTheKeyAndValue) {

@@ -25,6 +25,20 @@
 
 namespace holdfast::testing {
 
+/// The paper's Eq. 2 and Def. 1: the corner friction model, under which a region subset is
+/// contained. The library's default is the pressure model, whose containment needs equal
+/// regions (containment.hpp); the tests of the paper's rule name it.
+inline StabilitySettings paper_stability() {
+  StabilitySettings s;
+  s.friction_model = FrictionModel::corners;
+  return s;
+}
+inline ContainmentSettings paper_containment() {
+  ContainmentSettings s;
+  s.friction_model = FrictionModel::corners;
+  return s;
+}
+
 struct SyntheticBoard {
   std::vector<Candidate> candidates;
   std::vector<BoxFace> faces;  ///< object frame

@@ -20,19 +20,20 @@ namespace holdfast {
 ///            unchanged); each corner's friction force acts at centroid + s (corner - centroid),
 ///            s = (mean distance of the patch's AREA from its centroid) / (mean distance of its
 ///            corners), so pure twisting is resisted up to mu N r_mean, as by a uniformly
-///            pressed compliant patch. Opt-in: containment must then require equal regions
+///            pressed compliant patch. Containment must then require equal regions
 ///            (plan/src/containment.cpp).
 ///   twist:   the corners' normal and friction forces act at the corners (tipping, translation
 ///            and off-centre friction as the corner model), and each patch's twisting moment
 ///            about its centroid c is bounded by sum_i mu s |r_i - c| N_i (s as above; mu N r_mean
-///            for a uniformly pressed patch): two linear rows per patch. Opt-in, with the same
-///            containment rule as `patch`.
+///            for a uniformly pressed patch): two linear rows per patch. The same containment
+///            rule as `patch`.
 ///   pressure: the patch model about each patch's pressure centre P (the centre of its normal
 ///            forces in the margin's distribution) instead of its centroid: friction points
 ///            P + s (corner - P), iterated from the corner model's distribution until P settles.
 ///            A push through P keeps the corner model's sliding margin; twisting about P is
-///            resisted as by a compliant patch pressed there. Opt-in, up to 9 margin LPs per
-///            check, the same containment rule as `patch`.
+///            resisted as by a compliant patch pressed there. The default (its verdicts agree
+///            with the simulated physics, issue 10); up to 9 margin LPs per check, the same
+///            containment rule as `patch`.
 enum class FrictionModel { corners, patch, twist, pressure };
 std::string_view to_string(FrictionModel model);
 std::optional<FrictionModel> friction_model_from_string(std::string_view text);
@@ -49,8 +50,11 @@ struct StabilitySettings {
   double solver_tolerance = 1e-12;
   /// Iteration cap of each dense solve, as a multiple of the number of columns.
   int max_iterations_factor = 10;
-  /// Friction of contact patches (points sharing a PointContact::patch); corners = the paper.
-  FrictionModel friction_model = FrictionModel::corners;
+  /// Friction of contact patches (points sharing a PointContact::patch). The default, pressure,
+  /// is the model whose verdicts agree with the simulated physics (issue 10); corners is the
+  /// paper's (`holdfast bench` reproduces Tables I-III with it). Problems without patches
+  /// (points given one by one, `holdfast check-stability`) are the same under every model.
+  FrictionModel friction_model = FrictionModel::pressure;
 };
 
 /// How densely candidate configurations Q_s are sampled (Alg. 1, line 1).

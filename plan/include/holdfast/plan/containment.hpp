@@ -113,8 +113,8 @@ struct ContainmentSettings {
   /// corner twists about its own centre; the big region's friction points and twist bound
   /// refer to the big one's and cannot reproduce it), so item 2 requires region_a EQUAL to
   /// region_b (mutual inclusion within region_tolerance_m); robot contacts are equal already.
-  /// Must be set equal to the stability settings' (issue 10).
-  FrictionModel friction_model = FrictionModel::corners;
+  /// Must be set equal to the stability settings' (issue 10); the same default.
+  FrictionModel friction_model = FrictionModel::pressure;
 };
 
 /// Figures of one build.
