@@ -13,7 +13,7 @@
 // planner's default, the pairs are drawn with the corner model: corner_scene) and prints the
 // tables for each beside the corner model's, then for the smallest margin of all the models,
 // from the same pairs and the same simulations (the simulation and the pair draw use the
-// scene's settings, unchanged);
+// corner model, unchanged);
 // agreement_bench debug SCENE CAND OP SCALE;
 // agreement_bench verify PLAN.json SCENE.yaml: verify_plan's operations with the limit and the
 // robust press force (motions not replayed).

@@ -247,7 +247,7 @@ class Checker {
       const Candidate& q = plan_.configurations[static_cast<std::size_t>(s.configuration)].q;
       // The scene's operations, as the planner solved them (check_operations compares the
       // plan's with them): the plan's tool rotations come back from their quaternions within a
-      // few ulp, and the pressure model's margin can move by 0.4 % with an ulp of its input.
+      // few ulp, and the pressure model's margin can move by 0.5 % with an ulp of its input.
       const std::vector<Operation>& ops =
           plan_.operations.size() == scene_.task.operations.size() ? scene_.task.operations
                                                                    : plan_.operations;

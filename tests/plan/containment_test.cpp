@@ -372,7 +372,8 @@ TEST(ContainmentTest, GraphAgreesWithPairwiseDefinition) {
     int containers = 0, contained = 0;
     for (int b = 0; b < g.size(); ++b) {
       const bool expected = is_contained(profiles[static_cast<std::size_t>(a)],
-                                         profiles[static_cast<std::size_t>(b)], paper_containment());
+                                         profiles[static_cast<std::size_t>(b)],
+                                         paper_containment());
       ASSERT_EQ(g.contains(b, a), expected) << "a " << a << " b " << b;
       if (a != b && expected) ++containers;
       if (a != b && is_contained(profiles[static_cast<std::size_t>(b)],
@@ -501,10 +502,12 @@ TEST(ContainmentTest, LongNestedChainsMatchThePairwiseDefinition) {
     g.contained_in(a, down);
     for (int b = 0; b < n; ++b) {
       const bool expected = is_contained(profiles[static_cast<std::size_t>(a)],
-                                         profiles[static_cast<std::size_t>(b)], paper_containment());
+                                         profiles[static_cast<std::size_t>(b)],
+                                         paper_containment());
       ASSERT_EQ(up.test(b), expected) << "a " << a << " b " << b;
       ASSERT_EQ(down.test(b), is_contained(profiles[static_cast<std::size_t>(b)],
-                                           profiles[static_cast<std::size_t>(a)], paper_containment()))
+                                           profiles[static_cast<std::size_t>(a)],
+                                           paper_containment()))
           << "a " << a << " b " << b;
       if (a != b && expected) ++relations;
     }
@@ -658,7 +661,8 @@ TEST(ContainmentPatchFriction, ASmallRegionInABigOnesCornerIsNotContained) {
   EXPECT_TRUE(is_contained(b, b, twist_containment));
   // The safe rule: not contained under the patch model, in the pair test and in the graph.
   EXPECT_FALSE(is_contained(a, b, patch_containment()));
-  const ContainmentGraph corner_graph = ContainmentGraph::build(std::vector<ContactProfile>{a, b}, paper_containment());
+  const ContainmentGraph corner_graph =
+      ContainmentGraph::build(std::vector<ContactProfile>{a, b}, paper_containment());
   const ContainmentGraph patch_graph =
       ContainmentGraph::build(std::vector<ContactProfile>{a, b}, patch_containment());
   EXPECT_TRUE(corner_graph.contains(1, 0));

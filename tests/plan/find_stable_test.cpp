@@ -255,7 +255,8 @@ TEST(FindStableTest, FailedSolvesPropagateNothing) {
 
 TEST(FindStableTest, InaccessibleCandidatesAreNeitherSolvedNorReturned) {
   std::vector<ContactProfile> profiles(10);
-  const ContainmentGraph graph = ContainmentGraph::build(profiles, paper_containment());  // all equal
+  // All equal.
+  const ContainmentGraph graph = ContainmentGraph::build(profiles, paper_containment());
   NodeSet access(10);
   access.set(3);
   access.set(7);
@@ -278,7 +279,8 @@ TEST(FindStableTest, InaccessibleCandidatesAreNeitherSolvedNorReturned) {
 }
 
 TEST(FindStableTest, SizeMismatchesAreProgrammingErrors) {
-  const ContainmentGraph graph = ContainmentGraph::build(std::vector<ContactProfile>(4), paper_containment());
+  const ContainmentGraph graph =
+      ContainmentGraph::build(std::vector<ContactProfile>(4), paper_containment());
   const VerdictFn verdict = [](int) { return Verdict::stable; };
   FindStableWorkspace ws;
   NodeSet access(5);

@@ -1091,7 +1091,8 @@ TEST(StabilityTwistModel, SlidingAndTippingAsTheCornerModel) {
   EXPECT_LT(margin_of(strip, patch_settings()), corner);
   // Pushed along x instead, through the same point: 0.1 F about the centroid, still within.
   strip.wrench_at_point.force_N = {3.0, 0.0, -2.0};
-  EXPECT_NEAR(margin_of(strip, twist_settings()), margin_of(strip, corner_settings()), 1e-9 * corner);
+  EXPECT_NEAR(margin_of(strip, twist_settings()), margin_of(strip, corner_settings()),
+              1e-9 * corner);
   // A pressure centre farther out than s R: sliding through it twists past the bound, lower.
   StabilityProblem far = strip;
   far.com_m = {0.01, 0.39, 0.004};
