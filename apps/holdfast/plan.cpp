@@ -135,7 +135,8 @@ void print_summary(const Scene& scene, const PlanResult& result, std::ostream& o
      << (plan.settings.target_count > 0
              ? " (" + std::to_string(plan.settings.target_count) + " candidates)"
              : std::string())
-     << ", seed " << plan.settings.seed << "\n";
+     << ", seed " << plan.settings.seed << ", " << plan.settings.friction_model
+     << " friction model\n";
   os << "status: " << to_string(result.status) << "\n";
   os << "candidates: " << s.candidates << "\n";
   os << "operations: " << s.operations << "\n";

@@ -155,6 +155,8 @@ ojson plan_json(const Plan& plan) {
                            {"resolution", plan.settings.resolution},
                            {"target_count", static_cast<std::uint64_t>(plan.settings.target_count)},
                            {"seed", plan.settings.seed}};
+  if (!plan.settings.friction_model.empty())  // empty: not recorded (a plan read from before it)
+    root["settings"]["friction_model"] = plan.settings.friction_model;
   root["complete"] = plan.complete;
   root["incomplete_reason"] = plan.incomplete_reason;
   ojson ops = ojson::array();
@@ -664,7 +666,7 @@ Plan parse_plan(const std::string& json_text, const std::string& file_name_for_m
   plan.scene_name = r.text(r.field(root, "", "scene_name"), "scene_name");
   {
     const json& s = r.object(r.field(root, "", "settings"), "settings",
-                             {"strategy", "resolution", "target_count", "seed"});
+                             {"strategy", "resolution", "target_count", "seed", "friction_model"});
     const json& strategy = r.field(s, "settings", "strategy");
     plan.settings.strategy = r.text(strategy, "settings.strategy");
     if (plan.settings.strategy != "containment" && plan.settings.strategy != "naive")
@@ -678,6 +680,13 @@ Plan parse_plan(const std::string& json_text, const std::string& file_name_for_m
     plan.settings.target_count = static_cast<std::size_t>(
         r.uint64(r.field(s, "settings", "target_count"), "settings.target_count"));
     plan.settings.seed = r.uint64(r.field(s, "settings", "seed"), "settings.seed");
+    if (const auto it = s.find("friction_model"); it != s.end()) {  // optional: newer plans
+      plan.settings.friction_model = r.text(*it, "settings.friction_model");
+      if (!friction_model_from_string(plan.settings.friction_model))
+        r.fail("settings.friction_model",
+               "expected \"corners\", \"patch\", \"twist\" or \"pressure\", got " +
+                   Reader::show(*it));
+    }
   }
   plan.complete = r.boolean(r.field(root, "", "complete"), "complete");
   plan.incomplete_reason = r.text(r.field(root, "", "incomplete_reason"), "incomplete_reason");

@@ -308,6 +308,7 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
   plan.settings.resolution = std::string(to_string(sampler.resolution));
   plan.settings.target_count = sampler.target_count;
   plan.settings.seed = sampler.seed;
+  plan.settings.friction_model = std::string(to_string(scene.settings.stability.friction_model));
 
   const Candidate q0 = initial_configuration(scene, robot);
   plan.configurations.push_back(PlannedConfiguration{-1, q0});

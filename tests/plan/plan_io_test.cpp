@@ -114,6 +114,7 @@ class RandomPlan {
     plan.settings.resolution = "fine";
     plan.settings.target_count = 1172;
     plan.settings.seed = 18446744073709551615ull;  // largest uint64: must survive
+    plan.settings.friction_model = "twist";
     const int n_ops = 7;
     const char* kinds[] = {"drill", "cut", "insert", "custom"};
     for (int i = 0; i < n_ops; ++i) {
@@ -221,6 +222,7 @@ void expect_same_plan(const Plan& a, const Plan& b) {
   EXPECT_EQ(a.settings.resolution, b.settings.resolution);
   EXPECT_EQ(a.settings.target_count, b.settings.target_count);
   EXPECT_EQ(a.settings.seed, b.settings.seed);
+  EXPECT_EQ(a.settings.friction_model, b.settings.friction_model);
   EXPECT_EQ(a.complete, b.complete);
   EXPECT_EQ(a.incomplete_reason, b.incomplete_reason);
   ASSERT_EQ(a.operations.size(), b.operations.size());
@@ -502,8 +504,27 @@ TEST(PlanIo, RejectsWrongTypesAndNonFiniteNumbersNamingThePath) {
   doc["settings"]["strategy"] = "greedy";
   expect_error(doc, "settings.strategy", "\"greedy\"");
   doc = good_doc();
+  doc["settings"]["friction_model"] = "soft";
+  expect_error(doc, "settings.friction_model", "\"soft\"");
+  doc = good_doc();
+  doc["settings"]["friction_model"] = 3;
+  expect_error(doc, "settings.friction_model", "string");
+  doc = good_doc();
   doc["segments"][0]["margins"][0] = "infinite";
   expect_error(doc, "segments[0].margins[0]", "\"infinite\"");
+}
+
+// settings.friction_model is optional: plans written before it read with it empty, and an
+// empty one is not written (so such a plan, written again, still reads).
+TEST(PlanIo, TheFrictionModelIsOptional) {
+  json doc = good_doc();
+  ASSERT_EQ(doc["settings"]["friction_model"], "twist");
+  doc["settings"].erase("friction_model");
+  const Plan old = parse_plan(doc.dump(), "old.json");
+  EXPECT_EQ(old.settings.friction_model, "");
+  const json again = json::parse(plan_to_json(old));
+  EXPECT_FALSE(again["settings"].contains("friction_model"));
+  EXPECT_EQ(parse_plan(again.dump(), "again.json").settings.friction_model, "");
 }
 
 TEST(PlanIo, RejectsUnknownAndMissingKeys) {

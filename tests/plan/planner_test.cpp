@@ -73,6 +73,7 @@ void expect_well_formed(const Plan& plan, const Scene& scene) {
   ASSERT_GE(plan.configurations.size(), 2u);
   EXPECT_EQ(plan.configurations[0].candidate, -1);
   EXPECT_EQ(plan.operations.size(), scene.task.operations.size());
+  EXPECT_EQ(plan.settings.friction_model, to_string(scene.settings.stability.friction_model));
   // Segments: configuration j + 1 holds segment j; every operation once, in order.
   ASSERT_EQ(plan.segments.size(), plan.configurations.size() - 1);
   int next_operation = 0;

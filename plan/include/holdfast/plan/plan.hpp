@@ -114,6 +114,9 @@ struct PlanSettingsSummary {
   std::string resolution = "medium";     ///< "coarse", "medium", "fine"
   std::size_t target_count = 0;          ///< 0: the resolution's own
   std::uint64_t seed = 1;
+  /// The stability checks' friction model (settings.stability.friction_model: the margins are
+  /// this model's); empty in a plan file written before the field.
+  std::string friction_model;
 };
 
 struct Plan {
