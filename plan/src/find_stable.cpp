@@ -1,10 +1,13 @@
 #include "holdfast/plan/find_stable.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace holdfast {
 
@@ -283,6 +286,23 @@ NodeSet deciding_candidates(const NodeSet& stable, const ContainmentGraph& graph
   return deciding;
 }
 
+namespace {
+
+// Column `op` of the operation graph (the random pick order's seed: settings.seed + op).
+StableSet column(int n, int op, const OperationVerdictFn& verdict, const ContainmentGraph* graph,
+                 const std::vector<NodeSet>& accessible_per_operation,
+                 const FindStableSettings& settings, FindStableWorkspace& ws) {
+  FindStableSettings op_settings = settings;
+  op_settings.seed = settings.seed + static_cast<std::uint64_t>(op);
+  const NodeSet* access = accessible_per_operation.empty()
+                              ? nullptr
+                              : &accessible_per_operation[static_cast<std::size_t>(op)];
+  return find_stable_configs(
+      n, [&verdict, op](int q) { return verdict(q, op); }, graph, access, op_settings, ws);
+}
+
+}  // namespace
+
 std::vector<StableSet> find_stable_columns(int n, int m, const OperationVerdictFn& verdict,
                                            const ContainmentGraph* graph,
                                            const std::vector<NodeSet>& accessible_per_operation,
@@ -290,18 +310,56 @@ std::vector<StableSet> find_stable_columns(int n, int m, const OperationVerdictF
   if (!accessible_per_operation.empty()) {
     check_size("accessible_per_operation", m, static_cast<int>(accessible_per_operation.size()));
   }
-  std::vector<StableSet> columns;
-  columns.reserve(static_cast<std::size_t>(std::max(m, 0)));
+  std::vector<StableSet> columns(static_cast<std::size_t>(std::max(m, 0)));
   FindStableWorkspace ws;
-  FindStableSettings op_settings = settings;
-  for (int op = 0; op < m; ++op) {
-    op_settings.seed = settings.seed + static_cast<std::uint64_t>(op);
-    const NodeSet* access = accessible_per_operation.empty()
-                                ? nullptr
-                                : &accessible_per_operation[static_cast<std::size_t>(op)];
-    columns.push_back(find_stable_configs(
-        n, [&verdict, op](int q) { return verdict(q, op); }, graph, access, op_settings, ws));
+  for (int op = 0; op < m; ++op)
+    columns[static_cast<std::size_t>(op)] =
+        column(n, op, verdict, graph, accessible_per_operation, settings, ws);
+  return columns;
+}
+
+std::vector<StableSet> find_stable_columns(int n, int m,
+                                           const std::function<OperationVerdictFn()>& make_verdict,
+                                           const ContainmentGraph* graph,
+                                           const std::vector<NodeSet>& accessible_per_operation,
+                                           const FindStableSettings& settings, int threads) {
+  if (threads < 1) {
+    throw std::invalid_argument("find_stable_columns: threads is " + std::to_string(threads) +
+                                ", expected >= 1");
   }
+  if (!accessible_per_operation.empty()) {
+    check_size("accessible_per_operation", m, static_cast<int>(accessible_per_operation.size()));
+  }
+  std::vector<StableSet> columns(static_cast<std::size_t>(std::max(m, 0)));
+  const int workers = std::max(1, std::min(threads, m));
+  const auto work = [&](int first) {
+    const OperationVerdictFn verdict = make_verdict();
+    FindStableWorkspace ws;
+    for (int op = first; op < m; op += workers)
+      columns[static_cast<std::size_t>(op)] =
+          column(n, op, verdict, graph, accessible_per_operation, settings, ws);
+  };
+  std::vector<std::thread> helpers;
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  for (int t = 1; t < workers; ++t) {
+    helpers.emplace_back([&, t]() {
+      try {
+        work(t);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+      }
+    });
+  }
+  try {
+    work(0);
+  } catch (...) {
+    const std::lock_guard<std::mutex> lock(error_mutex);
+    if (!error) error = std::current_exception();
+  }
+  for (std::thread& h : helpers) h.join();
+  if (error) std::rethrow_exception(error);
   return columns;
 }
 

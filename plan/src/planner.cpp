@@ -370,6 +370,7 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
   sequence_settings.stability = scene.settings.stability;
   sequence_settings.find_stable.method = options.strategy;
   sequence_settings.find_stable.seed = sampler.seed;
+  sequence_settings.threads = options.threads;
   const double gravity_mps2 = scene.environment.gravity_world_m_s2().norm();
   StableSequence sequence =
       plan_stable_sequence(sampled.candidates, sampled.access, q0, scene.object, scene.task,

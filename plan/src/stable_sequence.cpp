@@ -88,12 +88,14 @@ StableSequence plan_stable_sequence(const std::vector<Candidate>& candidates,
 
   // BuildOperationGraph lines 2-3: one column of stable, accessible candidates per operation.
   const ObjectMass mass{object.mass_kg(), object.com_object_m(), gravity_mps2};
-  const OperationVerdictFn verdict = make_stability_verdict(
-      candidates, object.faces(), mass, task.operations, settings.stability);
+  const auto make_verdict = [&]() {
+    return make_stability_verdict(candidates, object.faces(), mass, task.operations,
+                                  settings.stability);
+  };
   const auto columns_start = std::chrono::steady_clock::now();
   const std::vector<StableSet> columns =
-      find_stable_columns(n, m, verdict, use_containment ? &containment : nullptr, accessible,
-                          settings.find_stable);
+      find_stable_columns(n, m, make_verdict, use_containment ? &containment : nullptr,
+                          accessible, settings.find_stable, settings.threads);
   stats.columns_s = seconds_since(columns_start);
 
   std::vector<std::vector<int>> column_indices;

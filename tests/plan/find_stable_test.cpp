@@ -242,6 +242,41 @@ TEST(FindStableTest, DecidingCandidatesBoundEveryPickOrderAndDecideTheColumn) {
               walk_solves);
 }
 
+// The columns shared out among threads, each with its own verdict: the same columns, solve for
+// solve, as one thread, under the default (pressure) model and the random pick order (its seed
+// per operation), with more threads than operations too; threads < 1 is refused.
+TEST(FindStableTest, ThreadsShareTheColumnsAndChangeNothing) {
+  const SyntheticBoard board = small_board();
+  const int n = static_cast<int>(board.candidates.size());
+  const ContainmentGraph graph = ContainmentGraph::build(board.candidates);
+  const std::vector<Operation> ops = random_operations(11, 7);
+  const auto make_verdict = [&]() {
+    return make_stability_verdict(board.candidates, board.faces, board.mass, ops,
+                                  StabilitySettings{});
+  };
+  FindStableSettings settings;
+  settings.pick = PickOrder::random;
+  settings.seed = 5;
+  const std::vector<StableSet> one =
+      find_stable_columns(n, 7, make_verdict(), &graph, {}, settings);
+  long long solves = 0;
+  for (const StableSet& c : one) solves += c.solves;
+  ASSERT_GT(solves, 0);
+  for (int threads : {1, 2, 3, 16}) {
+    const std::vector<StableSet> many =
+        find_stable_columns(n, 7, make_verdict, &graph, {}, settings, threads);
+    ASSERT_EQ(many.size(), one.size());
+    for (std::size_t op = 0; op < one.size(); ++op) {
+      EXPECT_EQ(many[op].indices, one[op].indices) << threads << " threads, operation " << op;
+      EXPECT_EQ(many[op].solves, one[op].solves) << threads << " threads, operation " << op;
+      EXPECT_EQ(many[op].activated, one[op].activated);
+      EXPECT_EQ(many[op].blocked, one[op].blocked);
+    }
+  }
+  EXPECT_THROW((void)find_stable_columns(n, 7, make_verdict, &graph, {}, settings, 0),
+               std::invalid_argument);
+}
+
 TEST(FindStableTest, FailedSolvesPropagateNothing) {
   const std::vector<ContactProfile> chain = nested_chain(8);
   const ContainmentGraph graph = ContainmentGraph::build(chain, paper_containment());

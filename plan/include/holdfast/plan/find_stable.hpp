@@ -103,6 +103,15 @@ using OperationVerdictFn = std::function<Verdict(int candidate, int operation)>;
     int n, int m, const OperationVerdictFn& verdict, const ContainmentGraph* graph,
     const std::vector<NodeSet>& accessible_per_operation, const FindStableSettings& settings);
 
+/// The same with the columns shared out among `threads` threads (operation k to thread
+/// k mod threads), each with its own verdict from `make_verdict` (an OperationVerdictFn is not
+/// thread-safe). The columns are those of one thread, in the same order, whatever `threads`.
+/// Throws std::invalid_argument for threads < 1.
+[[nodiscard]] std::vector<StableSet> find_stable_columns(
+    int n, int m, const std::function<OperationVerdictFn()>& make_verdict,
+    const ContainmentGraph* graph, const std::vector<NodeSet>& accessible_per_operation,
+    const FindStableSettings& settings, int threads);
+
 /// Builds an OperationVerdictFn from candidates, the object's faces and mass and the task's
 /// operations (only wrench_tool and T_object_tool are read),
 /// using check_stability (verdict only). The returned callable keeps references to all arguments

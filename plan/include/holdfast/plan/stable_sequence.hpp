@@ -25,6 +25,9 @@ struct StableSequenceSettings {
   /// Also count the fewest solves any pick order could have needed (deciding_candidates per
   /// column; builds the containment graph for the naive method too). For benchmarks.
   bool measure_fewest_solves = false;
+  /// Threads sharing out the columns (FindStableConfigs per operation); the same columns and
+  /// solve counts for every value. holdfast bench measures one (Table II: single-threaded).
+  int threads = 1;
 };
 
 /// What building and searching the operation graph cost.
