@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <exception>
 #include <memory>
-#include <mutex>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -307,15 +306,9 @@ std::vector<StableSet> find_stable_columns(int n, int m, const OperationVerdictF
                                            const ContainmentGraph* graph,
                                            const std::vector<NodeSet>& accessible_per_operation,
                                            const FindStableSettings& settings) {
-  if (!accessible_per_operation.empty()) {
-    check_size("accessible_per_operation", m, static_cast<int>(accessible_per_operation.size()));
-  }
-  std::vector<StableSet> columns(static_cast<std::size_t>(std::max(m, 0)));
-  FindStableWorkspace ws;
-  for (int op = 0; op < m; ++op)
-    columns[static_cast<std::size_t>(op)] =
-        column(n, op, verdict, graph, accessible_per_operation, settings, ws);
-  return columns;
+  // One thread: the one copy of `verdict` is used by this thread alone.
+  return find_stable_columns(
+      n, m, [&verdict]() { return verdict; }, graph, accessible_per_operation, settings, 1);
 }
 
 std::vector<StableSet> find_stable_columns(int n, int m,
@@ -339,27 +332,21 @@ std::vector<StableSet> find_stable_columns(int n, int m,
       columns[static_cast<std::size_t>(op)] =
           column(n, op, verdict, graph, accessible_per_operation, settings, ws);
   };
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(workers));
+  const auto guarded = [&](int worker) {
+    try {
+      work(worker);
+    } catch (...) {
+      errors[static_cast<std::size_t>(worker)] = std::current_exception();
+    }
+  };
   std::vector<std::thread> helpers;
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  for (int t = 1; t < workers; ++t) {
-    helpers.emplace_back([&, t]() {
-      try {
-        work(t);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
-    });
-  }
-  try {
-    work(0);
-  } catch (...) {
-    const std::lock_guard<std::mutex> lock(error_mutex);
-    if (!error) error = std::current_exception();
-  }
+  for (int t = 1; t < workers; ++t) helpers.emplace_back(guarded, t);
+  guarded(0);
   for (std::thread& h : helpers) h.join();
-  if (error) std::rethrow_exception(error);
+  for (const std::exception_ptr& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
   return columns;
 }
 

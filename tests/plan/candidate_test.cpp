@@ -201,8 +201,7 @@ TEST(CandidateTest, ProblemNumbersPatchesForThePatchFrictionModel) {
   EXPECT_FALSE(problem.contacts[0].friction_point_m.has_value());
 
   // The patch model lowers the twisting margin, the corner model is the one without patches.
-  StabilitySettings corners;
-  corners.friction_model = FrictionModel::corners;
+  const StabilitySettings corners = testing::paper_stability();
   StabilitySettings patch;
   patch.friction_model = FrictionModel::patch;
   StabilityQuery q;

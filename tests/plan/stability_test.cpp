@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "plan/stability_fixtures.hpp"
+#include "plan/synthetic_board.hpp"
 
 namespace holdfast {
 namespace {
@@ -19,6 +20,7 @@ namespace {
 constexpr double kG = 9.81;
 
 using test::box_on_table;
+using testing::paper_stability;
 using test::contact;
 
 // Checks Eq. 2b and the pyramid/limit constraints of a returned distribution.
@@ -696,13 +698,6 @@ StabilityProblem patch_problem(const std::vector<Eigen::Vector2d>& corners, doub
   return p;
 }
 
-// The paper's corner model, named: the default is the pressure model (settings.hpp).
-StabilitySettings corner_settings() {
-  StabilitySettings s;
-  s.friction_model = FrictionModel::corners;
-  return s;
-}
-
 StabilitySettings patch_settings() {
   StabilitySettings s;
   s.friction_model = FrictionModel::patch;
@@ -774,17 +769,17 @@ TEST(StabilityPatchFriction, SquarePatchUnderPureTorsion) {
   const double r_corner = std::sqrt(2.0) * a;
   Eigen::Vector2d grid_c;
   const double r_mean = grid_mean_distance(sq, &grid_c);  // 0.0765 m
-  const double off = margin_of(p, corner_settings());
+  const double off = margin_of(p, paper_stability());
   const double on = margin_of(p, patch_settings());
   EXPECT_NEAR(off, mu * N * r_corner, 0.02 * mu * N * r_corner);
   EXPECT_NEAR(on, mu * N * r_mean, 0.02 * mu * N * r_mean);
   EXPECT_NEAR(on / off, 0.5411, 0.01);
   // The verdict follows: a twist of 1.0 N m (between the two capacities) holds only off.
-  EXPECT_TRUE(check_stability(p, corner_settings()).stable());
+  EXPECT_TRUE(check_stability(p, paper_stability()).stable());
   EXPECT_FALSE(check_stability(p, patch_settings()).stable());
   // The 0.17 x 0.40 m strip, loaded at its centre: mu N r_mean of the strip. Its corner
   // tangents lie between pyramid edges (k = 8 loses up to cos(pi/8) = 0.924 there): k = 64.
-  StabilitySettings fine = corner_settings();
+  StabilitySettings fine = paper_stability();
   fine.friction_edges = 64;
   StabilitySettings fine_patch = patch_settings();
   fine_patch.friction_edges = 64;
@@ -815,13 +810,13 @@ TEST(StabilityPatchFriction, TranslationAndTippingMarginsUnchanged) {
   // Sliding: a horizontal push at the COM (0.05 m up), mu 0.5: margin mu m g / F either way.
   StabilityProblem slide = patch_problem(sq, 0.5, 2.0, {0.0, 0.0}, 0.05);
   slide.wrench_at_point.force_N = {4.0, 1.0, 0.0};
-  const double slide_off = margin_of(slide, corner_settings());
+  const double slide_off = margin_of(slide, paper_stability());
   EXPECT_NEAR(margin_of(slide, patch_settings()), slide_off, 1e-9 * slide_off);
   // Sliding of a centred load on the 0.17 x 0.40 strip, with a downward part.
   StabilityProblem strip = patch_problem({{0, 0}, {0.17, 0}, {0.17, 0.4}, {0, 0.4}}, 0.6, 1.5,
                                          {0.085, 0.2}, 0.004);
   strip.wrench_at_point.force_N = {0.0, -3.0, -2.0};
-  const double strip_off = margin_of(strip, corner_settings());
+  const double strip_off = margin_of(strip, paper_stability());
   EXPECT_NEAR(margin_of(strip, patch_settings()), strip_off, 1e-9 * strip_off);
   // An OFF-centre load slides earlier under the patch model (a limitation of the model, stated
   // in stability.cpp): equal-share friction acts at c + s (P - c), not at the pressure centre P,
@@ -829,7 +824,7 @@ TEST(StabilityPatchFriction, TranslationAndTippingMarginsUnchanged) {
   StabilityProblem off_centre = strip;
   off_centre.com_m = {0.05, 0.3, 0.004};
   off_centre.point_m = off_centre.com_m;
-  const double oc_off = margin_of(off_centre, corner_settings());
+  const double oc_off = margin_of(off_centre, paper_stability());
   const double oc_on = margin_of(off_centre, patch_settings());
   EXPECT_LT(oc_on, oc_off);
   EXPECT_GT(oc_on, 0.8 * oc_off);
@@ -838,14 +833,14 @@ TEST(StabilityPatchFriction, TranslationAndTippingMarginsUnchanged) {
   StabilityProblem tip = patch_problem(sq, 2.0, 2.0, {0.0, 0.0}, 0.05);
   tip.wrench_at_point.force_N = {1.0, 0.0, 0.0};
   tip.point_m = {0.0, 0.0, 0.3};
-  const double tip_off = margin_of(tip, corner_settings());
+  const double tip_off = margin_of(tip, paper_stability());
   EXPECT_NEAR(tip_off, 2.0 * kG * 0.1 / 0.3, 1e-6);
   EXPECT_NEAR(margin_of(tip, patch_settings()), tip_off, 1e-9 * tip_off);
   // A downward load on an overhang tips the same way.
   StabilityProblem over = patch_problem(sq, 0.5, 1.0, {0.0, 0.0}, 0.0);
   over.wrench_at_point.force_N = {0.0, 0.0, -1.0};
   over.point_m = {0.3, 0.0, 0.0};
-  const double over_off = margin_of(over, corner_settings());
+  const double over_off = margin_of(over, paper_stability());
   EXPECT_NEAR(over_off, kG * 0.1 / 0.2, 1e-6);
   EXPECT_NEAR(margin_of(over, patch_settings()), over_off, 1e-9 * over_off);
 }
@@ -863,14 +858,14 @@ TEST(StabilityPatchFriction, FrictionPointAtThePositionIsTheDefault) {
   const StabilityProblem p = pushed_box();
   StabilityQuery q;
   q.want_forces = q.want_margin = q.want_margin_forces = true;
-  const StabilityResult plain = check_stability(p, corner_settings(), q);
+  const StabilityResult plain = check_stability(p, paper_stability(), q);
   ASSERT_TRUE(plain.stable());
   StabilityProblem same = p;
   for (PointContact& c : same.contacts) {
     c.friction_point_m = c.position_m;
     c.patch = 3;  // ignored by the corner model
   }
-  const StabilityResult r = check_stability(same, corner_settings(), q);
+  const StabilityResult r = check_stability(same, paper_stability(), q);
   EXPECT_EQ(r.status, plain.status);
   EXPECT_EQ(r.margin, plain.margin);  // bit for bit
   EXPECT_EQ(r.residual_N, plain.residual_N);
@@ -882,7 +877,7 @@ TEST(StabilityPatchFriction, FrictionPointAtThePositionIsTheDefault) {
   // Patch ids without the patch model change nothing either, explicit points under it neither.
   StabilityProblem tagged = p;
   for (PointContact& c : tagged.contacts) c.patch = 0;
-  EXPECT_EQ(check_stability(tagged, corner_settings(), q).margin, plain.margin);
+  EXPECT_EQ(check_stability(tagged, paper_stability(), q).margin, plain.margin);
   EXPECT_EQ(check_stability(same, patch_settings(), q).margin, plain.margin);
 }
 
@@ -901,12 +896,12 @@ TEST(StabilityPatchFriction, ExplicitFrictionPointsEqualThePatchModel) {
     c.friction_point_m = s * c.position_m;  // centroid at the origin
   }
   const double on = margin_of(p, patch_settings());
-  EXPECT_NEAR(margin_of(hand, corner_settings()), on, 1e-9 * on);
-  EXPECT_LT(on, margin_of(p, corner_settings()));
+  EXPECT_NEAR(margin_of(hand, paper_stability()), on, 1e-9 * on);
+  EXPECT_LT(on, margin_of(p, paper_stability()));
   StabilityProblem centre = p;
   for (PointContact& c : centre.contacts) c.friction_point_m = Eigen::Vector3d::Zero();
   centre.wrench_at_point.force_N.setZero();
-  EXPECT_NEAR(margin_of(centre, corner_settings()), 0.0, 1e-9);
+  EXPECT_NEAR(margin_of(centre, paper_stability()), 0.0, 1e-9);
 }
 
 // The 0.17 x 0.40 m strip (patch 0, corners 0-3) with a grasp pad above as a second patch
@@ -985,7 +980,7 @@ TEST(StabilityPatchFriction, MinNormForcesBalanceWithTheFrictionPoints) {
   expect_balanced(p, r.margin_forces, r.margin, fp, 1e-8);
   // The corner model's forces do not balance with these arms (the check above can fail): the
   // friction moments differ by sum (p_f - r) x f_t, which carries the twist here.
-  const StabilityResult corner = check_stability(p, corner_settings(), q);
+  const StabilityResult corner = check_stability(p, paper_stability(), q);
   ASSERT_TRUE(corner.stable());
   EXPECT_GE(corner.margin, r.margin - 1e-9);
   Eigen::Vector3d moved = Eigen::Vector3d::Zero();
@@ -1006,13 +1001,13 @@ TEST(StabilityPatchFriction, PatchMembersMustShareTheNormal) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("contacts[2].patch"), std::string::npos) << e.what();
   }
-  EXPECT_NO_THROW((void)check_stability(p, corner_settings()));  // the corner model ignores patches
+  EXPECT_NO_THROW((void)check_stability(p, paper_stability()));  // the corner model ignores patches
   p.contacts[0].patch = -2;
-  EXPECT_THROW((void)check_stability(p, corner_settings()), std::invalid_argument);
+  EXPECT_THROW((void)check_stability(p, paper_stability()), std::invalid_argument);
   // A non-finite friction point is a numerical failure, not a throw.
   StabilityProblem q = patch_problem({{0, 0}, {0.1, 0}, {0.1, 0.1}}, 0.5, 1.0, {0.05, 0.03}, 0.0);
   q.contacts[1].friction_point_m = Eigen::Vector3d(0.0, std::nan(""), 0.0);
-  EXPECT_EQ(check_stability(q, corner_settings()).status, StabilityStatus::numerical_failure);
+  EXPECT_EQ(check_stability(q, paper_stability()).status, StabilityStatus::numerical_failure);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1059,9 +1054,9 @@ TEST(StabilityTwistModel, PureTorsionAsAUniformPatch) {
   Eigen::Vector2d grid_c;
   const double r_mean = grid_mean_distance(sq, &grid_c);
   EXPECT_NEAR(margin_of(p, twist_settings()), mu * N * r_mean, 0.02 * mu * N * r_mean);
-  EXPECT_NEAR(margin_of(p, corner_settings()), mu * N * std::sqrt(2.0) * a, 1e-9);
+  EXPECT_NEAR(margin_of(p, paper_stability()), mu * N * std::sqrt(2.0) * a, 1e-9);
   // The verdict follows: 1.0 N m holds under the corner model only, 0.7 N m under both.
-  EXPECT_TRUE(check_stability(p, corner_settings()).stable());
+  EXPECT_TRUE(check_stability(p, paper_stability()).stable());
   EXPECT_FALSE(check_stability(p, twist_settings()).stable());
   p.wrench_at_point.torque_Nm.z() = 0.7;
   EXPECT_TRUE(check_stability(p, twist_settings()).stable());
@@ -1074,7 +1069,7 @@ TEST(StabilityTwistModel, SlidingAndTippingAsTheCornerModel) {
   const std::vector<Eigen::Vector2d> sq = {{-0.1, -0.1}, {0.1, -0.1}, {0.1, 0.1}, {-0.1, 0.1}};
   StabilityProblem slide = patch_problem(sq, 0.5, 2.0, {0.0, 0.0}, 0.05);
   slide.wrench_at_point.force_N = {4.0, 1.0, 0.0};
-  EXPECT_NEAR(margin_of(slide, twist_settings()), margin_of(slide, corner_settings()), 1e-9);
+  EXPECT_NEAR(margin_of(slide, twist_settings()), margin_of(slide, paper_stability()), 1e-9);
   StabilityProblem tip = patch_problem(sq, 2.0, 2.0, {0.0, 0.0}, 0.05);
   tip.wrench_at_point.force_N = {1.0, 0.0, 0.0};
   tip.point_m = {0.0, 0.0, 0.3};
@@ -1086,18 +1081,18 @@ TEST(StabilityTwistModel, SlidingAndTippingAsTheCornerModel) {
   StabilityProblem strip = patch_problem({{0, 0}, {0.17, 0}, {0.17, 0.4}, {0, 0.4}}, 0.6, 1.5,
                                          {0.05, 0.3}, 0.004);
   strip.wrench_at_point.force_N = {0.0, -3.0, -2.0};
-  const double corner = margin_of(strip, corner_settings());
+  const double corner = margin_of(strip, paper_stability());
   EXPECT_NEAR(margin_of(strip, twist_settings()), corner, 1e-9 * corner);
   EXPECT_LT(margin_of(strip, patch_settings()), corner);
   // Pushed along x instead, through the same point: 0.1 F about the centroid, still within.
   strip.wrench_at_point.force_N = {3.0, 0.0, -2.0};
-  EXPECT_NEAR(margin_of(strip, twist_settings()), margin_of(strip, corner_settings()),
+  EXPECT_NEAR(margin_of(strip, twist_settings()), margin_of(strip, paper_stability()),
               1e-9 * corner);
   // A pressure centre farther out than s R: sliding through it twists past the bound, lower.
   StabilityProblem far = strip;
   far.com_m = {0.01, 0.39, 0.004};
   far.point_m = far.com_m;
-  EXPECT_LT(margin_of(far, twist_settings()), margin_of(far, corner_settings()) * (1.0 - 1e-3));
+  EXPECT_LT(margin_of(far, twist_settings()), margin_of(far, paper_stability()) * (1.0 - 1e-3));
 }
 
 TEST(StabilityTwistModel, NestedInTheCornerModelAndItsForcesKeepTheBound) {
@@ -1117,7 +1112,7 @@ TEST(StabilityTwistModel, NestedInTheCornerModelAndItsForcesKeepTheBound) {
     p.wrench_at_point.force_N = {uniform(-4, 4), uniform(-4, 4), uniform(-6, 2)};
     p.wrench_at_point.torque_Nm = {0.0, 0.0, uniform(-1.0, 1.0)};
     p.point_m = {uniform(0, 0.17), uniform(0, 0.4), 0.008};
-    const StabilityResult corner = check_stability(p, corner_settings(), ws, q);
+    const StabilityResult corner = check_stability(p, paper_stability(), ws, q);
     const StabilityResult twist = check_stability(p, twist_settings(), ws, q);
     ASSERT_NE(twist.status, StabilityStatus::numerical_failure) << trial;
     ASSERT_LE(twist.margin, corner.margin * (1.0 + 1e-9) + 1e-12) << trial;
@@ -1159,7 +1154,7 @@ TEST(StabilityTwistModel, AFrictionlessPatchHasNothingToBound) {
   StabilityProblem smooth =
       patch_problem({{0, 0}, {0.1, 0}, {0.1, 0.1}}, 0.0, 1.0, {0.05, 0.03}, 0.0);
   smooth.wrench_at_point.force_N = {0.0, 0.0, -1.0};
-  EXPECT_EQ(margin_of(smooth, twist_settings()), margin_of(smooth, corner_settings()));
+  EXPECT_EQ(margin_of(smooth, twist_settings()), margin_of(smooth, paper_stability()));
   smooth.contacts[2].normal = Eigen::Vector3d(0.0, 1.0, 1.0).normalized();
   EXPECT_THROW((void)check_stability(smooth, twist_settings()), std::invalid_argument);
 }
@@ -1180,7 +1175,7 @@ TEST(StabilityPressureModel, CentredLoadsAsThePatchModel) {
   TwistedSquare square;
   const double patch = margin_of(square.p, patch_settings());
   EXPECT_NEAR(margin_of(square.p, pressure_settings()), patch, 1e-9 * patch);
-  EXPECT_LT(patch, 0.6 * margin_of(square.p, corner_settings()));
+  EXPECT_LT(patch, 0.6 * margin_of(square.p, paper_stability()));
   // Tipping about the far edge: the normal forces' arms are the corner model's.
   StabilityProblem tip = patch_problem(square.sq, 2.0, 2.0, {0.0, 0.0}, 0.05);
   tip.wrench_at_point.force_N = {1.0, 0.0, 0.0};
@@ -1199,7 +1194,7 @@ TEST(StabilityPressureModel, APushThroughThePressureCentreSlidesAtTheCornerMargi
                                     Eigen::Vector3d(0.01, 0.39, 0.004)}) {
     strip.com_m = com;
     strip.point_m = com;
-    const double corner = margin_of(strip, corner_settings());
+    const double corner = margin_of(strip, paper_stability());
     EXPECT_NEAR(margin_of(strip, pressure_settings()), corner, 1e-6 * corner) << com.transpose();
     EXPECT_LT(margin_of(strip, patch_settings()), corner * (1.0 - 1e-3)) << com.transpose();
   }
@@ -1211,7 +1206,7 @@ TEST(StabilityPressureModel, TwistingAboutAnOffCentrePressureCentre) {
   StabilityProblem strip = patch_problem({{0, 0}, {0.17, 0}, {0.17, 0.4}, {0, 0.4}}, 0.6, 1.5,
                                          {0.085, 0.33}, 0.0);
   strip.wrench_at_point.torque_Nm = {0.0, 0.0, 1.0};
-  const double corner = margin_of(strip, corner_settings());
+  const double corner = margin_of(strip, paper_stability());
   const double pressure = margin_of(strip, pressure_settings());
   EXPECT_LT(pressure, 0.8 * corner);
   EXPECT_GT(pressure, 0.2 * corner);
@@ -1250,14 +1245,14 @@ TEST(StabilityPressureModel, MarginForcesBalanceAboutTheirOwnPressureCentres) {
   expect_balanced(p, r.margin_forces, r.margin, fp, 1e-7);
   // Not the patch model's margin (P is not the centroid here), nor the corner model's.
   EXPECT_GT(std::abs(r.margin - margin_of(p, patch_settings())), 1e-6);
-  EXPECT_LE(r.margin, margin_of(p, corner_settings()) + 1e-9);
+  EXPECT_LE(r.margin, margin_of(p, paper_stability()) + 1e-9);
 }
 
 TEST(StabilityPressureModel, WithoutPatchesTwistAndPressureAreTheCornerModel) {
   const StabilityProblem p = pushed_box();
   StabilityQuery q;
   q.want_forces = q.want_margin = q.want_margin_forces = true;
-  const StabilityResult plain = check_stability(p, corner_settings(), q);
+  const StabilityResult plain = check_stability(p, paper_stability(), q);
   for (const StabilitySettings& settings : {twist_settings(), pressure_settings()}) {
     const StabilityResult r = check_stability(p, settings, q);
     EXPECT_EQ(r.status, plain.status);
@@ -1299,8 +1294,8 @@ TEST(StabilityLevelRest, VerdictWithoutASolveIsTheSolvers) {
     if (trial % 3 == 1) foot = a.position_m + 0.5 * (u(rng) + 1.0) * (b.position_m - a.position_m);
     if (trial % 3 == 2) foot = a.position_m + 1e-7 * (u(rng) * e1 + u(rng) * e2);
     p.com_m = foot + 0.3 * (u(rng) + 1.0) * up;
-    const StabilityResult solved = check_stability(p, corner_settings(), ws);
-    const StabilityResult r = check_stability(p, corner_settings(), ws, no_residual);
+    const StabilityResult solved = check_stability(p, paper_stability(), ws);
+    const StabilityResult r = check_stability(p, paper_stability(), ws, no_residual);
     ASSERT_NE(solved.status, StabilityStatus::numerical_failure) << trial;
     ASSERT_EQ(r.status, solved.status) << "trial " << trial;
     if (std::isnan(r.residual_N)) {
@@ -1331,8 +1326,8 @@ TEST(StabilityLevelRest, AnythingElseIsSolved) {
   // The COM beyond the footprint, level: decided without a solve (the baseline).
   StabilityProblem off = box_on_table(2.0, 0.5);
   off.com_m.x() = 0.15;
-  EXPECT_FALSE(check_stability(off, corner_settings(), no_residual).stable());
-  EXPECT_TRUE(std::isnan(check_stability(off, corner_settings(), no_residual).residual_N));
+  EXPECT_FALSE(check_stability(off, paper_stability(), no_residual).stable());
+  EXPECT_TRUE(std::isnan(check_stability(off, paper_stability(), no_residual).residual_N));
   // ...but an operation, a bounded contact, a tilted normal, a step in height, or forces asked
   // for: solved.
   StabilityProblem pushed = off;
@@ -1353,7 +1348,7 @@ TEST(StabilityLevelRest, AnythingElseIsSolved) {
   same(leaning);
   StabilityQuery forces = no_residual;
   forces.want_forces = true;
-  EXPECT_FALSE(std::isnan(check_stability(off, corner_settings(), forces).residual_N));
+  EXPECT_FALSE(std::isnan(check_stability(off, paper_stability(), forces).residual_N));
 }
 
 }  // namespace
