@@ -18,6 +18,7 @@ holdfast_module(NAME plan
     src/sampler_reach.cpp
     src/arm_motion.cpp
     src/slide_path.cpp
+    src/press_slide.cpp
     src/manipulation.cpp
     src/plan.cpp
     src/plan_io.cpp

@@ -58,6 +58,7 @@ holdfast_test(holdfast_plan_tests
     plan/plan_io_test.cpp
     plan/plan_check_test.cpp
     plan/slide_path_test.cpp
+    plan/press_slide_test.cpp
   LIBS holdfast::plan)
 
 # The whole planner (Alg. 1, plan_task) on real scenes with real motion planning: its own

@@ -77,10 +77,12 @@ void validate(const ManipulationSettings& s) {
           s.grasp_clearance_m, ">= 0");
   require(s.transfer_options >= 1, "transfer_options", s.transfer_options, ">= 1");
   require(s.transfer_site_tries >= 0, "transfer_site_tries", s.transfer_site_tries, ">= 0");
-  require(s.dual_site_tries >= 0, "dual_site_tries", s.dual_site_tries, ">= 0 (0: no two-arm carry)");
+  require(s.dual_site_tries >= 0, "dual_site_tries", s.dual_site_tries, ">= 0 (0: no two-arm press slide or carry)");
   require(s.overhang_tries >= 0, "overhang_tries", s.overhang_tries, ">= 0 (0: no rest placements for a lift)");
   require(s.slide_waypoints >= 0, "slide_waypoints", s.slide_waypoints, ">= 0 (0: slides in one leg)");
   require(positive(s.slide_leg_max_m), "slide_leg_max_m", s.slide_leg_max_m, "> 0");
+  require(positive(s.max_press_drag_load), "max_press_drag_load", s.max_press_drag_load, "> 0");
+  validate(s.one_press_slide);
   require(positive(s.slide_leg_max_rad), "slide_leg_max_rad", s.slide_leg_max_rad, "> 0");
   require(std::isfinite(s.slide_end_zone_m) && s.slide_end_zone_m >= 0.0, "slide_end_zone_m",
           s.slide_end_zone_m, ">= 0");
@@ -275,6 +277,16 @@ class Planner {
     return check_stability(problem_, s_.stability, stability_ws_, verdict).stable();
   }
 
+  // The largest friction coefficient of the supports at either placement (a slide's drag rule).
+  static double largest_mu(const std::vector<EnvironmentContact>& env_a,
+                           const std::vector<EnvironmentContact>& env_b) {
+    double mu = 0.0;
+    for (const auto* env : {&env_a, &env_b}) {
+      for (const EnvironmentContact& e : *env) mu = std::max(mu, e.mu);
+    }
+    return mu;
+  }
+
   // Does the press `c` pushing with its full force (what a slide needs to drag the object, see
   // transfer_options' `drags`) tip the object off these supports at T? Eq. 2 with the supports
   // alone and the press's push as the wrench; stable() lets the QP choose any press force in
@@ -288,6 +300,24 @@ class Planner {
     Wrench push;
     push.force_N = c.max_normal_force_N * tip.normal;  // the normal points into the object
     return !stable(environment, {}, T_world_object, push, T_object_tool);
+  }
+
+  // The same for the presses among `robot` pushing together (their pushes as one wrench about
+  // the object frame's origin); one contact: press_tips.
+  bool presses_tip(const std::vector<EnvironmentContact>& environment,
+                   const std::vector<const RobotContact*>& robot, const Pose& T_world_object) {
+    if (robot.size() == 1) return press_tips(environment, *robot.front(), T_world_object);
+    Wrench push;
+    bool pushes = false;
+    for (const RobotContact* c : robot) {
+      if (c->kind != RobotContactKind::press || c->points_object.empty()) continue;
+      const PointContact& tip = c->points_object.front();
+      const Eigen::Vector3d force_N = c->max_normal_force_N * tip.normal;
+      push.force_N += force_N;
+      push.torque_Nm += tip.position_m.cross(force_N);
+      pushes = true;
+    }
+    return pushes && !stable(environment, {}, T_world_object, push);
   }
 
   // Do the robot contacts alone (no supports) hold the object at T (Eq. 2, gravity), for the
@@ -1154,18 +1184,29 @@ class Planner {
     // pressing force beats the supports' friction under that force plus the weight
     // (quasi-static drag of a translation; the yaw part of a slide is not analysed); pushing
     // with that force, it must not tip the object off its supports either (press_tips).
-    double mu_support = 0.0;
-    for (const auto* env : {&env_a, &env_b}) {
-      for (const EnvironmentContact& e : *env) mu_support = std::max(mu_support, e.mu);
-    }
+    const double mu_support = largest_mu(env_a, env_b);
     const double weight_N = ctx_.object.mass_kg() * gravity_world_.norm();
     const auto drags = [&](const RobotContact& c) {
       return c.mu * c.max_normal_force_N > mu_support * (c.max_normal_force_N + weight_N);
     };
+    // One press cannot turn the object or drag it off the line through its centre of mass
+    // (press_slide.hpp): such slides are left to both arms' presses (dual_press_transfer).
+    const auto one_press_can = [&](const RobotContact& c) {
+      if (c.points_object.empty()) return false;
+      Eigen::Vector3d press_object = Eigen::Vector3d::Zero();
+      for (const PointContact& p : c.points_object) press_object += p.position_m;
+      press_object /= static_cast<double>(c.points_object.size());
+      const bool can = press_can_slide(
+          rotation_angle(T_a.linear(), T_b.linear()),
+          press_off_line_rad(T_a, T_b, press_object, ctx_.object.com_object_m(), s_.one_press_slide),
+          s_.one_press_slide);
+      if (!can) ++site_scan_.press_cannot;
+      return can;
+    };
     const auto usable = [&](const RobotContact& c, bool& slide) {
       slide = false;
       if (c.kind == RobotContactKind::grasp && stable({}, {&c}, T_a) && stable({}, {&c}, T_b)) return true;
-      slide = can_slide && (c.kind == RobotContactKind::grasp || drags(c)) &&
+      slide = can_slide && (c.kind == RobotContactKind::grasp || (drags(c) && one_press_can(c))) &&
               stable(env_a, {&c}, T_a) && stable(env_b, {&c}, T_b) &&
               !press_tips(env_a, c, T_a) && !press_tips(env_b, c, T_b);
       return slide;
@@ -1178,7 +1219,7 @@ class Planner {
     const auto path_holds_for = [&](const RobotContact& c) {
       const std::pair<int, int> key{static_cast<int>(c.kind), c.site};
       auto holds = path_holds.find(key);
-      if (holds == path_holds.end()) holds = path_holds.emplace(key, slide_path_holds(T_a, T_b, c)).first;
+      if (holds == path_holds.end()) holds = path_holds.emplace(key, slide_path_holds(T_a, T_b, {&c})).first;
       if (!holds->second) site_scan_.slide_path_lost = true;
       return holds->second;
     };
@@ -1363,6 +1404,7 @@ class Planner {
   struct SiteScan {
     int scanned = 0, blocked = 0, unstable = 0, ik_tries = 0, ik_failed = 0;
     int slide_path_unstable = 0;  ///< of `unstable`: the slide loses the object on the way
+    int press_cannot = 0;  ///< one-press slides a press cannot make (press_can_slide)
     bool slide_path_lost = false;  ///< some contact's slide (site table or not) loses it
     bool slide_paths_blocked = false;  ///< slidable placements, every slide path in a structure
   };
@@ -1372,7 +1414,8 @@ class Planner {
     return "site table: of " + std::to_string(site_scan_.scanned) + " (arm, site) choices, " +
            std::to_string(site_scan_.blocked) + " had fingers in a support, " +
            std::to_string(site_scan_.unstable) + " did not hold it (" +
-           std::to_string(site_scan_.slide_path_unstable) + " of them lost it along the slide), " +
+           std::to_string(site_scan_.slide_path_unstable) + " of them lost it along the slide, " +
+           std::to_string(site_scan_.press_cannot) + " were slides one press cannot make), " +
            std::to_string(site_scan_.ik_failed) + " of " + std::to_string(site_scan_.ik_tries) +
            " had no collision-free IK (or pre-contact pose) at both placements";
   }
@@ -1437,11 +1480,12 @@ class Planner {
     return false;
   }
 
-  // The object's own path of slide variant v from T_a to T_b with `contact` dragging it: out of
-  // the structures and stable under gravity (Eq. 2) at every 1 cm / 1 degree sample, the supports
-  // recomputed from geometry at each one. nullopt when it holds, else why not.
+  // The object's own path of slide variant v from T_a to T_b with the `robot` contacts dragging
+  // it: out of the structures and stable under gravity (Eq. 2) at every 1 cm / 1 degree sample,
+  // the supports recomputed from geometry at each one, no tipping by the presses' full push.
+  // nullopt when it holds, else why not.
   std::optional<Failure> slide_path_fails(const SlideVariant& v, const Pose& T_a, const Pose& T_b,
-                                          const RobotContact& contact) {
+                                          const std::vector<const RobotContact*>& robot) {
     // Coarse to fine (the ends, the middle, the quarters, ...): a failing stretch shows early.
     const int samples = v.samples(T_a, T_b);
     int stride = 1;
@@ -1462,26 +1506,75 @@ class Planner {
       }
       const std::vector<EnvironmentContact> supports =
           environment_contacts_at(ctx_.object, ctx_.environment, T);
-      if (!stable(supports, {&contact}, T)) {
+      if (!stable(supports, robot, T)) {
         return Failure{ConfigChangeStatus::no_transfer_grasp,
                        std::string("the object is not stable under gravity at ") +
                            std::to_string(s) + " of the slide"};
       }
-      if (press_tips(supports, contact, T)) {
+      if (presses_tip(supports, robot, T)) {
         return Failure{ConfigChangeStatus::no_transfer_grasp,
-                       std::string("the press at its full force tips the object at ") +
-                           std::to_string(s) + " of the slide"};
+                       std::string(robot.size() == 1 ? "the press at its full force tips"
+                                                     : "the presses at their full force tip") +
+                           " the object at " + std::to_string(s) + " of the slide"};
+      }
+      if (robot.size() == 2) {
+        // Towards the next sample (the last one: from the one before).
+        const double s_next = k < samples ? static_cast<double>(k + 1) / samples : s;
+        const double s_prev = k < samples ? s : static_cast<double>(k - 1) / samples;
+        const double load =
+            press_drag_load_at(supports, robot, v.at(T_a, T_b, s_prev), v.at(T_a, T_b, s_next));
+        if (load > s_.max_press_drag_load) {
+          return Failure{ConfigChangeStatus::no_transfer_grasp,
+                         "the presses cannot drag the object at " + std::to_string(s) +
+                             " of the slide (it needs " + std::to_string(load) +
+                             " of their friction, at most " + std::to_string(s_.max_press_drag_load) + ")"};
+        }
       }
     }
     return std::nullopt;
   }
 
+  // press_drag_load (press_slide.hpp) of two presses at their full force dragging the object
+  // from T to T_next, with the horizontal ones of `supports` (at T); 0 when not two presses.
+  double press_drag_load_at(const std::vector<EnvironmentContact>& supports,
+                            const std::vector<const RobotContact*>& robot, const Pose& T,
+                            const Pose& T_next) const {
+    const Eigen::Vector3d up = -gravity_world_.normalized();
+    const Eigen::Vector3d x =
+        (std::abs(up.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(up).normalized();
+    const Eigen::Vector3d y = up.cross(x);
+    const auto plane = [&](const Eigen::Vector3d& p) { return Eigen::Vector2d(p.dot(x), p.dot(y)); };
+    std::vector<SupportRegion> regions;
+    for (const EnvironmentContact& e : supports) {
+      const BoxFace& face = ctx_.object.faces()[static_cast<std::size_t>(e.object_face)];
+      if ((T.linear() * face.normal).dot(up) > -0.99) continue;  // not under the object
+      SupportRegion r;
+      r.mu = e.mu;
+      for (const Eigen::Vector2d& uv : e.region_face_m) r.corners_m.push_back(plane(T * face.point_m(uv)));
+      regions.push_back(std::move(r));
+    }
+    std::vector<PressPush> pushes;
+    for (const RobotContact* c : robot) {
+      if (c->kind != RobotContactKind::press || c->points_object.empty()) return 0.0;
+      pushes.push_back({plane(T * c->points_object.front().position_m), c->max_normal_force_N, c->mu});
+    }
+    const Eigen::Vector3d com = ctx_.object.com_object_m();
+    PlanarTwist twist;
+    twist.about_m = plane(T * com);
+    twist.velocity_mps = plane(T_next * com) - twist.about_m;
+    const Eigen::AngleAxisd turn(T_next.linear() * T.linear().transpose());
+    twist.omega_radps = turn.angle() * turn.axis().dot(up);
+    const double weight_N = ctx_.object.mass_kg() * gravity_world_.norm();
+    return press_drag_load(regions, weight_N, twist.about_m, pushes, twist);
+  }
+
   // Can `contact` slide the object from T_a to T_b along some slide variant (slide_path_fails)?
   // The site table asks before its tip-path IK: the stability along the object's own path
   // depends on the contact and the two placements alone.
-  bool slide_path_holds(const Pose& T_a, const Pose& T_b, const RobotContact& contact) {
+  bool slide_path_holds(const Pose& T_a, const Pose& T_b,
+                        const std::vector<const RobotContact*>& robot) {
     for (const SlideVariant& v : slide_variants(T_a, T_b)) {
-      if (!slide_path_fails(v, T_a, T_b, contact)) return true;
+      if (!slide_path_fails(v, T_a, T_b, robot)) return true;
     }
     return false;
   }
@@ -1509,7 +1602,7 @@ class Planner {
       const auto T_object = [&](double s) { return v.at(T_a, T_b, s); };
       const std::string label = what + " (" + v.name + ")";
       // The object's own path first, before any IK for the arm that drags it.
-      if (const std::optional<Failure> path_failure = slide_path_fails(v, T_a, T_b, o.contact)) {
+      if (const std::optional<Failure> path_failure = slide_path_fails(v, T_a, T_b, {&o.contact})) {
         note(path_failure->status, label + ": " + path_failure->message);
         continue;
       }
@@ -1777,6 +1870,185 @@ class Planner {
     return options;
   }
 
+  // Press-site pairs (left, right) for a slide by both arms between placements a slide
+  // connects (the caller checks): the presses on faces pushing down at the start, the left one
+  // on the world +y side of the right one at both placements; the fingertips out of the
+  // supports along the slide; their friction at full force beating the supports' (as
+  // transfer_options' `drags`, for the two together); stable with the supports at both ends and
+  // along some slide path (slide_path_fails: the presses' drag load included); no tipping by
+  // their full push together, nor by either alone at either end (the contacts are made and let
+  // go one at a time). The pairs at least half as far apart as the farthest (a couple to turn
+  // the object), the nearest to the arms' shoulders first (the far corners rarely have an IK);
+  // at most kMaxPressPairs scanned, dual_site_tries of them get IK (contact_ik, the left arm
+  // first: collision-free with its pre-press pose, its tip tracking the direct slide path alone
+  // clear of the robot; refined tight), at most dual_options returned.
+  static constexpr int kMaxPressPairs = 400;
+  std::vector<DualOption> dual_press_options(const Candidate& from, const Candidate& to) {
+    std::vector<DualOption> options;
+    dual_scan_ = DualScan{};
+    const Pose& T_a = from.T_world_object;
+    const Pose& T_b = to.T_world_object;
+    const Eigen::Vector3d up = -gravity_world_.normalized();
+    std::vector<int> down;
+    for (std::size_t i = 0; i < ctx_.sites.press.size(); ++i) {
+      const PressSite& p = ctx_.sites.press[i];
+      if ((T_a.linear() * ctx_.object.faces()[static_cast<std::size_t>(p.face)].normal).dot(up) >= 0.5) {
+        down.push_back(static_cast<int>(i));
+      }
+    }
+    struct Pair {
+      int left = 0, right = 0;
+      double apart_m = 0.0, reach_m = 0.0;
+    };
+    std::vector<Pair> pairs;
+    double farthest_m = 0.0;
+    for (const int i : down) {
+      for (const int j : down) {
+        const Eigen::Vector3d p_i = ctx_.sites.press[static_cast<std::size_t>(i)].point_object_m;
+        const Eigen::Vector3d p_j = ctx_.sites.press[static_cast<std::size_t>(j)].point_object_m;
+        const Eigen::Vector3d d_a = T_a.linear() * (p_i - p_j);
+        if (!(d_a.y() > 0.0 && (T_b.linear() * (p_i - p_j)).y() > 0.0)) continue;
+        const double apart_m = (d_a - d_a.dot(up) * up).norm();
+        farthest_m = std::max(farthest_m, apart_m);
+        pairs.push_back({i, j, apart_m,
+                         (T_a * p_i - chain(Arm::left).T_pre[0].translation()).norm() +
+                             (T_a * p_j - chain(Arm::right).T_pre[0].translation()).norm()});
+      }
+    }
+    pairs.erase(std::remove_if(pairs.begin(), pairs.end(),
+                               [&](const Pair& x) { return x.apart_m < 0.5 * farthest_m; }),
+                pairs.end());
+    std::stable_sort(pairs.begin(), pairs.end(),
+                     [](const Pair& x, const Pair& y) { return x.reach_m < y.reach_m; });
+    std::map<int, bool> clear;  // fingertip out of the supports along the slide, per site
+    const auto fingers_clear = [&](int site) {
+      if (const auto it = clear.find(site); it != clear.end()) return it->second;
+      const Pose& T_object_gripper = ctx_.sites.press[static_cast<std::size_t>(site)].T_object_gripper;
+      bool ok = true;
+      for (int k = 0; k <= 10 && ok; ++k) {
+        ok = !fingers_in_support(interpolate(T_a, T_b, 0.1 * k), T_object_gripper, 0.0);
+      }
+      clear.emplace(site, ok);
+      return ok;
+    };
+    const std::vector<EnvironmentContact> env_a = environment_of(from);
+    const std::vector<EnvironmentContact> env_b = environment_of(to);
+    const double mu_support = largest_mu(env_a, env_b);
+    const double weight_N = ctx_.object.mass_kg() * gravity_world_.norm();
+    int tries = 0;
+    for (const Pair& pair : pairs) {
+      if (tries >= s_.dual_site_tries || static_cast<int>(options.size()) >= s_.dual_options ||
+          dual_scan_.scanned >= kMaxPressPairs) {
+        break;
+      }
+      ++dual_scan_.scanned;
+      if (!fingers_clear(pair.left) || !fingers_clear(pair.right)) {
+        ++dual_scan_.blocked;
+        continue;
+      }
+      DualOption o;
+      const std::array<int, 2> site{pair.left, pair.right};
+      for (std::size_t a = 0; a < 2; ++a) {
+        o.contact[a] = press_contact(ctx_.sites.press[static_cast<std::size_t>(site[a])], site[a],
+                                     static_cast<Arm>(a), ctx_.object, ctx_.gripper);
+      }
+      const std::vector<const RobotContact*> both{&o.contact[0], &o.contact[1]};
+      const double push_N = o.contact[0].max_normal_force_N + o.contact[1].max_normal_force_N;
+      const double drag_N = o.contact[0].mu * o.contact[0].max_normal_force_N +
+                            o.contact[1].mu * o.contact[1].max_normal_force_N;
+      // Each press alone at its full force must not tip the object either: the contacts are
+      // made and let go one at a time.
+      if (!(drag_N > mu_support * (push_N + weight_N)) || !stable(env_a, both, T_a) ||
+          !stable(env_b, both, T_b) || presses_tip(env_a, both, T_a) || presses_tip(env_b, both, T_b) ||
+          press_tips(env_a, o.contact[0], T_a) || press_tips(env_a, o.contact[1], T_a) ||
+          press_tips(env_b, o.contact[0], T_b) || press_tips(env_b, o.contact[1], T_b) ||
+          !slide_path_holds(T_a, T_b, both)) {
+        ++dual_scan_.unstable;
+        continue;
+      }
+      ++tries;
+      ++dual_scan_.ik_tries;
+      // Collision-free IK with its pre-press pose for the left arm, then for the right with the
+      // left one pressing; each arm's tip must track the object's direct slide path alone.
+      const State saved = state_;
+      bool ok = true;
+      for (std::size_t a = 0; a < 2 && ok; ++a) {
+        const Arm arm = static_cast<Arm>(a);
+        Pose T_site_tip = Pose::Identity();
+        T_site_tip.translation().z() = -ctx_.gripper.endpoint_behind_tip_m;
+        bool found = false;
+        for (int turn = 0; turn < 4 && !found; ++turn) {  // any quarter turn of the fingertip
+          Pose R = Pose::Identity();
+          R.linear() = Eigen::AngleAxisd(0.5 * kPi * turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          const Pose T_object_tip =
+              ctx_.sites.press[static_cast<std::size_t>(site[a])].T_object_gripper * R * T_site_tip;
+          // (and clear of the robot and the structures on the way, the object left at T_a: the
+          // fingertip stays on its top face's plane)
+          const auto tracks = [&](const ArmVector& q) {
+            const auto path = tip_path(
+                arm, q, [&](double s) { return interpolate(T_a, T_b, s) * T_object_tip; },
+                slide_pieces((T_b.translation() - T_a.translation()).norm(),
+                             rotation_angle(T_a.linear(), T_b.linear())),
+                0.025 * s_.straight_tolerance_m, true);
+            return path && path_free(arm, *path, 0.0, arm);
+          };
+          const auto q_contact =
+              contact_ik(arm, T_a * T_object_tip, chain(arm).neutral, T_a, 0.0, tracks);
+          // Refined to the tight tolerance: the object stays fixed in both tips along the slide.
+          const auto q = q_contact ? ik_tight(arm, T_a * T_object_tip, *q_contact, false) : std::nullopt;
+          if (q && (*q - *q_contact).cwiseAbs().maxCoeff() <= 1e-3) {
+            o.q_start[a] = *q;
+            o.T_object_tip[a] = T_object_tip;
+            state_.q[a] = *q;
+            state_.contact[a] = o.contact[a];
+            found = true;
+          }
+        }
+        ok = found;
+      }
+      state_ = saved;
+      if (ok) {
+        options.push_back(o);
+      } else {
+        ++dual_scan_.ik_failed;
+      }
+    }
+    return options;
+  }
+
+  // The two-arm press slide by `o` from the current placement to `to`'s, along the first slide
+  // path (slide_variants) that holds with both presses (slide_path_fails) and that both arms
+  // can follow (dual_move); on success appends one transfer step.
+  bool dual_slide(const DualOption& o, const Candidate& to, const std::string& what) {
+    const Pose T_a = state_.T_world_object;
+    const Pose T_b = to.T_world_object;
+    static const std::vector<std::string> names{"slide"};
+    std::optional<Failure> first_failure;
+    for (const SlideVariant& v : slide_variants(T_a, T_b)) {
+      const std::string label = what + " (" + v.name + ")";
+      if (const std::optional<Failure> f =
+              slide_path_fails(v, T_a, T_b, {&o.contact[0], &o.contact[1]})) {
+        if (!first_failure) first_failure = Failure{f->status, label + ": " + f->message};
+        continue;
+      }
+      const int n = v.samples(T_a, T_b);
+      std::vector<Pose> samples;
+      for (int k = 0; k <= n; ++k) samples.push_back(v.at(T_a, T_b, static_cast<double>(k) / n));
+      samples.front() = T_a;
+      samples.back() = T_b;
+      const State state_before = state_;
+      const std::size_t steps_before = result_.steps.size();
+      failure_.reset();
+      if (dual_move(o, samples, std::vector<int>(samples.size(), 0), names, -1, to, label)) return true;
+      if (!first_failure) first_failure = failure_;
+      failure_.reset();
+      state_ = state_before;
+      result_.steps.resize(steps_before);
+    }
+    failure_ = first_failure;
+    return false;
+  }
+
   // Velocity limits (rad/s) of an arm's joints times `scale`; nullopt when the URDF gives none.
   std::optional<ArmVector> velocity_limits(Arm arm, double scale) const {
     ArmVector v;
@@ -1823,6 +2095,21 @@ class Planner {
         return false;
       }
     }
+    static const std::vector<std::string> names{"lift", "carry", "lower"};
+    return dual_move(o, samples, segment_of, names, 1, to, what);
+  }
+
+  // Both arms move the object along `samples` (<= 1 cm / 1 degree apart, samples[0] the current
+  // placement, stability already checked) holding o's contacts; segment_of[k] (an index into
+  // `names`) is the segment sample k ends. `free_segment`: the segment where the object is off
+  // its supports (a carry's, at the carry's speed; elsewhere straight-line speed and the
+  // supports may touch it); -1 for a slide, where the object stays on its supports and takes
+  // each sample's pose. On success appends one transfer step ending on `to`'s placement.
+  bool dual_move(const DualOption& o, const std::vector<Pose>& samples,
+                 const std::vector<int>& segment_of, const std::vector<std::string>& names,
+                 int free_segment, const Candidate& to, const std::string& what) {
+    const Pose T_a = state_.T_world_object;
+    const Pose T_b = to.T_world_object;
     // Both arms' IK at every sample, seeded by the previous one; jumps rejected.
     std::vector<std::array<ArmVector, 2>> q(samples.size());
     q[0] = {state_.q[0], state_.q[1]};
@@ -1876,7 +2163,7 @@ class Planner {
       return std::string(c.name_a) + " / " + std::string(c.name_b);
     };
     for (std::size_t k = 0; k < samples.size(); ++k) {
-      const bool resting = segment_of[k] != 1;
+      const bool resting = segment_of[k] != free_segment;
       if (k == 0) {
         const std::string hit = collides(q[0][0], q[0][1], true);
         if (!hit.empty()) {
@@ -1893,10 +2180,10 @@ class Planner {
         const std::string hit = collides(q[k - 1][0] + u * (q[k][0] - q[k - 1][0]),
                                          q[k - 1][1] + u * (q[k][1] - q[k - 1][1]), resting);
         if (!hit.empty()) {
-          static const char* const names[3] = {"lift", "carry", "lower"};
           fail(ConfigChangeStatus::motion_failed,
-               what + ": " + names[segment_of[k]] + " in collision at sample " + std::to_string(k) +
-                   " of " + std::to_string(samples.size() - 1) + ": " + hit);
+               what + ": " + names[static_cast<std::size_t>(segment_of[k])] +
+                   " in collision at sample " + std::to_string(k) + " of " +
+                   std::to_string(samples.size() - 1) + ": " + hit);
           return false;
         }
       }
@@ -1911,17 +2198,19 @@ class Planner {
       return false;
     }
     begin_step(StepKind::transfer, Arm::left, {o.contact[0], o.contact[1]});
-    state_.environment.clear();
+    if (free_segment >= 0) state_.environment.clear();
     double t_s = 0.0;
     for (std::size_t k = 1; k < samples.size(); ++k) {
-      const bool carry_segment = segment_of[k] == 1;
+      const bool carry_segment = segment_of[k] == free_segment;
       const double acc = s_.motion.acceleration_limit_rad_s2;
       const double dt = std::max(
           segment_duration_s(q[k - 1][0], q[k][0], carry_segment ? *v_carry_l : *v_straight_l, acc),
           segment_duration_s(q[k - 1][1], q[k][1], carry_segment ? *v_carry_r : *v_straight_r, acc));
       t_s += dt;
       state_.q = {q[k][0], q[k][1]};
-      state_.T_world_object = arm_tip_pose(chain(Arm::left), q[k][0]) * T_tip_object_left;
+      state_.T_world_object = free_segment < 0
+                                  ? samples[k]
+                                  : arm_tip_pose(chain(Arm::left), q[k][0]) * T_tip_object_left;
       result_.steps.back().points.push_back(point_now(t_s));
     }
     // Land exactly on the target placement (within the tight IK tolerance of it).
@@ -1940,74 +2229,99 @@ class Planner {
       fail(ConfigChangeStatus::no_transfer_grasp,
            "two-arm carry: no (left, right) grasp pair holds the object under gravity at both "
            "placements with IK for both arms at the start (" +
-               std::to_string(ctx_.sites.grasp.size()) + " grasp sites; of " +
-               std::to_string(dual_scan_.scanned) + " pairs scanned, " +
-               std::to_string(dual_scan_.blocked) + " had fingers in a support, " +
-               std::to_string(dual_scan_.unstable) + " did not hold it, " +
-               std::to_string(dual_scan_.ik_failed) + " of " + std::to_string(dual_scan_.ik_tries) +
-               " had no IK)");
+               std::to_string(ctx_.sites.grasp.size()) + " grasp sites; " + dual_scan_text() + ")");
       return false;
     }
-    const State saved_state = state_;
-    const std::size_t saved_steps = result_.steps.size();
-    const int saved_motions = result_.motions;
-    std::optional<Failure> first;
-    for (const DualOption& o : options) {
-      const std::string label = "two-arm carry with left " + describe_contact(o.contact[0]) +
-                                " and right " + describe_contact(o.contact[1]);
-      std::array<ArmTarget, 2> mid;
-      for (std::size_t a = 0; a < 2; ++a) mid[a] = ArmTarget{o.contact[a], o.q_start[a], o.opening_m[a]};
-      bool done = false;
-      failure_.reset();
-      state_ = saved_state;
-      result_.steps.resize(saved_steps);
-      result_.motions = saved_motions;
-      // The carry itself first (stability, IK and collisions at every sample need only the
-      // grasping joints), from the state the contact change would leave: no transits for a
-      // pair whose carry fails at every lift height.
-      bool carries = false;
-      set_contacts_done(mid);
-      const State grasped_probe = state_;
-      for (const double factor : {1.0, 2.0, 4.0}) {
+    const auto carry_it = [&](const DualOption& o, const std::string& label) {
+      const State grasped = state_;
+      const std::size_t before_carry = result_.steps.size();
+      std::optional<Failure> first;
+      for (const double factor : {1.0, 2.0, 4.0}) {  // a higher lift when the carry collides
         failure_.reset();
-        state_ = grasped_probe;
-        result_.steps.resize(saved_steps);
+        state_ = grasped;
+        result_.steps.resize(before_carry);
         if (dual_carry(o, to, factor * s_.lift_height_m,
                        label + " (lift " + std::to_string(factor * s_.lift_height_m) + " m)")) {
-          carries = true;
-          break;
+          return true;
         }
         if (!first) first = failure_;
         if (failure_->status != ConfigChangeStatus::motion_failed) break;  // not a collision
       }
+      failure_ = first;
+      return false;
+    };
+    return dual_transfer_with(options, "two-arm carry", target, carry_it);
+  }
+
+  // Both arms press the object at the start placement, slide it to `to`'s placement along its
+  // support (a couple turns it: one press cannot, press_slide.hpp), and the contacts change to
+  // `to`'s there.
+  bool dual_press_transfer(const Candidate& from, const Candidate& to,
+                           const std::array<ArmTarget, 2>& target) {
+    if (!slidable(from.T_world_object, to.T_world_object) ||
+        !slide_path_clear(from.T_world_object, to.T_world_object)) {
+      fail(ConfigChangeStatus::no_transfer_grasp, "");  // said by the transfer's own message
+      return false;
+    }
+    const std::vector<DualOption> options = dual_press_options(from, to);
+    if (options.empty()) {
+      fail(ConfigChangeStatus::no_transfer_grasp,
+           "two-arm press slide: no (left, right) press pair slides the object with IK for both "
+           "arms at the start (" + std::to_string(ctx_.sites.press.size()) + " press sites; " +
+               dual_scan_text() + ")");
+      return false;
+    }
+    return dual_transfer_with(options, "two-arm press slide", target,
+                              [&](const DualOption& o, const std::string& label) {
+                                return dual_slide(o, to, label);
+                              });
+  }
+
+  std::string dual_scan_text() const {
+    return "of " + std::to_string(dual_scan_.scanned) + " pairs scanned, " +
+           std::to_string(dual_scan_.blocked) + " had fingers in a support, " +
+           std::to_string(dual_scan_.unstable) + " did not hold it, " +
+           std::to_string(dual_scan_.ik_failed) + " of " + std::to_string(dual_scan_.ik_tries) +
+           " had no IK";
+  }
+
+  // The two-arm transfer by the first of `options` that works: `move(o, label)` (the object's
+  // motion, from the state with both contacts made; on failure failure_ says why) is tried
+  // first from the state the contact change would leave (no transits for a pair whose motion
+  // fails), then for real between the contact change to o's and the one to `target`.
+  bool dual_transfer_with(const std::vector<DualOption>& options, const std::string& kind,
+                          const std::array<ArmTarget, 2>& target,
+                          const std::function<bool(const DualOption&, const std::string&)>& move) {
+    const State saved_state = state_;
+    const std::size_t saved_steps = result_.steps.size();
+    const int saved_motions = result_.motions;
+    const auto restore = [&] {
       state_ = saved_state;
       result_.steps.resize(saved_steps);
       result_.motions = saved_motions;
+    };
+    std::optional<Failure> first;
+    for (const DualOption& o : options) {
+      const std::string label = kind + " with left " + describe_contact(o.contact[0]) +
+                                " and right " + describe_contact(o.contact[1]);
+      std::array<ArmTarget, 2> mid;
+      for (std::size_t a = 0; a < 2; ++a) mid[a] = ArmTarget{o.contact[a], o.q_start[a], o.opening_m[a]};
       failure_.reset();
-      if (carries && change_contacts(mid, "before the " + label)) {
-        const std::size_t before_carry = result_.steps.size();
-        const State grasped = state_;
-        for (const double factor : {1.0, 2.0, 4.0}) {  // a higher lift when the carry collides
-          failure_.reset();
-          state_ = grasped;
-          result_.steps.resize(before_carry);
-          if (dual_carry(o, to, factor * s_.lift_height_m,
-                         label + " (lift " + std::to_string(factor * s_.lift_height_m) + " m)")) {
-            done = change_contacts(target, "after the " + label);
-            break;
-          }
-          if (!first) first = failure_;
-          if (failure_->status != ConfigChangeStatus::motion_failed) break;  // not a collision
-        }
+      restore();
+      set_contacts_done(mid);
+      const bool moves = move(o, label);
+      if (!moves && !first) first = failure_;
+      restore();
+      failure_.reset();
+      if (moves && change_contacts(mid, "before the " + label) && move(o, label) &&
+          change_contacts(target, "after the " + label)) {
+        return true;
       }
-      if (done) return true;
       if (!first && failure_) first = failure_;
     }
-    state_ = saved_state;
-    result_.steps.resize(saved_steps);
-    result_.motions = saved_motions;
+    restore();
     failure_ = first;
-    if (!failure_) failure_ = Failure{ConfigChangeStatus::motion_failed, "two-arm carry failed"};
+    if (!failure_) failure_ = Failure{ConfigChangeStatus::motion_failed, kind + " failed"};
     return false;
   }
 
@@ -2054,13 +2368,22 @@ class Planner {
     return ok;
   }
 
+  // The two-arm carry's failure with the two-arm press slide's (when it has one) after it.
+  static Failure with_press(const Failure& carry, const Failure& press) {
+    return Failure{carry.status, carry.message + (press.message.empty() ? "" : "; " + press.message)};
+  }
+
   bool transfer(const Candidate& from, const Candidate& to, const std::array<ArmTarget, 2>& target) {
     const std::vector<TransferOption> options = transfer_options(from, to);
     if (options.empty()) {
-      // No single grasp holds it alone and none slides it: both arms carry it (case 2b).
+      // No single grasp holds it alone and none slides it: both arms press and slide it, or
+      // carry it (case 2b).
+      failure_.reset();
+      if (dual_press_transfer(from, to, target)) return true;
+      const Failure press = *failure_;
       failure_.reset();
       if (dual_transfer(from, to, target)) return true;
-      const Failure dual = *failure_;
+      const Failure dual = with_press(*failure_, press);
       failure_.reset();
       fail(ConfigChangeStatus::no_transfer_grasp,
            std::string("transfer: no grasp with IK at both placements holds the object alone "
@@ -2135,13 +2458,17 @@ class Planner {
       }
       return true;
     }
-    // Every single-arm choice failed (e.g. the lift or the slide collides): both arms carry it.
+    // Every single-arm choice failed (e.g. the lift or the slide collides): both arms press and
+    // slide it, or carry it.
     failure_.reset();
     state_ = saved_state;
     result_.steps.resize(saved_steps);
     result_.motions = saved_motions;
+    if (dual_press_transfer(from, to, target)) return true;
+    const Failure press = *failure_;
+    failure_.reset();
     if (dual_transfer(from, to, target)) return true;
-    const Failure dual = *failure_;
+    const Failure dual = with_press(*failure_, press);
     failure_ = last;
     if (failure_) {
       failure_->message += "; " + dual.message;

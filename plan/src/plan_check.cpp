@@ -676,16 +676,7 @@ PlanCheckReport check_plan(const Plan& plan, const Scene& scene, const RobotMode
 std::vector<RiskyPressSlide> risky_press_slides(const Plan& plan,
                                                 const Eigen::Vector3d& com_object_m,
                                                 const PressSlideLimits& limits) {
-  const auto check = [](double v, const char* name) {
-    if (!std::isfinite(v) || v < 0.0) {
-      throw std::invalid_argument(std::string("PressSlideLimits::") + name +
-                                  " must be finite and >= 0, got " + std::to_string(v));
-    }
-  };
-  check(limits.max_turn_rad, "max_turn_rad");
-  check(limits.max_off_line_rad, "max_off_line_rad");
-  check(limits.min_translation_m, "min_translation_m");
-  constexpr double kPressOverComM = 1e-3;
+  validate(limits);
   std::vector<RiskyPressSlide> slides;
   for (std::size_t t = 0; t < plan.trajectories.size(); ++t) {
     const std::vector<TrajectoryStep>& steps = plan.trajectories[t].steps;
@@ -696,31 +687,19 @@ std::vector<RiskyPressSlide> risky_press_slides(const Plan& plan,
         continue;
       }
       const Pose& T_first = step.points.front().T_world_object;
-      const Pose& T_last = step.points.back().T_world_object;
       RiskyPressSlide slide{static_cast<int>(t), static_cast<int>(k), 0.0,
                             std::numeric_limits<double>::quiet_NaN()};
       for (const TrajectoryPoint& p : step.points) {
         slide.turn_rad = std::max(
             slide.turn_rad, rotation_angle(T_first.linear(), p.T_world_object.linear()));
       }
-      // Horizontal (world xy) displacement of the centre of mass, and centre of mass to press.
-      const Eigen::Vector2d d = (T_last * com_object_m - T_first * com_object_m).head<2>();
-      if (d.norm() >= limits.min_translation_m) {
-        const std::vector<PointContact>& points = step.holding.front().points_object;
-        Eigen::Vector3d press_object = Eigen::Vector3d::Zero();
-        for (const PointContact& c : points) press_object += c.position_m;
-        if (!points.empty()) press_object /= static_cast<double>(points.size());
-        const Eigen::Vector2d to_press =
-            (T_first * press_object - T_first * com_object_m).head<2>();
-        slide.off_line_rad =
-            to_press.norm() < kPressOverComM
-                ? 0.0
-                : std::acos(std::clamp(d.dot(to_press) / (d.norm() * to_press.norm()), -1.0, 1.0));
-      }
-      if (slide.turn_rad > limits.max_turn_rad ||
-          (std::isfinite(slide.off_line_rad) && slide.off_line_rad > limits.max_off_line_rad)) {
-        slides.push_back(slide);
-      }
+      const std::vector<PointContact>& points = step.holding.front().points_object;
+      Eigen::Vector3d press_object = Eigen::Vector3d::Zero();
+      for (const PointContact& c : points) press_object += c.position_m;
+      if (!points.empty()) press_object /= static_cast<double>(points.size());
+      slide.off_line_rad = press_off_line_rad(T_first, step.points.back().T_world_object,
+                                              press_object, com_object_m, limits);
+      if (!press_can_slide(slide.turn_rad, slide.off_line_rad, limits)) slides.push_back(slide);
     }
   }
   return slides;

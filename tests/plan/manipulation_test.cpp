@@ -23,6 +23,7 @@
 #include "holdfast/model/scene_collision.hpp"
 #include "holdfast/model/scene_loader.hpp"
 #include "holdfast/plan/plan_check.hpp"
+#include "holdfast/plan/press_slide.hpp"
 #include "holdfast/plan/stability.hpp"
 
 namespace holdfast {
@@ -172,15 +173,16 @@ std::string recheck(const SceneData& d, const Candidate& from, const Candidate& 
       // The carried object follows the gripper: T_world_tip * T_tip_object, constant T_tip_object
       // (within 1 mm: a slide keeps the object on its support plane, the gripper follows the
       // slide within its path tolerance of 0.2 mm; rotations compared as matrix entries).
-      // A two-arm transfer: `arm` is the left arm, `holding` a left and a right grasp, and the
-      // object follows BOTH grippers (1e-6: the planner's IK is tight for it).
+      // A two-arm transfer: `arm` is the left arm, `holding` a left and a right grasp (a carry)
+      // or press (a slide), and the object follows BOTH grippers (1e-6: the planner's IK is
+      // tight for it).
       const bool two_arm = step.holding.size() == 2;
       std::vector<Arm> carriers{step.arm};
       if (two_arm) {
         if (step.arm != Arm::left || step.holding[0].arm != Arm::left ||
-            step.holding[1].arm != Arm::right || step.holding[0].kind != RobotContactKind::grasp ||
-            step.holding[1].kind != RobotContactKind::grasp) {
-          return "two-arm transfer step " + std::to_string(k) + " does not hold a left and a right grasp";
+            step.holding[1].arm != Arm::right || step.holding[0].kind != step.holding[1].kind) {
+          return "two-arm transfer step " + std::to_string(k) +
+                 " does not hold a left and a right grasp, or a left and a right press";
         }
         carriers.push_back(Arm::right);
       }
@@ -469,7 +471,7 @@ TEST(ManipulationSlide, ContactLosingTheObjectOnTheWayIsTurnedDown) {
     const ConfigChangeResult r =
         plan_configuration_change(context_of(d), d.sampled.candidates[static_cast<std::size_t>(i)],
                                   d.sampled.candidates[static_cast<std::size_t>(j)], test_settings());
-    const std::size_t at = r.message.find(" of them lost it along the slide)");
+    const std::size_t at = r.message.find(" of them lost it along the slide,");
     if (at == std::string::npos || r.message.compare(0, 10, "transfer: ") != 0) continue;
     const std::size_t open = r.message.rfind('(', at);
     if (std::stoi(r.message.substr(open + 1, at - open - 1)) == 0) continue;
@@ -840,7 +842,107 @@ TEST(ManipulationSettingsTest, InvalidSettingsThrowNamingTheField) {
   s = ManipulationSettings{};
   s.dual_options = 0;
   EXPECT_THROW(validate(s), std::invalid_argument);
+  s = ManipulationSettings{};
+  s.max_press_drag_load = 0.0;
+  EXPECT_THROW(validate(s), std::invalid_argument);
+  s = ManipulationSettings{};
+  s.one_press_slide.max_turn_rad = -1.0;
+  EXPECT_THROW(validate(s), std::invalid_argument);
   EXPECT_EQ(std::string(to_string(ConfigChangeStatus::no_stable_order)), "no_stable_order");
+}
+
+constexpr double kPi = 3.14159265358979323846;
+
+double rotation_angle_between(const Pose& a, const Pose& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+}
+
+// The presses' drag load of a planned slide (press_drag_load, press_slide.hpp) at each
+// waypoint towards the next: the horizontal supports the pose makes, the presses at their limit.
+double largest_drag_load(const SceneData& d, const TrajectoryStep& step) {
+  double largest = 0.0;
+  for (std::size_t i = 0; i + 1 < step.points.size(); ++i) {
+    const Pose& A = step.points[i].T_world_object;
+    const Pose& B = step.points[i + 1].T_world_object;
+    std::vector<SupportRegion> supports;
+    for (const EnvironmentContact& e : environment_contacts_at(d.scene->object, d.scene->environment, A)) {
+      const BoxFace& face = d.scene->object.faces()[static_cast<std::size_t>(e.object_face)];
+      if ((A.linear() * face.normal).z() > -0.99) continue;
+      SupportRegion r;
+      r.mu = e.mu;
+      for (const Eigen::Vector2d& uv : e.region_face_m) r.corners_m.push_back((A * face.point_m(uv)).head<2>());
+      supports.push_back(r);
+    }
+    std::vector<PressPush> pushes;
+    for (const RobotContact& c : step.holding) {
+      pushes.push_back({(A * c.points_object.front().position_m).head<2>(), c.max_normal_force_N, c.mu});
+    }
+    const Eigen::Vector3d com = d.scene->object.com_object_m();
+    PlanarTwist twist;
+    twist.about_m = (A * com).head<2>();
+    twist.velocity_mps = (B * com).head<2>() - twist.about_m;
+    const Eigen::Matrix3d R = B.linear() * A.linear().transpose();
+    twist.omega_radps = std::atan2(R(1, 0), R(0, 0));
+    largest = std::max(largest, press_drag_load(supports, d.scene->object.mass_kg() * 9.81, twist.about_m, pushes, twist));
+  }
+  return largest;
+}
+
+// A board flat on the table turned on the way to its next placement, where no grasp holds it
+// (no overhang): one press cannot turn it (press_slide.hpp), two presses can. The planner
+// slides it with both (one transfer step holding a left and a right press, within its drag
+// load), and with no two-arm choice (dual_site_tries = 0) that change fails instead of
+// sliding it with one press; allowing every one-press slide (one_press_slide at pi) gives
+// back the one-press slide.
+TEST(ManipulationTwoPress, ABoardTurnedOnTheTableIsSlidByBothPresses) {
+  const SceneData& d = scene_data("rectangle_cut");
+  const auto pairs = pairs_where(d, 5, 40, [](const Candidate& a, const Candidate& b) {
+    return slidable(a, b) && a.profile.robot.size() == 1 && b.profile.robot.size() == 1 &&
+           rotation_angle_between(a.T_world_object, b.T_world_object) > 0.2 &&
+           (a.T_world_object.translation() - b.T_world_object.translation()).norm() < 0.15;
+  });
+  ManipulationSettings settings = test_settings();
+  for (const auto& [i, j] : pairs) {
+    const Candidate& from = d.sampled.candidates[static_cast<std::size_t>(i)];
+    const Candidate& to = d.sampled.candidates[static_cast<std::size_t>(j)];
+    const ConfigChangeResult r = plan_configuration_change(context_of(d), from, to, settings);
+    if (r.status != ConfigChangeStatus::planned) continue;
+    const auto two_press = std::find_if(r.steps.begin(), r.steps.end(), [](const TrajectoryStep& s) {
+      return s.kind == StepKind::transfer && s.holding.size() == 2 &&
+             s.holding[0].kind == RobotContactKind::press && s.holding[1].kind == RobotContactKind::press;
+    });
+    if (two_press == r.steps.end()) continue;
+    std::printf("  %d -> %d: slid by left press site %d and right press site %d, %zu waypoints\n", i, j,
+                two_press->holding[0].site, two_press->holding[1].site, two_press->points.size());
+    EXPECT_EQ(recheck(d, from, to, r), "");
+    EXPECT_GT(rotation_angle_between(two_press->points.front().T_world_object, two_press->points.back().T_world_object), 0.2);
+    EXPECT_LE(largest_drag_load(d, *two_press), settings.max_press_drag_load + 0.02);
+    // No one-press slide that turns the object.
+    for (const TrajectoryStep& s : r.steps) {
+      if (s.kind != StepKind::transfer || s.holding.size() != 1 || s.holding[0].kind != RobotContactKind::press) continue;
+      EXPECT_LE(rotation_angle_between(s.points.front().T_world_object, s.points.back().T_world_object),
+                settings.one_press_slide.max_turn_rad + 1e-9);
+    }
+    ManipulationSettings one_arm = settings;
+    one_arm.dual_site_tries = 0;
+    const ConfigChangeResult without = plan_configuration_change(context_of(d), from, to, one_arm);
+    for (const TrajectoryStep& s : without.steps) {
+      if (s.kind == StepKind::transfer && s.holding.size() == 1 && s.holding[0].kind == RobotContactKind::press) {
+        EXPECT_LE(rotation_angle_between(s.points.front().T_world_object, s.points.back().T_world_object),
+                  settings.one_press_slide.max_turn_rad + 1e-9);
+      }
+    }
+    one_arm.one_press_slide.max_turn_rad = kPi;
+    one_arm.one_press_slide.max_off_line_rad = kPi;
+    const ConfigChangeResult loose = plan_configuration_change(context_of(d), from, to, one_arm);
+    ASSERT_EQ(std::string(to_string(loose.status)), "planned") << loose.message;
+    EXPECT_TRUE(std::any_of(loose.steps.begin(), loose.steps.end(), [](const TrajectoryStep& s) {
+      return s.kind == StepKind::transfer && s.holding.size() == 1 && s.holding[0].kind == RobotContactKind::press &&
+             rotation_angle_between(s.points.front().T_world_object, s.points.back().T_world_object) > 0.2;
+    })) << "allowing every one-press slide did not give one";
+    return;
+  }
+  FAIL() << "no change of " << pairs.size() << " turned pairs planned a two-press slide";
 }
 
 // The figures of the closing note (not run by default: several seconds per scene):

@@ -348,8 +348,10 @@ TEST(PlanTask, RectangleCutPlansAndEveryTrajectoryPassesTheIndependentCheck) {
 
 // wave_cut: the board across the U's two wall tops (the support polygon spans the gap) is in
 // Q_s, and the cuts are made there.
+// wave_cut plans at the fine size (at medium, since one press may no longer slide the board
+// where it would turn it, every sequence needs a change that cannot be planned).
 TEST(PlanTask, TheWaveCutTaskPlansAndPassesTheIndependentCheck) {
-  const PlanResult result = plan_and_check("wave_cut", SamplerResolution::medium);
+  const PlanResult result = plan_and_check("wave_cut", SamplerResolution::fine);
   EXPECT_LT(result.plan.statistics.configuration_changes, result.plan.statistics.baseline_changes);
 }
 
@@ -360,32 +362,37 @@ TEST(PlanTask, TheChairTaskPlansAndPassesTheIndependentCheck) {
   EXPECT_LT(result.plan.statistics.configuration_changes, result.plan.statistics.baseline_changes);
 }
 
-// Does `press`, pushing with its full force, tip the object at T off the supports its pose
-// makes? Eq. 2 with those supports alone and the press's push as the wrench (built here, apart
-// from the planner's own check).
-bool press_tips(const Scene& scene, const RobotContact& press, const Pose& T_world_object) {
+// Do `presses`, pushing together with their full forces, tip the object at T off the supports
+// its pose makes? Eq. 2 with those supports alone and the presses' pushes as the wrench (about
+// the object frame's origin; built here, apart from the planner's own check).
+bool presses_tip(const Scene& scene, const std::vector<RobotContact>& presses, const Pose& T_world_object) {
   ContactProfile supports;
   supports.environment = environment_contacts_at(scene.object, scene.environment, T_world_object);
   const Eigen::Vector3d g = scene.environment.gravity_world_m_s2();
   supports.gravity_dir_object = T_world_object.linear().transpose() * g.normalized();
-  const PointContact& tip = press.points_object.front();
-  Pose T_object_tool = Pose::Identity();
-  T_object_tool.translation() = tip.position_m;
   Wrench push;
-  push.force_N = press.max_normal_force_N * tip.normal;
+  for (const RobotContact& press : presses) {
+    const PointContact& tip = press.points_object.front();
+    const Eigen::Vector3d force_N = press.max_normal_force_N * tip.normal;
+    push.force_N += force_N;
+    push.torque_Nm += tip.position_m.cross(force_N);
+  }
   const ObjectMass mass{scene.object.mass_kg(), scene.object.com_object_m(), g.norm()};
   StabilityProblem problem;
-  build_stability_problem(supports, scene.object.faces(), mass, push, T_object_tool, problem);
+  build_stability_problem(supports, scene.object.faces(), mass, push, Pose::Identity(), problem);
   return !check_stability(problem, scene.settings.stability).stable();
 }
 
-// A slide by one fingertip needs its full force to drag the object (the planner's drag rule),
+// A slide by fingertips needs their full force to drag the object (the planner's drag rule),
 // so every press the planner makes for a slide, and the slide's every waypoint, must keep the
 // object on its supports with that push (before the planner checked it, on 2026-12-24, the
 // stool plan pressed its overhang at 20 N and holdfast verify saw the board tip 12.7 degrees;
-// the stool-on-stand plan had five such press and release steps). Fails without the check.
+// the stool-on-stand plan had five such press and release steps). A slide by two presses:
+// both pushing along it, and each alone where it is made and let go (at its ends). Fails
+// without the checks. On rectangle_cut, whose plan slides the board with two presses (the
+// stool-on-stand plan no longer slides with presses).
 TEST(PlanTask, APlannedPressPushingWithItsFullForceDoesNotTipTheObject) {
-  const Scene& scene = example_scene("stool_on_stand");
+  const Scene& scene = example_scene("rectangle_cut");
   PlannerOptions options = small(0);
   options.resolution = SamplerResolution::fine;
   options.run_baseline = false;
@@ -396,26 +403,35 @@ TEST(PlanTask, APlannedPressPushingWithItsFullForceDoesNotTipTheObject) {
     for (std::size_t k = 0; k < trajectory.steps.size(); ++k) {
       const TrajectoryStep& step = trajectory.steps[k];
       const std::vector<RobotContact>& holding = step.holding;
-      if (step.kind == StepKind::transfer && holding.size() == 1 &&
-          holding.front().kind == RobotContactKind::press) {
+      const bool presses_only = !holding.empty() && std::all_of(holding.begin(), holding.end(), [](const RobotContact& c) {
+        return c.kind == RobotContactKind::press;
+      });
+      if (step.kind == StepKind::transfer && presses_only) {
         for (std::size_t i = 0; i < step.points.size(); ++i) {
-          EXPECT_FALSE(press_tips(scene, holding.front(), step.points[i].T_world_object))
+          EXPECT_FALSE(presses_tip(scene, holding, step.points[i].T_world_object))
               << "trajectory " << trajectory.from << " step " << k << " waypoint " << i;
           ++checked;
+        }
+        for (const RobotContact& c : holding) {
+          for (const TrajectoryPoint* p : {&step.points.front(), &step.points.back()}) {
+            EXPECT_FALSE(presses_tip(scene, {c}, p->T_world_object))
+                << "trajectory " << trajectory.from << " step " << k << ", " << to_string(c.arm) << " press alone";
+            ++checked;
+          }
         }
       }
       // The press a press step makes, as the next step holds it, where it is made.
       if (step.kind == StepKind::press && k + 1 < trajectory.steps.size()) {
         for (const RobotContact& c : trajectory.steps[k + 1].holding) {
           if (c.arm != step.arm || trajectory.steps[k + 1].kind != StepKind::transfer) continue;
-          EXPECT_FALSE(press_tips(scene, c, step.points.back().T_world_object))
+          EXPECT_FALSE(presses_tip(scene, {c}, step.points.back().T_world_object))
               << "trajectory " << trajectory.from << " press step " << k;
           ++checked;
         }
       }
     }
   }
-  EXPECT_GT(checked, 0);  // the plan slides with a press
+  EXPECT_GT(checked, 0);  // the plan slides with presses
 }
 
 TEST(PlanTask, ProgressReportsEveryStageInOrder) {

@@ -35,7 +35,9 @@
 //        orientation w.r.t. gravity, translates and turns about the vertical; stable with the
 //        supports it has at each 1 cm / 1 degree sample plus the contact; fingers out of the
 //        supports) by a grasp, or by a press whose fingertip friction at the largest pressing
-//        force beats the supports' friction (quasi-static drag; yaw not analysed);
+//        force beats the supports' friction and that pulls the object along the line through
+//        its centre of mass without turning it (press_can_slide with one_press_slide: a press
+//        applies no torque, press_slide.hpp);
 //      (three object paths are tried: turning while translating, translate then turn, turn
 //      then translate; during a slide the object pose is kept on the support plane);
 //    then the contacts are changed to `to`'s at the new placement. Up to transfer_options
@@ -46,9 +48,12 @@
 //    (candidate.hpp): a grasp near a board's edge holds the board alone (about 0.7 N m against
 //    tipping for 20 N on Baxter's 16 x 36 mm fingertips), so a board lifts by one grasp once
 //    that grasp's fingers are clear of the supports (an overhang).
-//    When no single-arm choice works, the two-arm carry below is tried; its failure is added
-//    to the message ("...; two-arm carry: ..."); it works where the object overhangs on two
-//    opposite sides (test scene tests/data/duallift/stand.yaml).
+//    When no single-arm choice works, both arms press the object and slide it (a couple turns
+//    it; one transfer step holding a left and a right press; the presses' quasi-static drag
+//    load, press_drag_load, at most max_press_drag_load at every sample), then the two-arm
+//    carry below is tried; their failures are added to the message ("...; two-arm carry: ...;
+//    two-arm press slide: ..."); the carry works where the object overhangs on two opposite
+//    sides (test scene tests/data/duallift/stand.yaml).
 //  - When the direct change fails (not for want of a stable contact order), it is tried
 //    through rest placements of the object alone on its supports (plan_via_rest_placements),
 //    each leg a change of its own: (a) a slide cut into legs of at most slide_leg_max_m /
@@ -108,6 +113,7 @@
 #include "holdfast/plan/arm_motion.hpp"
 #include "holdfast/plan/candidate.hpp"
 #include "holdfast/plan/plan.hpp"
+#include "holdfast/plan/press_slide.hpp"
 #include "holdfast/plan/slide_path.hpp"
 #include "holdfast/plan/sampler.hpp"
 
@@ -134,6 +140,16 @@ struct ManipulationSettings {
   /// Straight segments (approach, retreat, lift, lower) move at this fraction (0, 1] of the URDF
   /// joint velocity limits (motion.velocity_scale is for transits and carries).
   double straight_velocity_scale = 0.1;
+  /// A slide by two presses (pushing at their full force): at every sample the share of their
+  /// friction the supports' kinetic friction needs (press_drag_load, press_slide.hpp) must be
+  /// at most this. holdfast verify, example plans: slides needing up to 0.93 held, 1.06 and
+  /// 1.25 lost the object or drifted.
+  double max_press_drag_load = 0.95;
+  /// A slide by one press must pass press_can_slide with these limits (press_slide.hpp: a press
+  /// cannot turn the object or drag it off the line through its centre of mass); other slides
+  /// are left to two presses. Limits of pi (or more) allow every slide, as holdfast planned
+  /// before (holdfast verify lost the object in every such slide of the example plans).
+  PressSlideLimits one_press_slide;
   /// A straight segment is a joint-space polyline between IK solutions along the Cartesian
   /// line; a midpoint is added wherever the joint interpolation strays from the line by more
   /// than this (m) or by more than 1 degree.
@@ -143,13 +159,14 @@ struct ManipulationSettings {
   /// Transfer: at most this many site-table (arm, site) pairs are tried with IK (after the
   /// cheap geometric and gravity filters).
   int transfer_site_tries = 120;
-  /// Two-arm carry (used when no single-arm transfer works): at most this many (left site,
-  /// right site) grasp pairs (0: no two-arm carry) that pass the cheap filters (Eq. 2 with both grasps alone at both
-  /// placements, fingers out of the supports) get IK at the start placement...
+  /// Two-arm press slide and carry (used when no single-arm transfer works): at most this many
+  /// (left site, right site) press pairs, and grasp pairs, that pass the cheap filters (Eq. 2
+  /// with the pair at both placements, fingers out of the supports; 0: neither) get IK at the
+  /// start placement...
   int dual_site_tries = 24;
   /// ...and at most this many of them are planned (contacts, carry) before giving up.
   int dual_options = 4;
-  /// Two-arm carry: the largest joint change (rad) of either arm between two consecutive
+  /// Two-arm carry and press slide: the largest joint change (rad) of either arm between two consecutive
   /// IK samples of the object path (1 cm / 1 degree of the object apart); larger = IK jump.
   double dual_max_joint_step_rad = 0.15;
   /// A slide the direct transfer cannot make is tried in legs of at most slide_leg_max_m and

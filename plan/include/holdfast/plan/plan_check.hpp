@@ -17,6 +17,7 @@
 #include "holdfast/model/robot_model.hpp"
 #include "holdfast/model/scene.hpp"
 #include "holdfast/plan/plan.hpp"
+#include "holdfast/plan/press_slide.hpp"
 
 namespace holdfast {
 
@@ -86,38 +87,17 @@ struct PlanCheckReport {
                                          const RobotModel& robot,
                                          const PlanCheckSettings& settings = {});
 
-/// A slide that one fingertip press cannot make as planned (quasi-static pushing; the planner's
-/// slide check is static, Eq. 2 under gravity at every 1 cm / 1 degree sample, so it does plan
-/// such slides; `holdfast plan` lists them and `holdfast verify` replays them). A press is a point
-/// contact: it applies no torque about its normal.
-///  - A turn: the supports' friction resists it and nothing balances it.
-///  - A drag off the line through the centre of mass. With the press at P, pushing down with F,
-///    and the weight W at G (horizontal projections), the supports' friction in a translation
-///    acts at the centre of pressure C = (W G + F P) / (W + F), on the line PG. A drag along d has
-///    a moment about C unless d lies along PG, so the object swings round towards trailing behind
-///    the press (a pull; by up to the angle between d and PG) or away from it (a push, unstable).
-///    The nearer P is to G, the smaller that moment: the list says where to look, the turn a
-///    simulation shows is `holdfast verify`'s (on the five example plans every press slide listed
-///    lost its object and every one left out held).
-/// Steps held by two presses (which can apply a couple) or by a grasp are not judged.
+/// A slide that one fingertip press cannot make as planned (press_slide.hpp: a press applies no
+/// torque, so it cannot turn the object nor drag it off the line through its centre of mass;
+/// `holdfast plan` lists them and `holdfast verify` replays them; on the example plans every
+/// press slide listed lost its object and every one left out held). Steps held by two presses
+/// (which can apply a couple) or by a grasp are not judged.
 struct RiskyPressSlide {
   int trajectory = 0;     ///< index into Plan::trajectories
   int step = 0;           ///< index into that trajectory's steps
   double turn_rad = 0.0;  ///< largest rotation of the object along the step from its first waypoint
-  /// Angle between the centre of mass's horizontal displacement (first to last waypoint) and the
-  /// horizontal direction from the centre of mass to the press point, at the first waypoint: 0
-  /// pulls straight through the centre of mass, pi pushes straight at it. NaN when the object
-  /// does not translate (less than PressSlideLimits::min_translation_m).
+  /// press_off_line_rad from the first waypoint to the last (NaN: no translation).
   double off_line_rad = std::numeric_limits<double>::quiet_NaN();
-};
-
-struct PressSlideLimits {
-  double max_turn_rad = 0.017453292519943295;  ///< 1 degree
-  /// Off the line by more than this: expect the object to turn by about as much. Default
-  /// `holdfast verify`'s motion rotation tolerance (2 degrees).
-  double max_off_line_rad = 0.03490658503988659;
-  /// A smaller displacement of the centre of mass is not a translation (m).
-  double min_translation_m = 1e-3;
 };
 
 /// Every transfer step held by exactly one press whose slide turns the object by more than
