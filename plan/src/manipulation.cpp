@@ -77,7 +77,8 @@ void validate(const ManipulationSettings& s) {
           s.grasp_clearance_m, ">= 0");
   require(s.transfer_options >= 1, "transfer_options", s.transfer_options, ">= 1");
   require(s.transfer_site_tries >= 0, "transfer_site_tries", s.transfer_site_tries, ">= 0");
-  require(s.dual_site_tries >= 0, "dual_site_tries", s.dual_site_tries, ">= 0 (0: no two-arm press slide or carry)");
+  require(s.dual_site_tries >= 0, "dual_site_tries", s.dual_site_tries,
+          ">= 0 (0: no two-arm press slide or carry)");
   require(s.overhang_tries >= 0, "overhang_tries", s.overhang_tries, ">= 0 (0: no rest placements for a lift)");
   require(s.slide_waypoints >= 0, "slide_waypoints", s.slide_waypoints, ">= 0 (0: slides in one leg)");
   require(positive(s.slide_leg_max_m), "slide_leg_max_m", s.slide_leg_max_m, "> 0");

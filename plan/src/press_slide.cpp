@@ -3,6 +3,7 @@
 #include "holdfast/plan/press_slide.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -55,9 +56,8 @@ struct AreaPoint {
 
 void add_triangle(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
                   double area_m2, double mu, std::vector<AreaPoint>& points) {
-  for (const Eigen::Vector2d& m : {0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a)}) {
-    points.push_back({m, area_m2 / 3.0, mu});
-  }
+  const std::array<Eigen::Vector2d, 3> midpoints{0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a)};
+  for (const Eigen::Vector2d& m : midpoints) points.push_back({m, area_m2 / 3.0, mu});
 }
 
 std::vector<AreaPoint> area_points(const std::vector<SupportRegion>& supports) {
@@ -98,7 +98,9 @@ double press_drag_load(const std::vector<SupportRegion>& supports, double weight
   if (!(area > 0.0)) return kInf;
   centroid /= area;
   Eigen::Matrix2d J = Eigen::Matrix2d::Zero();  // second moment of area about the centroid
-  for (const AreaPoint& p : points) J += p.area_m2 * (p.r - centroid) * (p.r - centroid).transpose();
+  for (const AreaPoint& p : points) {
+    J += p.area_m2 * (p.r - centroid) * (p.r - centroid).transpose();
+  }
   // The normal load and its centre (weight at the centre of mass, presses at their points).
   double load_N = weight_N;
   Eigen::Vector2d moment = weight_N * com_m;
@@ -113,13 +115,16 @@ double press_drag_load(const std::vector<SupportRegion>& supports, double weight
   Eigen::Vector2d friction_N = Eigen::Vector2d::Zero();
   double friction_Nm = 0.0;
   double slip_scale = twist.velocity_mps.norm();
-  for (const AreaPoint& p : points) slip_scale = std::max(slip_scale, std::abs(twist.omega_radps) * (p.r - twist.about_m).norm());
+  for (const AreaPoint& p : points) {
+    slip_scale = std::max(slip_scale, std::abs(twist.omega_radps) * (p.r - twist.about_m).norm());
+  }
   if (!(slip_scale > 0.0)) return 0.0;
   double friction_scale = 0.0;
   for (const AreaPoint& p : points) {
     const double pressure = std::max(0.0, load_N / area + (p.r - centroid).dot(slope));
     const Eigen::Vector2d d = p.r - twist.about_m;
-    const Eigen::Vector2d slip = twist.velocity_mps + twist.omega_radps * Eigen::Vector2d(-d.y(), d.x());
+    const Eigen::Vector2d slip =
+        twist.velocity_mps + twist.omega_radps * Eigen::Vector2d(-d.y(), d.x());
     if (slip.norm() <= 1e-9 * slip_scale) continue;  // the turning centre
     const Eigen::Vector2d f = -p.mu * pressure * p.area_m2 * slip.normalized();
     friction_N += f;
@@ -154,11 +159,19 @@ double press_drag_load(const std::vector<SupportRegion>& supports, double weight
   const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
   double x1 = hi - golden * (hi - lo), x2 = lo + golden * (hi - lo);
   double l1 = load(x1), l2 = load(x2);
-  for (int it = 0; it < 80; ++it) {
+  for (int it = 0; it < 80; ++it) {  // the bracket shrinks by 0.618 each time
     if (l1 < l2) {
-      hi = x2; x2 = x1; l2 = l1; x1 = hi - golden * (hi - lo); l1 = load(x1);
+      hi = x2;
+      x2 = x1;
+      l2 = l1;
+      x1 = hi - golden * (hi - lo);
+      l1 = load(x1);
     } else {
-      lo = x1; x1 = x2; l1 = l2; x2 = lo + golden * (hi - lo); l2 = load(x2);
+      lo = x1;
+      x1 = x2;
+      l1 = l2;
+      x2 = lo + golden * (hi - lo);
+      l2 = load(x2);
     }
   }
   return std::min(l1, l2);

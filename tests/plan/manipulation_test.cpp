@@ -857,6 +857,16 @@ double rotation_angle_between(const Pose& a, const Pose& b) {
   return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
 }
 
+// How far a step turns the object, first waypoint to last.
+double turn_of(const TrajectoryStep& step) {
+  return rotation_angle_between(step.points.front().T_world_object, step.points.back().T_world_object);
+}
+
+bool one_press_slide(const TrajectoryStep& step) {
+  return step.kind == StepKind::transfer && step.holding.size() == 1 &&
+         step.holding[0].kind == RobotContactKind::press;
+}
+
 // The presses' drag load of a planned slide (press_drag_load, press_slide.hpp) at each
 // waypoint towards the next: the horizontal supports the pose makes, the presses at their limit.
 double largest_drag_load(const SceneData& d, const TrajectoryStep& step) {
@@ -870,7 +880,9 @@ double largest_drag_load(const SceneData& d, const TrajectoryStep& step) {
       if ((A.linear() * face.normal).z() > -0.99) continue;
       SupportRegion r;
       r.mu = e.mu;
-      for (const Eigen::Vector2d& uv : e.region_face_m) r.corners_m.push_back((A * face.point_m(uv)).head<2>());
+      for (const Eigen::Vector2d& uv : e.region_face_m) {
+        r.corners_m.push_back((A * face.point_m(uv)).head<2>());
+      }
       supports.push_back(r);
     }
     std::vector<PressPush> pushes;
@@ -883,7 +895,8 @@ double largest_drag_load(const SceneData& d, const TrajectoryStep& step) {
     twist.velocity_mps = (B * com).head<2>() - twist.about_m;
     const Eigen::Matrix3d R = B.linear() * A.linear().transpose();
     twist.omega_radps = std::atan2(R(1, 0), R(0, 0));
-    largest = std::max(largest, press_drag_load(supports, d.scene->object.mass_kg() * 9.81, twist.about_m, pushes, twist));
+    const double weight_N = d.scene->object.mass_kg() * 9.81;
+    largest = std::max(largest, press_drag_load(supports, weight_N, twist.about_m, pushes, twist));
   }
   return largest;
 }
@@ -915,30 +928,24 @@ TEST(ManipulationTwoPress, ABoardTurnedOnTheTableIsSlidByBothPresses) {
     std::printf("  %d -> %d: slid by left press site %d and right press site %d, %zu waypoints\n", i, j,
                 two_press->holding[0].site, two_press->holding[1].site, two_press->points.size());
     EXPECT_EQ(recheck(d, from, to, r), "");
-    EXPECT_GT(rotation_angle_between(two_press->points.front().T_world_object, two_press->points.back().T_world_object), 0.2);
+    EXPECT_GT(turn_of(*two_press), 0.2);
     EXPECT_LE(largest_drag_load(d, *two_press), settings.max_press_drag_load + 0.02);
     // No one-press slide that turns the object.
     for (const TrajectoryStep& s : r.steps) {
-      if (s.kind != StepKind::transfer || s.holding.size() != 1 || s.holding[0].kind != RobotContactKind::press) continue;
-      EXPECT_LE(rotation_angle_between(s.points.front().T_world_object, s.points.back().T_world_object),
-                settings.one_press_slide.max_turn_rad + 1e-9);
+      if (one_press_slide(s)) EXPECT_LE(turn_of(s), settings.one_press_slide.max_turn_rad + 1e-9);
     }
     ManipulationSettings one_arm = settings;
     one_arm.dual_site_tries = 0;
     const ConfigChangeResult without = plan_configuration_change(context_of(d), from, to, one_arm);
     for (const TrajectoryStep& s : without.steps) {
-      if (s.kind == StepKind::transfer && s.holding.size() == 1 && s.holding[0].kind == RobotContactKind::press) {
-        EXPECT_LE(rotation_angle_between(s.points.front().T_world_object, s.points.back().T_world_object),
-                  settings.one_press_slide.max_turn_rad + 1e-9);
-      }
+      if (one_press_slide(s)) EXPECT_LE(turn_of(s), settings.one_press_slide.max_turn_rad + 1e-9);
     }
     one_arm.one_press_slide.max_turn_rad = kPi;
     one_arm.one_press_slide.max_off_line_rad = kPi;
     const ConfigChangeResult loose = plan_configuration_change(context_of(d), from, to, one_arm);
     ASSERT_EQ(std::string(to_string(loose.status)), "planned") << loose.message;
     EXPECT_TRUE(std::any_of(loose.steps.begin(), loose.steps.end(), [](const TrajectoryStep& s) {
-      return s.kind == StepKind::transfer && s.holding.size() == 1 && s.holding[0].kind == RobotContactKind::press &&
-             rotation_angle_between(s.points.front().T_world_object, s.points.back().T_world_object) > 0.2;
+      return one_press_slide(s) && turn_of(s) > 0.2;
     })) << "allowing every one-press slide did not give one";
     return;
   }

@@ -347,9 +347,9 @@ TEST(PlanTask, RectangleCutPlansAndEveryTrajectoryPassesTheIndependentCheck) {
 }
 
 // wave_cut: the board across the U's two wall tops (the support polygon spans the gap) is in
-// Q_s, and the cuts are made there.
-// wave_cut plans at the fine size (at medium, since one press may no longer slide the board
-// where it would turn it, every sequence needs a change that cannot be planned).
+// Q_s, and the cuts are made there. At the fine size: at medium, since one press no longer
+// slides the board where that would turn it, every sequence needs a change that cannot be
+// planned.
 TEST(PlanTask, TheWaveCutTaskPlansAndPassesTheIndependentCheck) {
   const PlanResult result = plan_and_check("wave_cut", SamplerResolution::fine);
   EXPECT_LT(result.plan.statistics.configuration_changes, result.plan.statistics.baseline_changes);
@@ -365,7 +365,8 @@ TEST(PlanTask, TheChairTaskPlansAndPassesTheIndependentCheck) {
 // Do `presses`, pushing together with their full forces, tip the object at T off the supports
 // its pose makes? Eq. 2 with those supports alone and the presses' pushes as the wrench (about
 // the object frame's origin; built here, apart from the planner's own check).
-bool presses_tip(const Scene& scene, const std::vector<RobotContact>& presses, const Pose& T_world_object) {
+bool presses_tip(const Scene& scene, const std::vector<RobotContact>& presses,
+                 const Pose& T_world_object) {
   ContactProfile supports;
   supports.environment = environment_contacts_at(scene.object, scene.environment, T_world_object);
   const Eigen::Vector3d g = scene.environment.gravity_world_m_s2();
@@ -403,9 +404,10 @@ TEST(PlanTask, APlannedPressPushingWithItsFullForceDoesNotTipTheObject) {
     for (std::size_t k = 0; k < trajectory.steps.size(); ++k) {
       const TrajectoryStep& step = trajectory.steps[k];
       const std::vector<RobotContact>& holding = step.holding;
-      const bool presses_only = !holding.empty() && std::all_of(holding.begin(), holding.end(), [](const RobotContact& c) {
-        return c.kind == RobotContactKind::press;
-      });
+      const bool presses_only =
+          !holding.empty() && std::all_of(holding.begin(), holding.end(), [](const RobotContact& c) {
+            return c.kind == RobotContactKind::press;
+          });
       if (step.kind == StepKind::transfer && presses_only) {
         for (std::size_t i = 0; i < step.points.size(); ++i) {
           EXPECT_FALSE(presses_tip(scene, holding, step.points[i].T_world_object))

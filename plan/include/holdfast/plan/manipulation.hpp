@@ -166,8 +166,9 @@ struct ManipulationSettings {
   int dual_site_tries = 24;
   /// ...and at most this many of them are planned (contacts, carry) before giving up.
   int dual_options = 4;
-  /// Two-arm carry and press slide: the largest joint change (rad) of either arm between two consecutive
-  /// IK samples of the object path (1 cm / 1 degree of the object apart); larger = IK jump.
+  /// Two-arm carry and press slide: the largest joint change (rad) of either arm between two
+  /// consecutive IK samples of the object path (1 cm / 1 degree of the object apart); larger =
+  /// IK jump.
   double dual_max_joint_step_rad = 0.15;
   /// A slide the direct transfer cannot make is tried in legs of at most slide_leg_max_m and
   /// slide_leg_max_rad (then one leg more), through rest placements on the way (the object alone
