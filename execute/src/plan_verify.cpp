@@ -670,6 +670,33 @@ struct Run {
     report.motions.push_back(std::move(v));
   }
 
+  // The force each robot contact of `cand` (the object at rest on its supports) pushes with in
+  // a motion step other than a transfer: a press (PressForce::robust) its share of h0, the
+  // most-interior distribution of Eq. 2 under gravity for these contacts (robust_contact_forces,
+  // as between operations: at its limit a press on an overhang tips an object a lighter push
+  // holds); a grasp, a press under the other press_force settings, or contacts that do not hold
+  // the object under gravity: force_fraction x the limit.
+  std::vector<double> step_contact_forces(Candidate cand) const {
+    std::vector<double> force_N;
+    bool press = false;
+    for (const RobotContact& c : cand.profile.robot) {
+      force_N.push_back(settings.pads.force_fraction * c.max_normal_force_N);
+      press |= c.kind == RobotContactKind::press;
+    }
+    if (!press || settings.pads.press_force != PressForce::robust) return force_N;
+    cand.profile.environment =
+        environment_contacts_at(scene.object, scene.environment, cand.T_world_object);
+    cand.profile.gravity_dir_object = cand.T_world_object.linear().transpose() *
+                                      scene.environment.gravity_world_m_s2().normalized();
+    const RobustContactForces h = robust_contact_forces(scene.object, scene.environment, cand,
+                                                        Operation{}, 1.0, scene.settings.stability);
+    if (!h.gravity_held) return force_N;
+    for (std::size_t c = 0; c < force_N.size(); ++c) {
+      if (cand.profile.robot[c].kind == RobotContactKind::press) force_N[c] = h.gravity_only_N[c];
+    }
+    return force_N;
+  }
+
   // One motion step with the robot contacts `before` (and `after` at its end).
   void verify_step(int trajectory, int step_index, const TrajectoryStep& step,
                    const std::vector<RobotContact>& before, const std::vector<RobotContact>& after) {
@@ -745,10 +772,11 @@ struct Run {
       }
       if (closing != nullptr) all.push_back(*closing);
       cand.profile.robot = all;
+      const std::vector<double> force_N = step_contact_forces(cand);
       std::vector<std::function<double(double)>> forces(all.size());
       const double t_close = duration - change;
       for (std::size_t c = 0; c < all.size(); ++c) {
-        const double F = settings.pads.force_fraction * all[c].max_normal_force_N;
+        const double F = force_N[c];
         const bool is_closing = closing != nullptr && c + 1 == all.size();
         const bool is_opening = opening != nullptr && all[c].arm == step.arm;
         if (is_closing) {
@@ -759,6 +787,8 @@ struct Run {
           forces[c] = [F, settle, change](double time) {
             return F * (1.0 - std::clamp((time - settle) / change, 0.0, 1.0));
           };
+        } else if (all[c].kind == RobotContactKind::press) {
+          forces[c] = [F](double) { return F; };
         }
       }
       physics = physics_scene_from_candidate(scene.object, scene.environment, cand, settings.pads, forces);
@@ -767,7 +797,7 @@ struct Run {
       const ResolvedContact rc = resolve_contact(physics);
       std::size_t pad = 0;
       for (std::size_t c = 0; c < all.size(); ++c) {
-        const double F = settings.pads.force_fraction * all[c].max_normal_force_N;
+        const double F = force_N[c];
         const bool is_closing = closing != nullptr && c + 1 == all.size();
         const bool is_opening = opening != nullptr && all[c].arm == step.arm;
         for (const PadFootprint& foot : pad_footprints(all[c], settings.pads.pad_face_m)) {

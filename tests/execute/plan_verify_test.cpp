@@ -358,8 +358,9 @@ TEST(PlanVerify, ReleaseTransitAndGraspStepsLeaveTheRestingBoardInPlace) {
 // of a slide): a press step makes the contact the next step holds with that arm, and only the
 // last one the target's. Here the right fingertip first presses 0.30 m inside the table's edge
 // (the next step holds it), is released, and then presses the target's site on the overhang,
-// 0.08 m beyond the edge, where its full 20 N tips the board (stool plan, 2026-12-24: three
-// press steps drifted 13-20 mm while the target's site was simulated in place of the slide's).
+// 0.08 m beyond the edge, where its full 20 N (PressForce::limit) tips the board (stool plan,
+// 2026-12-24: three press steps drifted 13-20 mm while the target's site was simulated in place
+// of the slide's); by default (h0) that press holds it.
 TEST(PlanVerify, APressStepMakesTheContactTheNextStepHolds) {
   OverhangPlan c;
   const auto press_at = [&](double x_m) {
@@ -385,7 +386,9 @@ TEST(PlanVerify, APressStepMakesTheContactTheNextStepHolds) {
                                        step_of(StepKind::press, Arm::right, T, T, 0.3)};
   steps[1].holding = {inside};
   c.add_change({beyond}, std::move(steps));
-  const PlanVerifyReport r = verify_plan(c.plan, c.scene, c.robot);
+  PlanVerifySettings at_limit;  // every press pushes with its limit (not h0) in every step
+  at_limit.pads.press_force = PressForce::limit;
+  const PlanVerifyReport r = verify_plan(c.plan, c.scene, c.robot, at_limit);
   ASSERT_EQ(r.motions.size(), 5u);
   for (std::size_t k = 0; k < 4; ++k) {
     EXPECT_TRUE(r.motions[k].stable) << k << " " << to_string(r.motions[k].kind) << ": "
@@ -394,6 +397,14 @@ TEST(PlanVerify, APressStepMakesTheContactTheNextStepHolds) {
   }
   EXPECT_FALSE(r.motions[4].stable);  // the target's press, beyond the edge, tips the board
   EXPECT_GT(r.motions[4].rotation_rad, 2.0 * M_PI / 180.0);
+  // By default a press on a resting object pushes with h0 of the step's contacts (the
+  // most-interior distribution under gravity): the same press beyond the edge holds the board.
+  const PlanVerifyReport robust = verify_plan(c.plan, c.scene, c.robot);
+  ASSERT_EQ(robust.motions.size(), 5u);
+  for (const MotionVerdict& m : robust.motions) {
+    EXPECT_TRUE(m.stable) << to_string(m.kind) << ": " << m.message;
+    EXPECT_LT(m.drift_m, 5e-4) << to_string(m.kind);
+  }
 }
 
 TEST(PlanVerify, SamplesCarryTheConfigurationOperationAndVerdict) {

@@ -20,7 +20,10 @@
 // PressForce::planned is treated as the limit here. Grasps during operations likewise push
 // with the same distributions' net grasp force from a gripper body on an impedance
 // (pads.grasp_force = GraspForce::robust, candidate_check.hpp; GraspForce::held: the pads fixed
-// laterally, as in motions). Motions keep the limit; the arms' joints
+// laterally, as in motions). Motions keep the limit, except presses in the steps that leave the
+// object on its supports (transit, grasp, press, release), which push with h0 of the step's
+// contacts under PressForce::robust (at its limit a press on an overhang tips an object that a
+// lighter push holds); a slide's presses drag at their limit. The arms' joints
 // reported in ExecutionSample are the PLANNED ones (configuration joints during operations, the
 // trajectory interpolated during motions).
 //
@@ -36,9 +39,10 @@
 // through the steps: grasp/press add the arm's contact of the target configuration, release
 // removes it):
 //  - transit / grasp / press / release: the object at the step's first planned pose on the
-//    environment supports with the contacts it has; a closing contact (grasp, press) ramps its
-//    force from 0 over the last contact_change_s of the step, an opening one (release) ramps to
-//    0 and its pads back off over the first contact_change_s. The moving arm does not touch the
+//    environment supports with the contacts it has (a press pushing with h0 of them, above); a
+//    closing contact (grasp, press) ramps its force from 0 over the last contact_change_s of
+//    the step, an opening one (release) ramps to 0 and its pads back off over the first
+//    contact_change_s. The moving arm does not touch the
 //    object otherwise (collision-free by the motion planner). Drift from the pose after a settle
 //    of motion_settle_s (held before the step starts).
 //  - transfer: simulated in the CARRYING GRIPPER's frame C (T_world_C(t) = T_world_object(t)
