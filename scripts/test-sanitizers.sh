@@ -15,7 +15,12 @@
 #    (nvector_SimTK.h: !treatAsConst) in this build only; the Release suite runs it.
 #  * PlanTask.StoolPlansAtTheFineSize... excluded: a whole fine-size plan of the stool (about
 #    45 s in Release, some 25 min under the sanitizers); the Release suite runs it, and the
-#    rectangle_cut plan covers the same code under the sanitizers.
+#    rectangle_cut plan covers the same code under the sanitizers. The same for
+#    PlanTask.TheWaveCutTask... (fine size, 13 s in Release; over its 600 s test timeout under
+#    the sanitizers) and dds.serve_real_... / dds.fastdds_interop_real_serve (the real planner
+#    on tests/data/dds/stool_on_stand.yaml: 94 s in Release since one press no longer slides a
+#    board it would turn; the client gives up after 300 s under the sanitizers); their fake
+#    modes run here.
 #  * one test excluded: package.consumer_builds_against_installed_holdfast installs the
 #    (ASan-instrumented) static libraries and builds a consumer without the sanitizer runtime,
 #    which cannot link; it tests the installed package, not code, and runs in the Release suite.
@@ -41,7 +46,7 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 cd "$build"
 status=0
 ctest --output-on-failure -j"$jobs" --timeout 1800 \
-  -E '^(package\.consumer_builds_against_installed_holdfast|Simulation\.CvodeAgreesWithSimbodyCPodes|PlanTask\.StoolPlansAtTheFineSizeAndEveryTrajectoryPassesTheIndependentCheck)$' \
+  -E '^(package\.consumer_builds_against_installed_holdfast|Simulation\.CvodeAgreesWithSimbodyCPodes|PlanTask\.StoolPlansAtTheFineSizeAndEveryTrajectoryPassesTheIndependentCheck|PlanTask\.TheWaveCutTaskPlansAndPassesTheIndependentCheck|dds\.serve_real_bad_requests_late_joiner_restart|dds\.fastdds_interop_real_serve)$' \
   || status=$?
 end=$(date +%s)
 echo "test-sanitizers: build $((built - start)) s, tests $((end - built)) s, total $((end - start)) s, ctest exit $status"
