@@ -5,7 +5,8 @@
 // run the paper's baseline on the same columns. Times are medians over --repeat runs; solve
 // counts are deterministic. Motion planning (lines 5-9) is not part of these figures. The
 // stability checks use the paper's corner friction model unless --friction-model names another
-// (the scenes' own friction_model setting is not used).
+// (the scenes' own friction_model setting is not used), and the paper's verdict, margin >= 1 (not
+// the scenes' stability.required_margin).
 
 #include <algorithm>
 #include <cmath>
@@ -191,6 +192,7 @@ Row run_row(const Scene& scene, const RobotModel& robot, const std::string& task
     StableSequenceSettings settings;
     settings.stability = scene.settings.stability;
     settings.stability.friction_model = friction_model;
+    settings.stability.required_margin = 1.0;  // the paper's verdict, as the tables count it
     settings.find_stable.method = method;
     settings.find_stable.seed = seed;
     settings.measure_fewest_solves = method == FindStableMethod::containment;

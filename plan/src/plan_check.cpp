@@ -281,6 +281,11 @@ class Checker {
     if (!same)
       issue(where, "planned margin " + fmt(planned) + ", re-solved " + fmt(m) + " (" +
                        op.label + ")");
+    // The column's verdict: Eq. 2 under the wrench scaled by the required margin.
+    const double required = plan_.settings.required_margin;
+    if (!(m >= required * (1.0 - settings_.margin_tolerance)))
+      issue(where, "margin " + fmt(m) + " is below the required " + fmt(required) + " (" +
+                       op.label + ")");
   }
 
   // ---- configurations ----

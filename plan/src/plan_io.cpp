@@ -157,6 +157,7 @@ ojson plan_json(const Plan& plan) {
                            {"seed", plan.settings.seed}};
   if (!plan.settings.friction_model.empty())  // empty: not recorded (a plan read from before it)
     root["settings"]["friction_model"] = plan.settings.friction_model;
+  root["settings"]["required_margin"] = plan.settings.required_margin;
   root["complete"] = plan.complete;
   root["incomplete_reason"] = plan.incomplete_reason;
   ojson ops = ojson::array();
@@ -666,7 +667,8 @@ Plan parse_plan(const std::string& json_text, const std::string& file_name_for_m
   plan.scene_name = r.text(r.field(root, "", "scene_name"), "scene_name");
   {
     const json& s = r.object(r.field(root, "", "settings"), "settings",
-                             {"strategy", "resolution", "target_count", "seed", "friction_model"});
+                             {"strategy", "resolution", "target_count", "seed", "friction_model",
+                              "required_margin"});
     const json& strategy = r.field(s, "settings", "strategy");
     plan.settings.strategy = r.text(strategy, "settings.strategy");
     if (plan.settings.strategy != "containment" && plan.settings.strategy != "naive")
@@ -686,6 +688,11 @@ Plan parse_plan(const std::string& json_text, const std::string& file_name_for_m
         r.fail("settings.friction_model",
                "expected \"corners\", \"patch\", \"twist\" or \"pressure\", got " +
                    Reader::show(*it));
+    }
+    if (const auto it = s.find("required_margin"); it != s.end()) {  // optional: newer plans
+      plan.settings.required_margin = r.number(*it, "settings.required_margin");
+      if (!(plan.settings.required_margin >= 1.0))
+        r.fail("settings.required_margin", "must be >= 1, got " + Reader::show(*it));
     }
   }
   plan.complete = r.boolean(r.field(root, "", "complete"), "complete");

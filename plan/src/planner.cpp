@@ -309,6 +309,7 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
   plan.settings.target_count = sampler.target_count;
   plan.settings.seed = sampler.seed;
   plan.settings.friction_model = std::string(to_string(scene.settings.stability.friction_model));
+  plan.settings.required_margin = scene.settings.stability.required_margin;
 
   const Candidate q0 = initial_configuration(scene, robot);
   plan.configurations.push_back(PlannedConfiguration{-1, q0});
@@ -395,7 +396,9 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
     const std::string& label = scene.task.operations[static_cast<std::size_t>(k)].label;
     std::string margin_text = std::isfinite(out.best_margin)
                                   ? "the best stability margin of an accessible candidate is " +
-                                        number_text(out.best_margin) + " (1 is needed)"
+                                        number_text(out.best_margin) + " (" +
+                                        number_text(scene.settings.stability.required_margin) +
+                                        " is needed, settings.stability.required_margin)"
                                   : std::string("no accessible candidate holds it at any scale");
     return finish(PlanStatus::operation_impossible,
                   "operation " + std::to_string(k + 1) + " of " + std::to_string(stats.operations) +

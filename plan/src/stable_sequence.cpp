@@ -1,6 +1,7 @@
 #include "holdfast/plan/stable_sequence.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -55,6 +56,18 @@ double best_margin(const std::vector<Candidate>& candidates, const std::vector<N
   return best;
 }
 
+std::vector<Operation> scaled_operations(std::vector<Operation> operations, double scale) {
+  if (!(scale >= 1.0) || !std::isfinite(scale)) {
+    throw std::invalid_argument("plan_stable_sequence: stability.required_margin is " +
+                                std::to_string(scale) + ", must be finite and >= 1");
+  }
+  for (Operation& o : operations) {
+    o.wrench_tool.force_N *= scale;
+    o.wrench_tool.torque_Nm *= scale;
+  }
+  return operations;
+}
+
 }  // namespace
 
 StableSequence plan_stable_sequence(const std::vector<Candidate>& candidates,
@@ -86,11 +99,13 @@ StableSequence plan_stable_sequence(const std::vector<Candidate>& candidates,
     stats.containment_graph_s = seconds_since(graph_start);
   }
 
-  // BuildOperationGraph lines 2-3: one column of stable, accessible candidates per operation.
+  // BuildOperationGraph lines 2-3: one column of stable, accessible candidates per operation;
+  // stable with the required margin = stable under the wrenches scaled by it.
   const ObjectMass mass{object.mass_kg(), object.com_object_m(), gravity_mps2};
+  const std::vector<Operation> required =
+      scaled_operations(task.operations, settings.stability.required_margin);
   const auto make_verdict = [&]() {
-    return make_stability_verdict(candidates, object.faces(), mass, task.operations,
-                                  settings.stability);
+    return make_stability_verdict(candidates, object.faces(), mass, required, settings.stability);
   };
   const auto columns_start = std::chrono::steady_clock::now();
   const std::vector<StableSet> columns =

@@ -447,5 +447,17 @@ TEST(SceneLoaderFrictionModel, UnknownValueRejected) {
                "settings.stability.friction_model", "a list", 23);
 }
 
+// The planner's safety factor on the operations (settings.stability.required_margin).
+TEST(SceneLoaderRequiredMargin, DefaultOneAndValuesFromOneUp) {
+  EXPECT_EQ(parse(kBase).settings.stability.required_margin, 1.0);
+  EXPECT_EQ(parse(std::string(kBase) + "settings: {stability: {required_margin: 1.25}}\n")
+                .settings.stability.required_margin,
+            1.25);
+  expect_error(std::string(kBase) + "settings: {stability: {required_margin: 0.9}}\n",
+               "settings.stability.required_margin", "0.9", 23);
+  expect_error(std::string(kBase) + "settings: {stability: {required_margin: big}}\n",
+               "settings.stability.required_margin", "'big'", 23);
+}
+
 }  // namespace
 }  // namespace holdfast

@@ -94,6 +94,12 @@ std::unique_ptr<World> build_world() {
   board.name = "board";
   board.shape = BoxShape{Eigen::Vector3d(0.16, 0.12, 0.01)};
   scene.object = ObjectModel::from_mass("board", {board}, 0.03, scene.object.material());
+  // Light work for the light board, so that a grasp holds every operation (a planned
+  // configuration's margins are >= settings.stability.required_margin, checked).
+  for (Operation& op : scene.task.operations) {
+    op.wrench_tool.force_N *= 0.05;
+    op.wrench_tool.torque_Nm *= 0.05;
+  }
   auto w = std::make_unique<World>(std::move(scene));
   w->robot = load_urdf_file(w->scene.urdf_path.string());
 
@@ -309,6 +315,22 @@ TEST_F(PlanCheck, CatchesAWrongMargin) {
   EXPECT_NE(r.issues[0].what.find("planned margin"), std::string::npos) << r.issues[0].what;
 }
 
+// settings.required_margin: every re-solved margin must reach it (the columns' verdict).
+TEST_F(PlanCheck, CatchesAMarginBelowTheRequiredOne) {
+  Plan plan = world_->plan;
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const PlanSegment& s : plan.segments)
+    for (double m : s.margins) lowest = std::min(lowest, m);
+  ASSERT_TRUE(std::isfinite(lowest));
+  plan.settings.required_margin = std::max(1.0, lowest * 0.99);
+  EXPECT_TRUE(check(plan).ok());
+  plan.settings.required_margin = lowest * 1.01;
+  const PlanCheckReport r = check(plan);
+  ASSERT_FALSE(r.issues.empty());
+  for (const PlanIssue& i : r.issues)
+    EXPECT_NE(i.what.find("below the required"), std::string::npos) << i.where << ": " << i.what;
+}
+
 // The margins are re-solved with the scene's own stability settings, as the planner solved
 // them: a scene with a 4-edge pyramid and the pressure friction model gets its plan's margins
 // back, and the same plan checked against the default settings does not (before, the re-check
@@ -390,10 +412,12 @@ TEST_F(PlanCheck, StructuralPairsAgreeWithThePlannersCollisionRule) {
 // stool_on_stand.yaml: presses, grasps, slides), and, once it plans (issue 6), the paper's first
 // task (skipped until then, saying why).
 void expect_planned_plan_passes(const std::string& scene_name, std::size_t candidates,
-                                std::optional<FrictionModel> model = std::nullopt) {
+                                std::optional<FrictionModel> model = std::nullopt,
+                                double required_margin = 1.0) {
   Scene scene =
       load_scene(std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/" + scene_name + ".yaml");
   if (model) scene.settings.stability.friction_model = *model;
+  scene.settings.stability.required_margin = required_margin;
   const RobotModel robot = load_urdf_file(scene.urdf_path.string());
   PlannerOptions options;
   options.seed = 1;
@@ -403,6 +427,7 @@ void expect_planned_plan_passes(const std::string& scene_name, std::size_t candi
   ASSERT_TRUE(result.ok()) << to_string(result.status) << ": " << result.message;
   ASSERT_GE(result.plan.trajectories.size(), 1u);
   const Plan plan = parse_plan(plan_to_json(result.plan), "planned.json");
+  EXPECT_EQ(plan.settings.required_margin, required_margin);
   const PlanCheckReport r = check_plan(plan, scene, robot);
   std::string all;
   for (const PlanIssue& i : r.issues) all += i.where + ": " + i.what + "\n";
@@ -428,6 +453,12 @@ TEST(PlanCheckPlanner, APlannedStoolOnAStandPassesUnderThePapersCornerModel) {
 
 TEST(PlanCheckPlanner, APlannedRectangleCutPasses) {
   expect_planned_plan_passes("rectangle_cut", 1172);  // the fine size (Table I)
+}
+
+// With a safety factor (settings.stability.required_margin) every segment's re-solved margin
+// reaches it: check_plan reports any that does not.
+TEST(PlanCheckPlanner, APlannedRectangleCutWithARequiredMarginPasses) {
+  expect_planned_plan_passes("rectangle_cut", 1172, std::nullopt, 1.1);
 }
 
 TEST_F(PlanCheck, RejectsBadSettings) {

@@ -115,6 +115,7 @@ class RandomPlan {
     plan.settings.target_count = 1172;
     plan.settings.seed = 18446744073709551615ull;  // largest uint64: must survive
     plan.settings.friction_model = "twist";
+    plan.settings.required_margin = 1.2;
     const int n_ops = 7;
     const char* kinds[] = {"drill", "cut", "insert", "custom"};
     for (int i = 0; i < n_ops; ++i) {
@@ -223,6 +224,7 @@ void expect_same_plan(const Plan& a, const Plan& b) {
   EXPECT_EQ(a.settings.target_count, b.settings.target_count);
   EXPECT_EQ(a.settings.seed, b.settings.seed);
   EXPECT_EQ(a.settings.friction_model, b.settings.friction_model);
+  EXPECT_EQ(a.settings.required_margin, b.settings.required_margin);
   EXPECT_EQ(a.complete, b.complete);
   EXPECT_EQ(a.incomplete_reason, b.incomplete_reason);
   ASSERT_EQ(a.operations.size(), b.operations.size());
@@ -510,6 +512,9 @@ TEST(PlanIo, RejectsWrongTypesAndNonFiniteNumbersNamingThePath) {
   doc["settings"]["friction_model"] = 3;
   expect_error(doc, "settings.friction_model", "string");
   doc = good_doc();
+  doc["settings"]["required_margin"] = 0.5;
+  expect_error(doc, "settings.required_margin", ">= 1");
+  doc = good_doc();
   doc["segments"][0]["margins"][0] = "infinite";
   expect_error(doc, "segments[0].margins[0]", "\"infinite\"");
 }
@@ -525,6 +530,14 @@ TEST(PlanIo, TheFrictionModelIsOptional) {
   const json again = json::parse(plan_to_json(old));
   EXPECT_FALSE(again["settings"].contains("friction_model"));
   EXPECT_EQ(parse_plan(again.dump(), "again.json").settings.friction_model, "");
+}
+
+// settings.required_margin is optional too: plans written before it planned at margin 1.
+TEST(PlanIo, TheRequiredMarginIsOptional) {
+  json doc = good_doc();
+  ASSERT_EQ(doc["settings"]["required_margin"], 1.2);
+  doc["settings"].erase("required_margin");
+  EXPECT_EQ(parse_plan(doc.dump(), "old.json").settings.required_margin, 1.0);
 }
 
 TEST(PlanIo, RejectsUnknownAndMissingKeys) {

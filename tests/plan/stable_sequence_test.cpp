@@ -1,5 +1,6 @@
 #include "holdfast/plan/stable_sequence.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -114,6 +115,47 @@ TEST(StableSequence, ProposedIsNeverWorseThanTheBaseline) {
     next = segment.last_operation + 1;
   }
   EXPECT_EQ(next, 28);
+}
+
+// StabilitySettings::required_margin: a column holds exactly the candidates of the margin-1
+// column whose Eq. 2 margin for its operation reaches the required one.
+TEST(StableSequence, ARequiredMarginKeepsOnlyTheCandidatesWithThatMargin) {
+  const BoardProblem p = make_problem();
+  const StableSequenceSettings plain = settings_for(FindStableMethod::containment);
+  StableSequenceSettings safe = plain;
+  safe.stability.required_margin = 1.5;
+  const StableSequence one =
+      plan_stable_sequence(p.board.candidates, p.access, p.q0, p.object, p.task, 9.81, plain);
+  const StableSequence strict =
+      plan_stable_sequence(p.board.candidates, p.access, p.q0, p.object, p.task, 9.81, safe);
+  int dropped = 0;
+  for (int k = 0; k < one.graph.operations(); ++k) {
+    const std::vector<int>& strict_column = strict.graph.column(k);
+    for (int c : one.graph.column(k)) {
+      const StabilityProblem problem = build_stability_problem(
+          p.board.candidates[static_cast<std::size_t>(c)].profile, p.object, 9.81,
+          p.task.operations[static_cast<std::size_t>(k)]);
+      const double margin =
+          check_stability(problem, plain.stability, StabilityQuery{false, true}).margin;
+      const bool kept = std::binary_search(strict_column.begin(), strict_column.end(), c);
+      if (std::abs(margin - 1.5) > 1e-6) {
+        EXPECT_EQ(kept, margin > 1.5) << "operation " << k << " candidate " << c << " margin "
+                                      << margin;
+      }
+      dropped += kept ? 0 : 1;
+    }
+    for (int c : strict_column) {  // nothing the margin-1 column lacks
+      EXPECT_TRUE(std::binary_search(one.graph.column(k).begin(), one.graph.column(k).end(), c));
+    }
+  }
+  EXPECT_GT(dropped, 0);  // the requirement bites on this board
+  ASSERT_TRUE(strict.proposed.found());
+  EXPECT_GE(strict.proposed.total_weight, one.proposed.total_weight);
+
+  safe.stability.required_margin = 0.9;
+  EXPECT_THROW((void)plan_stable_sequence(p.board.candidates, p.access, p.q0, p.object, p.task,
+                                          9.81, safe),
+               std::invalid_argument);
 }
 
 TEST(StableSequence, ImpossibleOperationIsReportedWithItsBestMargin) {

@@ -55,6 +55,13 @@ struct StabilitySettings {
   /// paper's (`holdfast bench` reproduces Tables I-III with it). Problems without patches
   /// (points given one by one, `holdfast check-stability`) are the same under every model.
   FrictionModel friction_model = FrictionModel::pressure;
+  /// The margin the planner asks of a configuration for each operation it covers (the columns
+  /// of the operation graph, plan_stable_sequence: Alg. 1's search and the baseline alike): Eq. 2
+  /// must hold with the operation's wrench scaled by it. 1 is the paper's verdict. Above 1 it is
+  /// a safety factor for what the QP does not model: near margin 1 the simulated verdicts of
+  /// holdfast verify and the QP's part (issue 10). check_stability ignores it (it reports the
+  /// margin of the wrench as given). Finite, >= 1.
+  double required_margin = 1.0;
 };
 
 /// How densely candidate configurations Q_s are sampled (Alg. 1, line 1).

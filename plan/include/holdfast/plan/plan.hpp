@@ -117,6 +117,9 @@ struct PlanSettingsSummary {
   /// The stability checks' friction model (settings.stability.friction_model: the margins are
   /// this model's); empty in a plan file written before the field.
   std::string friction_model;
+  /// The margin every segment's configuration was required to have for its operations
+  /// (settings.stability.required_margin); 1 in a plan file written before the field.
+  double required_margin = 1.0;
 };
 
 struct Plan {

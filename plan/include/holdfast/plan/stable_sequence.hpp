@@ -53,7 +53,9 @@ struct StableSequence {
 };
 
 /// Builds the operation graph of `task` over `candidates` (with their per-operation access
-/// masks; empty = all accessible) and searches it from q0. When an operation has no stable,
+/// masks; empty = all accessible) and searches it from q0. A column holds the candidates whose
+/// margin for its operation is at least settings.stability.required_margin (Eq. 2 under the
+/// wrench scaled by it; std::invalid_argument when it is not finite and >= 1). When an operation has no stable,
 /// accessible candidate, the results say which (impossible_operation) and carry the best margin
 /// any accessible candidate has for it (-inf when none is accessible). The object's faces and mass come from
 /// `object`; gravity's magnitude from `gravity_mps2`. Deterministic for the settings' seed.
