@@ -1,7 +1,7 @@
 // `holdfast plan SCENE.yaml [-o plan.json] [--strategy containment|naive]
 //  [--resolution coarse|medium|fine] [--candidates N] [--seed S] [--threads N]
 //  [--time-budget S] [--stage-budget sample=S,graph=S,motion=S] [--motion-budget S]
-//  [--stats FILE] [--render-dir DIR | --no-render] [--publish ...]`: the whole planner (Alg. 1,
+//  [--stats FILE] [--explain] [--render-dir DIR | --no-render] [--publish ...]`: the whole planner (Alg. 1,
 //  plan_task in planner.hpp) on one scene.
 //
 // Progress per stage goes to stderr (a line per stage change, at most two a second within a
@@ -9,12 +9,14 @@
 // -o; 1 an impossible operation, no feasible sequence or a budget ran out: the message on
 // stderr, the incomplete plan written to <stem of -o>.incomplete.json (the -o file is never
 // touched); 2 bad input. plan.json holds no wall-clock figures (it is byte-identical for the
-// same scene, settings and seed); --stats writes them. After a successful plan its pictures and
+// same scene, settings and seed); --stats writes them (with every removed link: its candidates,
+// status, message and time); --explain prints why each removed link failed. After a successful plan its pictures and
 // 3-D viewer (holdfast render, view/render.hpp) go to <stem of -o>-render/ beside it, or to
 // --render-dir; a rendering problem is reported and does not change the exit code. --publish
 // then publishes the plan on DDS (publish.hpp) and waits, bounded, for subscribers to
 // acknowledge it; exit 1 when they did not.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +27,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -126,6 +129,38 @@ std::string describe_sequence(const Scene& scene, const Plan& plan) {
   return text.str();
 }
 
+// "; 33 no_transfer_grasp, 22 ik_failed" (statuses in the order first met), or "".
+std::string removal_tally(const std::vector<RemovedLink>& removed) {
+  std::vector<std::pair<ConfigChangeStatus, int>> counts;
+  for (const RemovedLink& link : removed) {
+    auto it = std::find_if(counts.begin(), counts.end(),
+                           [&](const auto& c) { return c.first == link.status; });
+    if (it == counts.end()) it = counts.insert(counts.end(), {link.status, 0});
+    ++it->second;
+  }
+  std::string text;
+  for (const auto& [status, n] : counts)
+    text += (text.empty() ? "; " : ", ") + std::to_string(n) + " " + to_string(status);
+  return text;
+}
+
+// `holdfast plan --explain`: why each removed link could not be planned.
+void print_removed_links(const std::vector<RemovedLink>& removed, std::ostream& os) {
+  const auto name = [](int candidate) {
+    return candidate < 0 ? std::string("q0") : "candidate " + std::to_string(candidate);
+  };
+  os << "removed links (Alg. 1 lines 7-9), in the order removed:\n";
+  char time[32];
+  for (std::size_t i = 0; i < removed.size(); ++i) {
+    const RemovedLink& link = removed[i];
+    std::snprintf(time, sizeof(time), "%.2f s", link.planning_s);
+    os << "  " << i + 1 << ". " << name(link.from_candidate) << " -> " << name(link.to_candidate)
+       << ": " << to_string(link.status)
+       << (link.placement_pair ? " (every link between the two placements removed)" : "")
+       << ", " << time << ": " << link.message << "\n";
+  }
+}
+
 void print_summary(const Scene& scene, const PlanResult& result, std::ostream& os) {
   const Plan& plan = result.plan;
   const PlanStatistics& s = plan.statistics;
@@ -143,7 +178,8 @@ void print_summary(const Scene& scene, const PlanResult& result, std::ostream& o
   os << "configuration changes: " << s.configuration_changes << " proposed, baseline "
      << (s.baseline_changes >= 0 ? std::to_string(s.baseline_changes) : std::string("n/a"))
      << "\n";
-  os << "removed links: " << s.removed_links << " (" << s.searches << " searches)\n";
+  os << "removed links: " << s.removed_links << " (" << s.searches << " searches"
+     << removal_tally(result.removed_links) << ")\n";
   os << "motions: " << s.motions << "\n";
   std::snprintf(line, sizeof(line), "trajectory duration: %.2f s\n", s.trajectory_duration_s);
   os << line;
@@ -193,6 +229,19 @@ void render_next_to(const Plan& plan, const Scene& scene, const RobotModel& robo
   }
 }
 
+nlohmann::json removed_json(const std::vector<RemovedLink>& removed) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const RemovedLink& link : removed) {
+    out.push_back({{"from_candidate", link.from_candidate},
+                   {"to_candidate", link.to_candidate},
+                   {"status", to_string(link.status)},
+                   {"placement_pair", link.placement_pair},
+                   {"planning_s", link.planning_s},
+                   {"message", link.message}});
+  }
+  return out;
+}
+
 nlohmann::json stats_json(const PlanResult& result, const std::string& plan_path) {
   const PlanStatistics& s = result.plan.statistics;
   nlohmann::json stages = nlohmann::json::object();
@@ -209,6 +258,7 @@ nlohmann::json stats_json(const PlanResult& result, const std::string& plan_path
           {"configuration_changes", s.configuration_changes},
           {"baseline_changes", s.baseline_changes},
           {"removed_links", s.removed_links},
+          {"removed", removed_json(result.removed_links)},
           {"searches", s.searches},
           {"motions", s.motions},
           {"stability_solves", s.stability_solves},
@@ -232,6 +282,7 @@ Command register_plan(CLI::App& app) {
     std::string stats;
     std::string render_dir;
     bool no_render = false;
+    bool explain = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -261,6 +312,9 @@ Command register_plan(CLI::App& app) {
                   "Folder for the plan's pictures and viewer.html (default: <stem of -o>-render "
                   "beside the plan; created if missing)");
   sub->add_flag("--no-render", opt->no_render, "Do not write pictures and viewer.html");
+  sub->add_flag("--explain", opt->explain,
+                "Also print why each removed link (a configuration change that could not be "
+                "planned) failed");
   auto publish = std::make_shared<PublishOptions>();
   add_publish_options(*sub, *publish);
 
@@ -352,6 +406,8 @@ Command register_plan(CLI::App& app) {
               write_file_atomically(opt->stats, stats_json(result, written).dump(1) + "\n");
             }
             print_summary(scene, result, std::cout);
+            if (opt->explain && !result.removed_links.empty())
+              print_removed_links(result.removed_links, std::cout);
             if (result.ok()) {
               std::cout << "plan written to " << written << "\n";
               if (!opt->no_render) render_next_to(result.plan, scene, robot, output, opt->render_dir);

@@ -645,7 +645,11 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
     // Lines 7-9: remove the links that could not be planned and search again; a
     // placement-level failure removes every link between its two placements.
     for (const auto& change : new_failures) {
-      if (placement_level(memo.at(change).result)) {
+      const ConfigChangeResult& failure = memo.at(change).result;
+      out.removed_links.push_back(RemovedLink{change.first, change.second, failure.status,
+                                              placement_level(failure), failure.message,
+                                              failure.planning_s});
+      if (placement_level(failure)) {
         const std::pair<int, int> places = places_of(change);
         if (places.first != places.second &&
             std::find(search_options.forbidden_placements.begin(),

@@ -48,8 +48,12 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
   const fs::path plan = dir / "walled.json";
   const fs::path stats = dir / "stats.json";
   const ProgramRun r = run_holdfast("plan " + kWalled + " --resolution medium -o '" +
-                                    plan.string() + "' --stats '" + stats.string() + "'");
+                                    plan.string() + "' --stats '" + stats.string() + "' --explain");
   ASSERT_EQ(r.exit_code, 0) << r.all;
+  // --explain: a line per removed link, after the summary's tally by status.
+  EXPECT_TRUE(contains(r.out, "removed links (Alg. 1 lines 7-9), in the order removed:\n  1. q0 -> "
+                              "candidate "))
+      << r.out;
   for (const char* line :
        {"status: planned", "candidates: 510", "operations: 1\n",
         "configuration changes: 1 proposed, baseline ",
@@ -85,6 +89,21 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
   }
   EXPECT_EQ(s.at("candidates"), 510);
   EXPECT_GT(s.at("removed_links").get<int>(), 0);
+  ASSERT_EQ(s.at("removed").size(), s.at("removed_links").get<std::size_t>());
+  for (const nlohmann::json& link : s.at("removed")) {
+    EXPECT_EQ(link.at("from_candidate"), -1);  // every removed link leaves q0 on this scene
+    EXPECT_GE(link.at("to_candidate").get<int>(), 0);
+    EXPECT_FALSE(link.at("message").get<std::string>().empty());
+    EXPECT_TRUE(contains(r.out, ": " + link.at("status").get<std::string>())) << r.out;
+  }
+  // The summary's tally: the statuses' counts add up to the removed links.
+  const std::size_t tally = r.out.find("removed links: ");
+  ASSERT_NE(tally, std::string::npos);
+  EXPECT_NE(r.out.substr(tally, r.out.find('\n', tally) - tally).find("searches; "),
+            std::string::npos)
+      << r.out;
+  // Without --explain no such list.
+  EXPECT_FALSE(contains(again.out, "in the order removed")) << again.out;
   fs::remove_all(dir);
 }
 

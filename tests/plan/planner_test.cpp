@@ -274,6 +274,15 @@ TEST(PlanTask, AWalledOffPlacementIsRemovedAndAnotherSequenceFound) {
   const PlanStatistics& s = result.plan.statistics;
   EXPECT_GT(s.removed_links, 0);
   EXPECT_EQ(s.searches, s.removed_links + 1);  // one change per sequence: one removal a search
+  // Each removed link with why it failed: a change from q0 into the cage.
+  ASSERT_EQ(result.removed_links.size(), static_cast<std::size_t>(s.removed_links));
+  for (const RemovedLink& link : result.removed_links) {
+    EXPECT_EQ(link.from_candidate, -1);
+    EXPECT_GE(link.to_candidate, 0);
+    EXPECT_FALSE(link.message.empty());
+    EXPECT_NE(link.status, ConfigChangeStatus::planned);
+    EXPECT_EQ(link.placement_pair, link.status == ConfigChangeStatus::no_transfer_grasp);
+  }
   ASSERT_EQ(result.plan.configurations.size(), 2u);
   // The chosen placement is on the side table (y > 0.1 m), not in the cage (y < -0.05 m).
   EXPECT_GT(result.plan.configurations[1].q.T_world_object.translation().y(), 0.1);
@@ -316,6 +325,9 @@ TEST(PlanTask, AWalledInTaskFailsWithTheChangesThatCouldNotBePlanned) {
     ++placement_failures;
   }
   EXPECT_GT(placement_failures, 0u);
+  std::size_t placement_pairs = 0;
+  for (const RemovedLink& link : result.removed_links) placement_pairs += link.placement_pair;
+  EXPECT_EQ(placement_pairs, placement_failures);
   EXPECT_NE(result.message.find(std::to_string(placement_failures) + " of them placement pairs"),
             std::string::npos)
       << result.message;

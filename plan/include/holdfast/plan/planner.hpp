@@ -13,6 +13,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "holdfast/model/robot_model.hpp"
 #include "holdfast/model/scene.hpp"
@@ -88,6 +89,18 @@ enum class PlanStatus {
 /// "planned", "operation_impossible", "no_feasible_sequence", "budget_exhausted".
 [[nodiscard]] const char* to_string(PlanStatus status);
 
+/// A link Alg. 1 removed (lines 7-9): a configuration change that could not be planned.
+struct RemovedLink {
+  int from_candidate = -1;  ///< index into Q_s; -1: q0
+  int to_candidate = -1;
+  ConfigChangeStatus status = ConfigChangeStatus::motion_failed;
+  /// A placement-level failure (see PlannerOptions::max_removed_links): every link between the
+  /// two placements went with it.
+  bool placement_pair = false;
+  std::string message;      ///< plan_configuration_change's: which step failed and why
+  double planning_s = 0.0;  ///< wall time spent on the change (varies from run to run)
+};
+
 struct PlanResult {
   PlanStatus status = PlanStatus::no_feasible_sequence;
   /// Human-readable: for an impossible operation its index, label and best margin; for no
@@ -101,6 +114,8 @@ struct PlanResult {
   /// the current sequence's configurations and segments with the trajectories of its leading
   /// changes planned so far. Impossible operation / no feasible sequence: q0 alone.
   Plan plan;
+  /// Every removed link, in the order removed (plan.statistics.removed_links of them).
+  std::vector<RemovedLink> removed_links;
 
   [[nodiscard]] bool ok() const { return status == PlanStatus::planned; }
 };
