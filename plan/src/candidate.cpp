@@ -28,6 +28,13 @@ std::vector<std::vector<std::size_t>> contact_pads(const RobotContact& contact) 
   return pads;
 }
 
+Eigen::Vector3d contact_centre_object(const RobotContact& contact) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const PointContact& p : contact.points_object) sum += p.position_m;
+  return contact.points_object.empty() ? sum
+                                       : Eigen::Vector3d(sum / static_cast<double>(contact.points_object.size()));
+}
+
 const RobotContact* robot_contact(const ContactProfile& profile, Arm arm) {
   for (const RobotContact& contact : profile.robot) {
     if (contact.arm == arm) return &contact;

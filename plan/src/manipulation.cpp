@@ -1179,6 +1179,7 @@ class Planner {
     const bool same_plane = slidable(T_a, T_b);
     site_scan_.slide_paths_blocked = same_plane && !slide_path_clear(T_a, T_b);
     const bool can_slide = same_plane && !site_scan_.slide_paths_blocked;
+    site_scan_.can_slide = can_slide;
     const std::vector<EnvironmentContact> env_a = environment_of(from);
     const std::vector<EnvironmentContact> env_b = environment_of(to);
     // A press can only slide the object, and only if its fingertip friction at the largest
@@ -1194,12 +1195,10 @@ class Planner {
     // (press_slide.hpp): such slides are left to both arms' presses (dual_press_transfer).
     const auto one_press_can = [&](const RobotContact& c) {
       if (c.points_object.empty()) return false;
-      Eigen::Vector3d press_object = Eigen::Vector3d::Zero();
-      for (const PointContact& p : c.points_object) press_object += p.position_m;
-      press_object /= static_cast<double>(c.points_object.size());
       const bool can = press_can_slide(
           rotation_angle(T_a.linear(), T_b.linear()),
-          press_off_line_rad(T_a, T_b, press_object, ctx_.object.com_object_m(), s_.one_press_slide),
+          press_off_line_rad(T_a, T_b, contact_centre_object(c), ctx_.object.com_object_m(),
+                             s_.one_press_slide),
           s_.one_press_slide);
       if (!can) ++site_scan_.press_cannot;
       return can;
@@ -1408,6 +1407,7 @@ class Planner {
     int press_cannot = 0;  ///< one-press slides a press cannot make (press_can_slide)
     bool slide_path_lost = false;  ///< some contact's slide (site table or not) loses it
     bool slide_paths_blocked = false;  ///< slidable placements, every slide path in a structure
+    bool can_slide = false;  ///< slidable placements and some slide path clear of the structures
   };
   SiteScan site_scan_;
 
@@ -1523,7 +1523,8 @@ class Planner {
         const double s_next = k < samples ? static_cast<double>(k + 1) / samples : s;
         const double s_prev = k < samples ? s : static_cast<double>(k - 1) / samples;
         const double load =
-            press_drag_load_at(supports, robot, v.at(T_a, T_b, s_prev), v.at(T_a, T_b, s_next));
+            press_drag_load_between(ctx_.object, gravity_world_, supports, robot,
+                                    v.at(T_a, T_b, s_prev), v.at(T_a, T_b, s_next));
         if (load > s_.max_press_drag_load) {
           return Failure{ConfigChangeStatus::no_transfer_grasp,
                          "the presses cannot drag the object at " + std::to_string(s) +
@@ -1533,40 +1534,6 @@ class Planner {
       }
     }
     return std::nullopt;
-  }
-
-  // press_drag_load (press_slide.hpp) of two presses at their full force dragging the object
-  // from T to T_next, with the horizontal ones of `supports` (at T); 0 when not two presses.
-  double press_drag_load_at(const std::vector<EnvironmentContact>& supports,
-                            const std::vector<const RobotContact*>& robot, const Pose& T,
-                            const Pose& T_next) const {
-    const Eigen::Vector3d up = -gravity_world_.normalized();
-    const Eigen::Vector3d x =
-        (std::abs(up.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(up).normalized();
-    const Eigen::Vector3d y = up.cross(x);
-    const auto plane = [&](const Eigen::Vector3d& p) { return Eigen::Vector2d(p.dot(x), p.dot(y)); };
-    std::vector<SupportRegion> regions;
-    for (const EnvironmentContact& e : supports) {
-      const BoxFace& face = ctx_.object.faces()[static_cast<std::size_t>(e.object_face)];
-      if ((T.linear() * face.normal).dot(up) > -0.99) continue;  // not under the object
-      SupportRegion r;
-      r.mu = e.mu;
-      for (const Eigen::Vector2d& uv : e.region_face_m) r.corners_m.push_back(plane(T * face.point_m(uv)));
-      regions.push_back(std::move(r));
-    }
-    std::vector<PressPush> pushes;
-    for (const RobotContact* c : robot) {
-      if (c->kind != RobotContactKind::press || c->points_object.empty()) return 0.0;
-      pushes.push_back({plane(T * c->points_object.front().position_m), c->max_normal_force_N, c->mu});
-    }
-    const Eigen::Vector3d com = ctx_.object.com_object_m();
-    PlanarTwist twist;
-    twist.about_m = plane(T * com);
-    twist.velocity_mps = plane(T_next * com) - twist.about_m;
-    const Eigen::AngleAxisd turn(T_next.linear() * T.linear().transpose());
-    twist.omega_radps = turn.angle() * turn.axis().dot(up);
-    const double weight_N = ctx_.object.mass_kg() * gravity_world_.norm();
-    return press_drag_load(regions, weight_N, twist.about_m, pushes, twist);
   }
 
   // Can `contact` slide the object from T_a to T_b along some slide variant (slide_path_fails)?
@@ -2257,10 +2224,10 @@ class Planner {
   // Both arms press the object at the start placement, slide it to `to`'s placement along its
   // support (a couple turns it: one press cannot, press_slide.hpp), and the contacts change to
   // `to`'s there.
+  // transfer() calls it after transfer_options(from, to), whose scan says whether it can slide.
   bool dual_press_transfer(const Candidate& from, const Candidate& to,
                            const std::array<ArmTarget, 2>& target) {
-    if (!slidable(from.T_world_object, to.T_world_object) ||
-        !slide_path_clear(from.T_world_object, to.T_world_object)) {
+    if (!site_scan_.can_slide) {
       fail(ConfigChangeStatus::no_transfer_grasp, "");  // said by the transfer's own message
       return false;
     }

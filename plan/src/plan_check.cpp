@@ -698,12 +698,9 @@ std::vector<RiskyPressSlide> risky_press_slides(const Plan& plan,
         slide.turn_rad = std::max(
             slide.turn_rad, rotation_angle(T_first.linear(), p.T_world_object.linear()));
       }
-      const std::vector<PointContact>& points = step.holding.front().points_object;
-      Eigen::Vector3d press_object = Eigen::Vector3d::Zero();
-      for (const PointContact& c : points) press_object += c.position_m;
-      if (!points.empty()) press_object /= static_cast<double>(points.size());
       slide.off_line_rad = press_off_line_rad(T_first, step.points.back().T_world_object,
-                                              press_object, com_object_m, limits);
+                                              contact_centre_object(step.holding.front()),
+                                              com_object_m, limits);
       if (!press_can_slide(slide.turn_rad, slide.off_line_rad, limits)) slides.push_back(slide);
     }
   }

@@ -177,4 +177,38 @@ double press_drag_load(const std::vector<SupportRegion>& supports, double weight
   return std::min(l1, l2);
 }
 
+double press_drag_load_between(const ObjectModel& object, const Eigen::Vector3d& gravity_world_mps2,
+                               const std::vector<EnvironmentContact>& supports,
+                               const std::vector<const RobotContact*>& presses,
+                               const Pose& T_world_object, const Pose& T_world_object_next) {
+  const Pose& T = T_world_object;
+  const Eigen::Vector3d up = -gravity_world_mps2.normalized();
+  const Eigen::Vector3d x =
+      (std::abs(up.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(up).normalized();
+  const Eigen::Vector3d y = up.cross(x);
+  const auto plane = [&](const Eigen::Vector3d& p) { return Eigen::Vector2d(p.dot(x), p.dot(y)); };
+  std::vector<SupportRegion> regions;
+  for (const EnvironmentContact& e : supports) {
+    const BoxFace& face = object.faces()[static_cast<std::size_t>(e.object_face)];
+    if ((T.linear() * face.normal).dot(up) > -0.99) continue;  // not under the object
+    SupportRegion r;
+    r.mu = e.mu;
+    for (const Eigen::Vector2d& uv : e.region_face_m) r.corners_m.push_back(plane(T * face.point_m(uv)));
+    regions.push_back(std::move(r));
+  }
+  std::vector<PressPush> pushes;
+  for (const RobotContact* c : presses) {
+    if (c->kind != RobotContactKind::press || c->points_object.empty()) return 0.0;
+    pushes.push_back({plane(T * c->points_object.front().position_m), c->max_normal_force_N, c->mu});
+  }
+  const Eigen::Vector3d com = object.com_object_m();
+  PlanarTwist twist;
+  twist.about_m = plane(T * com);
+  twist.velocity_mps = plane(T_world_object_next * com) - twist.about_m;
+  const Eigen::AngleAxisd turn(T_world_object_next.linear() * T.linear().transpose());
+  twist.omega_radps = turn.angle() * turn.axis().dot(up);
+  const double weight_N = object.mass_kg() * gravity_world_mps2.norm();
+  return press_drag_load(regions, weight_N, twist.about_m, pushes, twist);
+}
+
 }  // namespace holdfast

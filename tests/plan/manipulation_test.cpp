@@ -870,33 +870,16 @@ bool one_press_slide(const TrajectoryStep& step) {
 // The presses' drag load of a planned slide (press_drag_load, press_slide.hpp) at each
 // waypoint towards the next: the horizontal supports the pose makes, the presses at their limit.
 double largest_drag_load(const SceneData& d, const TrajectoryStep& step) {
+  std::vector<const RobotContact*> presses;
+  for (const RobotContact& c : step.holding) presses.push_back(&c);
   double largest = 0.0;
   for (std::size_t i = 0; i + 1 < step.points.size(); ++i) {
     const Pose& A = step.points[i].T_world_object;
-    const Pose& B = step.points[i + 1].T_world_object;
-    std::vector<SupportRegion> supports;
-    for (const EnvironmentContact& e : environment_contacts_at(d.scene->object, d.scene->environment, A)) {
-      const BoxFace& face = d.scene->object.faces()[static_cast<std::size_t>(e.object_face)];
-      if ((A.linear() * face.normal).z() > -0.99) continue;
-      SupportRegion r;
-      r.mu = e.mu;
-      for (const Eigen::Vector2d& uv : e.region_face_m) {
-        r.corners_m.push_back((A * face.point_m(uv)).head<2>());
-      }
-      supports.push_back(r);
-    }
-    std::vector<PressPush> pushes;
-    for (const RobotContact& c : step.holding) {
-      pushes.push_back({(A * c.points_object.front().position_m).head<2>(), c.max_normal_force_N, c.mu});
-    }
-    const Eigen::Vector3d com = d.scene->object.com_object_m();
-    PlanarTwist twist;
-    twist.about_m = (A * com).head<2>();
-    twist.velocity_mps = (B * com).head<2>() - twist.about_m;
-    const Eigen::Matrix3d R = B.linear() * A.linear().transpose();
-    twist.omega_radps = std::atan2(R(1, 0), R(0, 0));
-    const double weight_N = d.scene->object.mass_kg() * 9.81;
-    largest = std::max(largest, press_drag_load(supports, weight_N, twist.about_m, pushes, twist));
+    largest = std::max(
+        largest, press_drag_load_between(
+                     d.scene->object, d.scene->environment.gravity_world_m_s2(),
+                     environment_contacts_at(d.scene->object, d.scene->environment, A), presses, A,
+                     step.points[i + 1].T_world_object));
   }
   return largest;
 }

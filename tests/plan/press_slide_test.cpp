@@ -161,5 +161,45 @@ TEST(PressDragLoad, NotJudgedIsInfinite) {
   EXPECT_TRUE(std::isinf(press_drag_load(b.supports, b.weight_N, b.com_m, same, t)));
 }
 
+// press_drag_load_between: a board lying on its whole bottom face, dragged straight by two
+// presses at their limit, needs mu_s (W + 2F) / (2 mu_p F) of their friction (the translation
+// case of press_drag_load); a face that is not under the board does not count, and a grasp is
+// not judged.
+TEST(PressDragLoadBetween, ATranslatedBoardOnItsBottomFace) {
+  const ObjectModel board = ObjectModel::from_mass(
+      "board", {PlacedShape{"board", BoxShape{{0.40, 0.30, 0.01}}}}, 0.25, Material{"foam", 0.5});
+  const Eigen::Vector3d g(0.0, 0.0, -9.81);
+  std::vector<EnvironmentContact> supports;
+  for (std::size_t f = 0; f < board.faces().size(); ++f) {
+    const BoxFace& face = board.faces()[f];
+    if (face.normal.z() > -0.5 && face.normal.x() < 0.5) continue;  // the bottom and the +x side
+    EnvironmentContact e;
+    e.object_face = static_cast<int>(f);
+    e.mu = 0.4;
+    const Eigen::Vector2d h = face.half_extents_m;
+    e.region_face_m = {{-h.x(), -h.y()}, {h.x(), -h.y()}, {h.x(), h.y()}, {-h.x(), h.y()}};
+    supports.push_back(e);
+  }
+  ASSERT_EQ(supports.size(), 2u);
+  RobotContact left, right;
+  for (RobotContact* c : {&left, &right}) {
+    c->kind = RobotContactKind::press;
+    c->max_normal_force_N = 20.0;
+    c->mu = 0.5;
+  }
+  left.points_object = {PointContact{{0.0, 0.1, 0.005}, {0.0, 0.0, -1.0}}};
+  right.points_object = {PointContact{{0.0, -0.1, 0.005}, {0.0, 0.0, -1.0}}};
+  Pose T = Pose::Identity();
+  T.translation() = Eigen::Vector3d(0.6, 0.0, 0.005);
+  Pose T_next = T;
+  T_next.translation().x() += 0.01;
+  const double W = 0.25 * 9.81;
+  EXPECT_NEAR(press_drag_load_between(board, g, supports, {&left, &right}, T, T_next),
+              0.4 * (W + 40.0) / (2.0 * 0.5 * 20.0), 1e-6);
+  RobotContact grasp = right;
+  grasp.kind = RobotContactKind::grasp;
+  EXPECT_EQ(press_drag_load_between(board, g, supports, {&left, &grasp}, T, T_next), 0.0);
+}
+
 }  // namespace
 }  // namespace holdfast

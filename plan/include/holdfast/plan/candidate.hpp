@@ -77,6 +77,10 @@ struct Candidate {
 /// corners; a press: one pad of one point.
 [[nodiscard]] std::vector<std::vector<std::size_t>> contact_pads(const RobotContact& contact);
 
+/// The mean of a robot contact's points, object frame (a press: its fingertip point); zero when
+/// it has none.
+[[nodiscard]] Eigen::Vector3d contact_centre_object(const RobotContact& contact);
+
 /// The robot contact of `arm` in `profile`, or nullptr when that arm does not touch the object.
 [[nodiscard]] const RobotContact* robot_contact(const ContactProfile& profile, Arm arm);
 

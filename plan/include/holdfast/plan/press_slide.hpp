@@ -18,6 +18,8 @@
 #include <Eigen/Core>
 
 #include "holdfast/model/geometry.hpp"
+#include "holdfast/model/object.hpp"
+#include "holdfast/plan/candidate.hpp"
 
 namespace holdfast {
 
@@ -86,5 +88,17 @@ struct PlanarTwist {
                                      const Eigen::Vector2d& com_m,
                                      const std::vector<PressPush>& presses,
                                      const PlanarTwist& twist);
+
+/// press_drag_load of presses at their full force (max_normal_force_N) dragging `object` from
+/// T_world_object to T_world_object_next: the supports are those of `supports` under the object
+/// at T_world_object (faces pointing down within 8 degrees), the plane the one normal to
+/// gravity, the twist that of the centre of mass. 0 when a robot contact is not a press with a
+/// point.
+[[nodiscard]] double press_drag_load_between(const ObjectModel& object,
+                                             const Eigen::Vector3d& gravity_world_mps2,
+                                             const std::vector<EnvironmentContact>& supports,
+                                             const std::vector<const RobotContact*>& presses,
+                                             const Pose& T_world_object,
+                                             const Pose& T_world_object_next);
 
 }  // namespace holdfast
