@@ -1,5 +1,6 @@
 // `holdfast plan SCENE.yaml [-o plan.json] [--strategy containment|naive]
-//  [--resolution coarse|medium|fine] [--candidates N] [--seed S] [--threads N]
+//  [--resolution coarse|medium|fine] [--candidates N] [--seed S] [--required-margin M]
+//  [--threads N]
 //  [--time-budget S] [--stage-budget sample=S,graph=S,motion=S] [--motion-budget S]
 //  [--stats FILE] [--explain] [--render-dir DIR | --no-render] [--publish ...]`: the whole planner (Alg. 1,
 //  plan_task in planner.hpp) on one scene.
@@ -283,6 +284,7 @@ Command register_plan(CLI::App& app) {
     std::string render_dir;
     bool no_render = false;
     bool explain = false;
+    std::string required_margin;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -300,6 +302,9 @@ Command register_plan(CLI::App& app) {
   sub->add_option("--candidates", opt->candidates,
                   "Keep N candidates instead of the resolution's count");
   sub->add_option("--seed", opt->seed, "Seed (default: the scene's setting)");
+  sub->add_option("--required-margin", opt->required_margin,
+                  "Stability margin every configuration must have for its operations, >= 1 "
+                  "(a safety factor; default: the scene's settings.stability.required_margin)");
   sub->add_option("--threads", opt->threads, "Worker threads (the plan does not depend on it)")
       ->capture_default_str();
   sub->add_option("--time-budget", opt->time_budget, "Total wall-clock budget (s)");
@@ -339,6 +344,22 @@ Command register_plan(CLI::App& app) {
             }
             options.target_count = opt->candidates;
             options.seed = opt->seed;
+            if (!opt->required_margin.empty()) {
+              std::size_t used = 0;
+              double margin = std::numeric_limits<double>::quiet_NaN();
+              try {
+                margin = std::stod(opt->required_margin, &used);
+              } catch (const std::exception&) {
+                used = 0;
+              }
+              if (used == 0 || used != opt->required_margin.size() || !std::isfinite(margin) ||
+                  margin < 1.0) {
+                throw InputError("", "--required-margin",
+                                 "'" + opt->required_margin +
+                                     "' is not a stability margin (expected a number >= 1)");
+              }
+              options.required_margin = margin;
+            }
             if (opt->threads < 1) {
               throw InputError("", "--threads",
                                std::to_string(opt->threads) +

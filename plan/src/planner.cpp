@@ -245,6 +245,12 @@ void validate(const PlannerOptions& options) {
                                   std::to_string(value) + " (expected >= 0 s or infinity)");
     }
   }
+  if (options.required_margin &&
+      !(std::isfinite(*options.required_margin) && *options.required_margin >= 1.0)) {
+    throw std::invalid_argument("PlannerOptions::required_margin: " +
+                                std::to_string(*options.required_margin) +
+                                " (expected a finite number >= 1)");
+  }
   validate(options.manipulation);
 }
 
@@ -309,7 +315,9 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
   plan.settings.target_count = sampler.target_count;
   plan.settings.seed = sampler.seed;
   plan.settings.friction_model = std::string(to_string(scene.settings.stability.friction_model));
-  plan.settings.required_margin = scene.settings.stability.required_margin;
+  StabilitySettings stability = scene.settings.stability;  // what the columns ask (Eq. 2)
+  stability.required_margin = options.required_margin.value_or(stability.required_margin);
+  plan.settings.required_margin = stability.required_margin;
 
   const Candidate q0 = initial_configuration(scene, robot);
   plan.configurations.push_back(PlannedConfiguration{-1, q0});
@@ -368,7 +376,7 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
   report("graph", 0.0,
          std::string("building the operation graph (") + plan.settings.strategy + ")");
   StableSequenceSettings sequence_settings;
-  sequence_settings.stability = scene.settings.stability;
+  sequence_settings.stability = stability;
   sequence_settings.find_stable.method = options.strategy;
   sequence_settings.find_stable.seed = sampler.seed;
   sequence_settings.threads = options.threads;
@@ -397,8 +405,8 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
     std::string margin_text = std::isfinite(out.best_margin)
                                   ? "the best stability margin of an accessible candidate is " +
                                         number_text(out.best_margin) + " (" +
-                                        number_text(scene.settings.stability.required_margin) +
-                                        " is needed, settings.stability.required_margin)"
+                                        number_text(stability.required_margin) +
+                                        " is needed: the required margin)"
                                   : std::string("no accessible candidate holds it at any scale");
     return finish(PlanStatus::operation_impossible,
                   "operation " + std::to_string(k + 1) + " of " + std::to_string(stats.operations) +

@@ -173,6 +173,8 @@ TEST(PlanCommand, BadFlagsAreBadInputNamingTheFlagAndValue) {
       {"--stage-budget sample=abc", {"--stage-budget sample", "abc"}},
       {"--stage-budget search=1", {"--stage-budget", "search=1"}},
       {"--candidates many", {"--candidates", "many"}},
+      {"--required-margin 0.9", {"--required-margin", "0.9"}},
+      {"--required-margin safe", {"--required-margin", "safe"}},
   };
   for (const auto& [flags, expected] : cases) {
     const ProgramRun r = run_holdfast("plan " + kChair + " " + flags + " -o /tmp/unused.json");

@@ -257,7 +257,8 @@ TEST(PlanTask, AnImpossibleOperationIsNamedWithItsBestMargin) {
   // 0.2 N m was resisted, 1e4 N m is not: two grasps' friction (4 pads x mu 0.5 x 20 N) on a
   // board under 1 m across resists well under 100 N m, a margin below 0.01.
   EXPECT_LT(result.best_margin, 0.01);
-  for (const char* part : {"operation 21 of 28", "'hole 1'", "0-based index 20", "margin"}) {
+  for (const char* part : {"operation 21 of 28", "'hole 1'", "0-based index 20", "margin",
+                           "(1 is needed: the required margin)"}) {
     EXPECT_NE(result.message.find(part), std::string::npos) << part << ": " << result.message;
   }
   EXPECT_FALSE(result.plan.complete);
@@ -484,6 +485,28 @@ TEST(PlanTask, InvalidOptionsThrowNamingTheField) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("graph_s"), std::string::npos) << e.what();
   }
+  options = small(60);
+  options.required_margin = 0.5;
+  try {
+    (void)plan_task(scene, baxter(), options);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("required_margin"), std::string::npos) << e.what();
+  }
+}
+
+// PlannerOptions::required_margin in place of the scene's: the plan records it and every
+// segment's margin reaches it.
+TEST(PlanTask, ARequiredMarginOptionIsRecordedAndHeld) {
+  const Scene& scene = example_scene("plan_scenes/walled_off");
+  PlannerOptions options = walled_options();
+  options.required_margin = 1.3;
+  const PlanResult result = plan_task(scene, baxter(), options);
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_EQ(result.plan.settings.required_margin, 1.3);
+  for (const PlanSegment& segment : result.plan.segments)
+    for (double margin : segment.margins) EXPECT_GE(margin, 1.3);
+  expect_check_plan_ok(result.plan, scene);
 }
 
 TEST(PlanTask, InitialConfigurationIsTheScenesQ0) {

@@ -43,6 +43,8 @@ struct PlannerOptions {
   FindStableMethod strategy = FindStableMethod::containment;
   std::optional<SamplerResolution> resolution;  ///< nullopt: the scene's settings.sampler
   std::optional<std::uint64_t> seed;            ///< nullopt: the scene's settings.sampler.seed
+  /// nullopt: the scene's settings.stability.required_margin (finite, >= 1).
+  std::optional<double> required_margin;
   std::size_t target_count = 0;                 ///< 0: the resolution's own |Q_s|
   /// Sampler workers, and configuration changes planned in parallel (each change has its own
   /// seed, derived from manipulation.motion.seed and the pair): the plan does not depend on it.
