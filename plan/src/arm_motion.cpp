@@ -395,11 +395,14 @@ double segment_duration_s(const ArmVector& q_a, const ArmVector& q_b,
       .duration_s;
 }
 
-ArmMotionResult plan_arm_motion(const RobotModel& robot, const CollisionModel& collision_model,
-                                const ArmMotionScene& scene, Arm arm, const ArmVector& q_start,
-                                const ArmVector& q_goal,
-                                const std::vector<AllowedPair>& extra_allowed,
-                                const ArmMotionSettings& settings) {
+namespace {
+
+// plan_arm_motion, or (search = false) its start and goal checks alone.
+ArmMotionResult plan_or_check_ends(const RobotModel& robot, const CollisionModel& collision_model,
+                                   const ArmMotionScene& scene, Arm arm, const ArmVector& q_start,
+                                   const ArmVector& q_goal,
+                                   const std::vector<AllowedPair>& extra_allowed,
+                                   const ArmMotionSettings& settings, bool search) {
   const Clock::time_point start_time = Clock::now();
   validate(settings);
   if (scene.q_robot.size() != robot.num_q()) {
@@ -447,6 +450,7 @@ ArmMotionResult plan_arm_motion(const RobotModel& robot, const CollisionModel& c
   if (std::string m = check_end(q_goal, "q_goal"); !m.empty()) {
     return finish(ArmMotionStatus::goal_invalid, m);
   }
+  if (!search) return finish(ArmMotionStatus::solved, {});
   ctx.update_poses(q_start);
   ctx.compute_reach();
 
@@ -526,6 +530,27 @@ ArmMotionResult plan_arm_motion(const RobotModel& robot, const CollisionModel& c
   result.trajectory = time_path(result.path, velocity_limit, settings.acceleration_limit_rad_s2,
                                 settings.sample_period_s, result.duration_s);
   return finish(ArmMotionStatus::solved, {});
+}
+
+}  // namespace
+
+ArmMotionResult plan_arm_motion(const RobotModel& robot, const CollisionModel& collision_model,
+                                const ArmMotionScene& scene, Arm arm, const ArmVector& q_start,
+                                const ArmVector& q_goal,
+                                const std::vector<AllowedPair>& extra_allowed,
+                                const ArmMotionSettings& settings) {
+  return plan_or_check_ends(robot, collision_model, scene, arm, q_start, q_goal, extra_allowed,
+                            settings, true);
+}
+
+ArmMotionResult check_arm_motion_ends(const RobotModel& robot,
+                                      const CollisionModel& collision_model,
+                                      const ArmMotionScene& scene, Arm arm,
+                                      const ArmVector& q_start, const ArmVector& q_goal,
+                                      const std::vector<AllowedPair>& extra_allowed,
+                                      const ArmMotionSettings& settings) {
+  return plan_or_check_ends(robot, collision_model, scene, arm, q_start, q_goal, extra_allowed,
+                            settings, false);
 }
 
 namespace {

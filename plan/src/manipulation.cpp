@@ -831,16 +831,22 @@ class Planner {
     return true;
   }
 
+  // A free arm's motion (RRTConnect). In a dry run (motions_last) only its ends are checked
+  // and the arm is put at the goal: a transit whose ends are valid is taken to plan (it did
+  // every time on wave_cut at the fine size: 786 searches, none timed out).
   bool transit(Arm arm, const ArmVector& q_goal, const std::string& what) {
     ArmMotionScene scene;
     scene.q_robot = robot_q();
     scene.T_world_object = state_.T_world_object;
     ArmMotionSettings motion = s_.motion;
     motion.seed = mix_seed(s_.motion.seed, motion_calls_++);
+    const auto ai = static_cast<std::size_t>(arm);
+    const std::vector<AllowedPair> pairs = allowed(!state_.environment.empty(), arm, std::nullopt);
     const ArmMotionResult r =
-        plan_arm_motion(ctx_.robot, ctx_.collision, scene, arm,
-                        state_.q[static_cast<std::size_t>(arm)], q_goal,
-                        allowed(!state_.environment.empty(), arm, std::nullopt), motion);
+        dry_ ? check_arm_motion_ends(ctx_.robot, ctx_.collision, scene, arm, state_.q[ai], q_goal,
+                                     pairs, motion)
+             : plan_arm_motion(ctx_.robot, ctx_.collision, scene, arm, state_.q[ai], q_goal,
+                               pairs, motion);
     if (!r.solved()) {
       fail(ConfigChangeStatus::motion_failed,
            "transit of " + std::string(to_string(arm)) + " arm to " + what + ": " +
@@ -848,9 +854,54 @@ class Planner {
       return false;
     }
     ++result_.motions;
+    if (dry_) {
+      state_.q[ai] = q_goal;
+      result_.steps.back().points.push_back(point_now(step_time()));
+      return true;
+    }
     follow(arm, r.trajectory, std::nullopt);
     return true;
   }
+
+  // Runs `attempt` (a contact change, or one with a transfer between two) first as a dry run,
+  // its transits' searches left out (transit), and for real only when the dry run succeeds:
+  // the searches are most of a change's cost and rarely fail, the failures come from its
+  // approaches, contact orders, IK and carries, found by the dry run before any transit is
+  // searched. The counters that seed the change's IK and motions advance in the dry run as in
+  // a real one: a failed dry run leaves them (and the counts of motions and stability solves)
+  // as the real failure would have, a successful one is undone (state, steps, counters) and
+  // replayed for real. So
+  // the plans are those of planning every attempt for real, unless a transit search fails
+  // where its dry run went on. Nested calls run as part of the outer run.
+  bool motions_last(const std::function<bool()>& attempt) {
+    if (dry_ || !s_.motions_last) return attempt();
+    const State saved_state = state_;
+    const std::size_t saved_steps = result_.steps.size();
+    const int saved_motions = result_.motions;
+    const long long saved_solves = result_.stability_solves;
+    const std::uint64_t saved_motion_calls = motion_calls_;
+    const std::uint64_t saved_ik_calls = ik_calls_;
+    struct DryScope {
+      bool& dry;
+      explicit DryScope(bool& d) : dry(d) { dry = true; }
+      ~DryScope() { dry = false; }
+    };
+    bool ok = false;
+    {
+      const DryScope scope(dry_);
+      ok = attempt();
+    }
+    state_ = saved_state;
+    result_.steps.resize(saved_steps);
+    if (!ok) return false;
+    result_.motions = saved_motions;
+    result_.stability_solves = saved_solves;
+    motion_calls_ = saved_motion_calls;
+    ik_calls_ = saved_ik_calls;
+    failure_.reset();
+    return attempt();
+  }
+
 
   // The jaw opening for approaching / leaving a grasp of `opening_m`: grasp_clearance_m per
   // side, within the gripper's range (a wider opening can push a finger into another box of
@@ -1607,6 +1658,22 @@ class Planner {
     return false;
   }
 
+  // plan_arm_motion of a carry, remembered by its seed and ends for the real run after a dry
+  // run (motions_last); the scene (the other arm, the object) follows from them.
+  ArmMotionResult carry_motion(const ArmMotionScene& scene, Arm arm, const ArmVector& q_start,
+                               const ArmVector& q_goal, const ArmMotionSettings& motion) {
+    for (const CarryMemo& m : carry_memo_) {
+      if (m.seed == motion.seed && m.arm == arm && m.q_start == q_start && m.q_goal == q_goal &&
+          m.q_robot == scene.q_robot) {
+        return m.result;
+      }
+    }
+    ArmMotionResult r = plan_arm_motion(ctx_.robot, ctx_.collision, scene, arm, q_start, q_goal,
+                                        allowed(false, arm, std::nullopt), motion);
+    if (dry_) carry_memo_.push_back({motion.seed, arm, q_start, q_goal, scene.q_robot, r});
+    return r;
+  }
+
   // The transfer itself: lift, carry, lower (one step), the object in the grasp alone.
   bool carry(const TransferOption& o, const std::vector<ArmVector>& lift,
              const std::vector<ArmVector>& lower, const Candidate& to) {
@@ -1625,9 +1692,9 @@ class Planner {
       scene.T_gripper_object = o.T_tip_object;
       ArmMotionSettings motion = s_.motion;
       motion.seed = mix_seed(s_.motion.seed, motion_calls_++);
-      const ArmMotionResult r =
-          plan_arm_motion(ctx_.robot, ctx_.collision, scene, arm, state_.q[ai], lower.front(),
-                          allowed(false, arm, std::nullopt), motion);
+      // Planned in the dry run too (whether the grasp holds depends on the path), and found
+      // again by the real run (the same seed, start and goal).
+      const ArmMotionResult r = carry_motion(scene, arm, state_.q[ai], lower.front(), motion);
       if (!r.solved()) {
         fail(ConfigChangeStatus::motion_failed,
              what + ": carry to above the target placement: " + to_string(r.status) +
@@ -2281,8 +2348,10 @@ class Planner {
       if (!moves && !first) first = failure_;
       restore();
       failure_.reset();
-      if (moves && change_contacts(mid, "before the " + label) && move(o, label) &&
-          change_contacts(target, "after the " + label)) {
+      if (moves && motions_last([&] {
+            return change_contacts(mid, "before the " + label) && move(o, label) &&
+                   change_contacts(target, "after the " + label);
+          })) {
         return true;
       }
       if (!first && failure_) first = failure_;
@@ -2418,9 +2487,11 @@ class Planner {
         continue;
       }
       // A grasp of `from` kept as it is keeps its contact struct (and joints).
-      if (!change_contacts(mid, "before the transfer by " + label) ||
-          !(o.slide ? slide(o, to) : carry(o, *lift, *lower, to)) ||
-          !change_contacts(target, "after the transfer by " + label)) {
+      if (!motions_last([&] {
+            return change_contacts(mid, "before the transfer by " + label) &&
+                   (o.slide ? slide(o, to) : carry(o, *lift, *lower, to)) &&
+                   change_contacts(target, "after the transfer by " + label);
+          })) {
         last = failure_;
         continue;
       }
@@ -2470,6 +2541,15 @@ class Planner {
   ArmMotionSettings straight_;
   std::uint64_t motion_calls_ = 0;
   std::uint64_t ik_calls_ = 0;
+  bool dry_ = false;  // in a dry run (motions_last): transits are not searched
+  struct CarryMemo {
+    std::uint64_t seed;
+    Arm arm;
+    ArmVector q_start, q_goal;
+    Eigen::VectorXd q_robot;
+    ArmMotionResult result;
+  };
+  std::vector<CarryMemo> carry_memo_;  // the carries of dry runs
 };
 
 State state_of(const Candidate& c, std::vector<EnvironmentContact> environment) {
@@ -2806,7 +2886,7 @@ ConfigChangeResult plan_configuration_change(const ManipulationContext& context,
              planner.state().gripper[a] == target[a].gripper;
     }
     if (same) return finish(ConfigChangeStatus::unchanged, {});
-    if (!planner.change_contacts(target, "contact change")) {
+    if (!planner.motions_last([&] { return planner.change_contacts(target, "contact change"); })) {
       return finish(planner.failure()->status, planner.failure()->message);
     }
     return finish(ConfigChangeStatus::planned, {});

@@ -353,6 +353,28 @@ TEST_F(ArmMotionTest, GoalInsideTheTableIsGoalInvalid) {
   EXPECT_NE(s.message.find("q_start"), std::string::npos) << s.message;
 }
 
+// check_arm_motion_ends: plan_arm_motion's start and goal checks alone, the same statuses and
+// messages; both ends valid is solved without a path, even where only a search gets through.
+TEST_F(ArmMotionTest, TheEndChecksAloneGiveTheSameVerdicts) {
+  ArmVector outside = left().neutral;
+  outside[3] = left().upper[3] + 0.1;
+  for (const auto& [q_start, q_goal] :
+       {std::make_pair(left().neutral, outside), std::make_pair(outside, left().neutral)}) {
+    const ArmMotionResult planned = plan_arm_motion(*robot_, *model_, stool_state(), Arm::left,
+                                                    q_start, q_goal, resting());
+    const ArmMotionResult ends = check_arm_motion_ends(*robot_, *model_, stool_state(), Arm::left,
+                                                       q_start, q_goal, resting());
+    EXPECT_EQ(ends.status, planned.status);
+    EXPECT_NE(ends.status, ArmMotionStatus::solved);
+    EXPECT_EQ(ends.message, planned.message);
+  }
+  const ArmMotionResult around = check_arm_motion_ends(*robot_, *model_, stool_state(), Arm::left,
+                                                       left().neutral, blocked_goal(), resting());
+  EXPECT_EQ(around.status, ArmMotionStatus::solved) << around.message;
+  EXPECT_TRUE(around.path.empty());
+  EXPECT_TRUE(around.trajectory.empty());
+}
+
 TEST_F(ArmMotionTest, GoalOutsideJointLimitsIsGoalInvalidNamingTheJoint) {
   ArmVector q_goal = left().neutral;
   q_goal[3] = left().upper[3] + 0.1;

@@ -395,6 +395,36 @@ TEST_P(ManipulationTest, DeterministicForTheSeed) {
   expect_same_change(a, plan_configuration_change(context_of(d), *from, *to, s), "repeat");
 }
 
+// ManipulationSettings::motions_last: a change planned with its dry run first is the change
+// planned without it, step for step, message and counts included; over transfers (different
+// placements) and contact changes (the same placement), planned or failed.
+TEST_P(ManipulationTest, MotionsLastPlansTheSameChanges) {
+  const SceneData& d = scene_data(GetParam());
+  auto pairs = pairs_where(d, 7, 3, [](const Candidate& a, const Candidate& b) {
+    return !same_placement(a, b);
+  });
+  for (const auto& pair : pairs_where(d, 8, 3, neighbours)) pairs.push_back(pair);
+  for (const auto& pair : pairs_where(d, 9, 3, [](const Candidate& a, const Candidate& b) {
+         return same_placement(a, b) && !same_contacts(a, b);
+       })) {
+    pairs.push_back(pair);
+  }
+  ManipulationSettings dry = test_settings();
+  ManipulationSettings real = dry;
+  real.motions_last = false;
+  int planned = 0;
+  for (const auto& [i, j] : pairs) {
+    const Candidate& from = d.sampled.candidates[static_cast<std::size_t>(i)];
+    const Candidate& to = d.sampled.candidates[static_cast<std::size_t>(j)];
+    const ConfigChangeResult a = plan_configuration_change(context_of(d), from, to, dry);
+    expect_same_change(a, plan_configuration_change(context_of(d), from, to, real),
+                       std::to_string(i) + " -> " + std::to_string(j));
+    planned += a.ok();
+  }
+  EXPECT_GT(planned, 0);
+  EXPECT_LT(planned, static_cast<int>(pairs.size()));  // failures compared too
+}
+
 INSTANTIATE_TEST_SUITE_P(Scenes, ManipulationTest, ::testing::Values("stool", "rectangle_cut"));
 
 // A change that goes through rest-placement routes plans them in parallel when plan_task lends

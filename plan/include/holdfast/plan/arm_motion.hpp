@@ -144,6 +144,18 @@ struct ArmMotionResult {
                                               const std::vector<AllowedPair>& extra_allowed,
                                               const ArmMotionSettings& settings = {});
 
+/// plan_arm_motion's checks of the start and the goal alone (the same limits, collisions and
+/// messages), without the search: solved (path and trajectory empty) when both pass, else
+/// start_invalid / goal_invalid. For a caller that plans the rest of a change first and its
+/// motions once the rest holds (plan/manipulation.hpp).
+[[nodiscard]] ArmMotionResult check_arm_motion_ends(const RobotModel& robot,
+                                                    const CollisionModel& collision_model,
+                                                    const ArmMotionScene& scene, Arm arm,
+                                                    const ArmVector& q_start,
+                                                    const ArmVector& q_goal,
+                                                    const std::vector<AllowedPair>& extra_allowed,
+                                                    const ArmMotionSettings& settings = {});
+
 /// The synchronized trapezoidal timing of one straight segment (see the file comment): duration
 /// (s) of moving from q_a to q_b with per-joint velocity limits (rad/s) and one acceleration limit.
 /// 0 for q_a == q_b.
