@@ -870,9 +870,8 @@ class Planner {
   // searched. The counters that seed the change's IK and motions advance in the dry run as in
   // a real one: a failed dry run leaves them (and the counts of motions and stability solves)
   // as the real failure would have, a successful one is undone (state, steps, counters) and
-  // replayed for real. So
-  // the plans are those of planning every attempt for real, unless a transit search fails
-  // where its dry run went on. Nested calls run as part of the outer run.
+  // replayed for real. So the plans are those of planning every attempt for real, unless a
+  // transit search fails where its dry run went on. Nested calls run as part of the outer run.
   bool motions_last(const std::function<bool()>& attempt) {
     if (dry_ || !s_.motions_last) return attempt();
     const State saved_state = state_;
@@ -901,7 +900,6 @@ class Planner {
     failure_.reset();
     return attempt();
   }
-
 
   // The jaw opening for approaching / leaving a grasp of `opening_m`: grasp_clearance_m per
   // side, within the gripper's range (a wider opening can push a finger into another box of
@@ -1658,19 +1656,26 @@ class Planner {
     return false;
   }
 
-  // plan_arm_motion of a carry, remembered by its seed and ends for the real run after a dry
-  // run (motions_last); the scene (the other arm, the object) follows from them.
+  // plan_arm_motion of a carry, remembered by its seed, ends and scene for the real run after a
+  // dry run (motions_last): the same inputs give the same motion.
   ArmMotionResult carry_motion(const ArmMotionScene& scene, Arm arm, const ArmVector& q_start,
                                const ArmVector& q_goal, const ArmMotionSettings& motion) {
+    const auto same_scene = [&](const ArmMotionScene& a) {
+      return a.q_robot == scene.q_robot &&
+             a.T_world_object.matrix() == scene.T_world_object.matrix() &&
+             a.T_gripper_object.has_value() == scene.T_gripper_object.has_value() &&
+             (!a.T_gripper_object ||
+              a.T_gripper_object->matrix() == scene.T_gripper_object->matrix());
+    };
     for (const CarryMemo& m : carry_memo_) {
       if (m.seed == motion.seed && m.arm == arm && m.q_start == q_start && m.q_goal == q_goal &&
-          m.q_robot == scene.q_robot) {
+          same_scene(m.scene)) {
         return m.result;
       }
     }
     ArmMotionResult r = plan_arm_motion(ctx_.robot, ctx_.collision, scene, arm, q_start, q_goal,
                                         allowed(false, arm, std::nullopt), motion);
-    if (dry_) carry_memo_.push_back({motion.seed, arm, q_start, q_goal, scene.q_robot, r});
+    if (dry_) carry_memo_.push_back({motion.seed, arm, q_start, q_goal, scene, r});
     return r;
   }
 
@@ -2290,8 +2295,8 @@ class Planner {
 
   // Both arms press the object at the start placement, slide it to `to`'s placement along its
   // support (a couple turns it: one press cannot, press_slide.hpp), and the contacts change to
-  // `to`'s there.
-  // transfer() calls it after transfer_options(from, to), whose scan says whether it can slide.
+  // `to`'s there. transfer() calls it after transfer_options(from, to), whose site scan says
+  // whether the placements can slide.
   bool dual_press_transfer(const Candidate& from, const Candidate& to,
                            const std::array<ArmTarget, 2>& target) {
     if (!site_scan_.can_slide) {
@@ -2546,7 +2551,7 @@ class Planner {
     std::uint64_t seed;
     Arm arm;
     ArmVector q_start, q_goal;
-    Eigen::VectorXd q_robot;
+    ArmMotionScene scene;
     ArmMotionResult result;
   };
   std::vector<CarryMemo> carry_memo_;  // the carries of dry runs

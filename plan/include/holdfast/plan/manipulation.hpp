@@ -194,7 +194,8 @@ struct ManipulationSettings {
   /// Plan a change's arm motions (the transits' RRTConnect searches) only once a dry run of its
   /// other steps (approaches, contact orders, IK, carries) holds, transits taken to reach their
   /// goals: the same results (unless a search fails where its dry run went on), fewer searches
-  /// (wave_cut at the fine size: 13.6 -> 7.5 s, the same plan). false: every attempt for real.
+  /// (wave_cut at the fine size: 12.4-13.1 -> 6.5 s, the same plan). false: every attempt for
+  /// real.
   bool motions_last = true;
   /// Where an arm goes when it lets go of the object before a transfer (s0..w2).
   ArmVector park_left = CandidateSamplerSettings{}.park_left;
