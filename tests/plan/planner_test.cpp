@@ -469,30 +469,23 @@ TEST(PlanTask, ProgressReportsEveryStageInOrder) {
 
 TEST(PlanTask, InvalidOptionsThrowNamingTheField) {
   const Scene& scene = example_scene("chair_assembly");
+  const auto expect_invalid = [&](const PlannerOptions& options, const std::string& field) {
+    try {
+      (void)plan_task(scene, baxter(), options);
+      FAIL() << "expected std::invalid_argument naming " << field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
   PlannerOptions options = small(60);
   options.threads = 0;
-  try {
-    (void)plan_task(scene, baxter(), options);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("threads"), std::string::npos) << e.what();
-  }
+  expect_invalid(options, "threads");
   options = small(60);
   options.budgets.graph_s = -1.0;
-  try {
-    (void)plan_task(scene, baxter(), options);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("graph_s"), std::string::npos) << e.what();
-  }
+  expect_invalid(options, "graph_s");
   options = small(60);
   options.required_margin = 0.5;
-  try {
-    (void)plan_task(scene, baxter(), options);
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("required_margin"), std::string::npos) << e.what();
-  }
+  expect_invalid(options, "required_margin");
 }
 
 // PlannerOptions::required_margin in place of the scene's: the plan records it and every
