@@ -409,7 +409,11 @@ TEST_P(ManipulationTest, MotionsLastPlansTheSameChanges) {
        })) {
     pairs.push_back(pair);
   }
+  // Budgets no motion reaches, even under the sanitizers (10x slower): a motion cut by the
+  // clock is not reproducible (under them, a 1 s transit search timed out in one run only).
   ManipulationSettings dry = test_settings();
+  dry.motion.planning_time_s = 20.0;
+  dry.motion.simplify_time_s = 20.0;
   ManipulationSettings real = dry;
   real.motions_last = false;
   int planned = 0;
