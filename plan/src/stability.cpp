@@ -45,25 +45,38 @@
 // its moment about c reaches the bound. Rows only cut the corner model's feasible set, so its
 // verdict implies the corner model's; the rows' slacks join the bounds' (rows 6 + bounds ..).
 //
-// Pressure friction (issue 10, the default: FrictionModel::pressure). The patch model's friction
-// points, scaled about each patch's pressure centre P (the centre of its normal forces) instead
-// of its centroid: p_f = P + s (r - P). A push through P then keeps the corner model's sliding
-// margin (friction shared in proportion to N_i has its resultant at P), and twisting about P
-// is resisted up to about mu N s R as by a compliant patch pressed there. P depends on the
-// distribution, so the check iterates: the corner model's margin LP, its optimum's centres,
+// Pressure friction (issue 10, the default: FrictionModel::pressure). Friction points scaled
+// about each patch's pressure centre P (the centre of its normal forces): p_f = P + s_P (r - P),
+// s_P the mean distance from P of the patch's part symmetric about P (the patch clipped by its
+// reflection through P) over the corners' mean distance from P. A push through P then keeps the
+// corner model's sliding margin (friction shared in proportion to N_i has its resultant at P),
+// and twisting about P is resisted about as by the uniformly pressed region around P: the patch
+// model's mu N r_mean for a centred load on a symmetric patch, less as P nears an edge (a pad
+// tipped onto one edge twists like a line; holdfast verify lost the stool's board from grasps
+// whose pads the scale of the whole pad about P said held it, margins up to 1.32). P depends on
+// the distribution, so the check iterates: the corner model's margin LP, its optimum's centres,
 // the friction points, the margin LP again, until no centre moves by more than 1e-12 L (at most
 // kPressureIterations); verdict, margin and forces then come from the last friction points, or,
-// when the centres still move by more than 1e-6 L at the cap (they cycle between distributions),
-// from those of the iteration with the smallest margin. A fixed point, not a bound; up to 9
-// margin LPs per check. Not continuous in its input either: the margin LP's optimum jumps
-// between vertices as the points move. Measured at fine size, one ulp of gravity's direction
-// moved the margin by more than 1e-6 (relative) in 93 of rectangle_cut's 23,440 (candidate,
-// operation) problems and 33 of stool_on_stand's 17,836, by at most 0.48 % (158 and 62, up to
-// 6.4 %, with the last iteration's points in every case).
+// when the centres still move by more than 1e-6 L at the cap (they cycle between distributions,
+// or, s_P depending on P, approach their fixed point slowly), from those of the iteration with
+// the smallest margin (measured: taking up to 32 iterations while the centres converged made
+// the stool's lifts at carry_margin 1.1 infeasible, and its plan at 1 lost three carries in
+// holdfast verify; with 8, its plan at 1.1 holds in every step). Without an operation the load
+// scaled is the weight: the centres are those of the distribution holding the most weight
+// (before, gravity alone kept the corner model's points, and a grasp alone "held" a tilted
+// board by the far corners' twist: 3 of the stool's carries lost in holdfast verify). Without
+// an operation and without a force limit anywhere no weight is the most (any or none is held):
+// the corner model's points. A fixed point, not a bound. Not continuous in its input either:
+// the margin LP's optimum jumps between vertices as the points move. Measured at fine size (the
+// scale of the whole patch about P, before): one ulp of gravity's direction moved the margin by
+// more than 1e-6 (relative) in 93 of rectangle_cut's 23,440 (candidate, operation) problems and
+// 33 of stool_on_stand's 17,836, by at most 0.48 % (158 and 62, up to 6.4 %, with the last
+// iteration's points in every case).
 
 #include "holdfast/plan/stability.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -919,6 +932,23 @@ bool interior_distribution(const StabilityProblem& p, const Built& sys,
   return true;
 }
 
+// Integral of |x| over the triangle (0, a, b), the origin inside the polygon whose edge a-b is:
+// in polar form int rho^3 / 3 dtheta with rho = d / cos, (d t rho + d^3 asinh(t / d)) / 6
+// between the edge's ends (t along the edge from the foot of the perpendicular, d its distance).
+double edge_distance_integral(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d e = b - a;
+  const double len = e.norm();
+  if (!(len > 0.0)) return 0.0;
+  const Eigen::Vector2d u = e / len;
+  const double d = std::abs(a.x() * u.y() - a.y() * u.x());
+  if (!(d > 1e-15 * len)) return 0.0;
+  const double t1 = a.dot(u);
+  const double t2 = b.dot(u);
+  const double r1 = std::hypot(d, t1);
+  const double r2 = std::hypot(d, t2);
+  return (d * (t2 * r2 - t1 * r1) + d * d * d * (std::asinh(t2 / d) - std::asinh(t1 / d))) / 6.0;
+}
+
 // Patch friction scale s = r_mean(area) / r_mean(corners) of the convex polygon pts[0..m)
 // (any order; `order` and `angle` are scratch of m entries). Sets `centroid` to the area
 // centroid. No allocation.
@@ -961,24 +991,11 @@ double patch_scale(const Eigen::Vector2d* pts, int m, int* order, double* angle,
   if (area2 > 1e-12 * extent * extent) {
     const Eigen::Vector2d c = c6 / (3.0 * area2);  // relative to the mean
     centroid = mean + c;
-    // Integral of |x - c| over the polygon: per edge (a, b), the triangle (c, a, b) in polar
-    // form, int rho^3/3 dtheta with rho = d / cos: (d t rho + d^3 asinh(t / d)) / 6 between
-    // the edge's ends (t along the edge from the foot of the perpendicular, d its distance).
+    // Integral of |x - c| over the polygon: per edge (a, b), the triangle (c, a, b).
     double integral = 0.0;
     for (int j = 0; j < m; ++j) {
-      const Eigen::Vector2d a = pts[order[j]] - mean - c;
-      const Eigen::Vector2d b = pts[order[(j + 1) % m]] - mean - c;
-      const Eigen::Vector2d e = b - a;
-      const double len = e.norm();
-      if (!(len > 0.0)) continue;
-      const Eigen::Vector2d u = e / len;
-      const double d = std::abs(a.x() * u.y() - a.y() * u.x());
-      if (!(d > 1e-15 * len)) continue;
-      const double t1 = a.dot(u);
-      const double t2 = b.dot(u);
-      const double r1 = std::hypot(d, t1);
-      const double r2 = std::hypot(d, t2);
-      integral += (d * (t2 * r2 - t1 * r1) + d * d * d * (std::asinh(t2 / d) - std::asinh(t1 / d))) / 6.0;
+      integral +=
+          edge_distance_integral(pts[order[j]] - mean - c, pts[order[(j + 1) % m]] - mean - c);
     }
     const double area = 0.5 * area2;
     for (int j = 0; j < m; ++j) corner_mean += (pts[j] - centroid).norm();
@@ -1045,11 +1062,70 @@ bool friction_points(const StabilityProblem& p, const StabilitySettings& setting
   return any;
 }
 
+// Mean distance from the origin of the part of the convex polygon poly[0..m) (counter-clockwise)
+// that is point-symmetric about the origin: the polygon clipped by its own reflection through
+// it (Sutherland-Hodgman). The origin must lie in the polygon. A sub-patch of no area (the
+// origin on the boundary) is a segment or a point: a uniform segment of half-length h has mean
+// distance h / 2. NaN for more than kMaxSymmetric vertices (the caller keeps the patch scale).
+// No allocation.
+constexpr int kMaxSymmetric = 16;
+double symmetric_mean_distance(const Eigen::Vector2d* poly, int m) {
+  if (m > kMaxSymmetric) return std::numeric_limits<double>::quiet_NaN();
+  const auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+  };
+  std::array<Eigen::Vector2d, 2 * kMaxSymmetric + 2> buf_a, buf_b;
+  Eigen::Vector2d* in = buf_a.data();
+  Eigen::Vector2d* out = buf_b.data();
+  int k = m;
+  for (int j = 0; j < m; ++j) in[j] = poly[j];
+  double extent = 0.0;
+  for (int j = 0; j < m; ++j) extent = std::max(extent, poly[j].norm());
+  if (!(extent > 0.0)) return 0.0;
+  // Clip by each edge of the reflected polygon -poly (counter-clockwise as well): keep the left.
+  for (int e = 0; e < m && k > 0; ++e) {
+    const Eigen::Vector2d c1 = -poly[e];
+    const Eigen::Vector2d c2 = -poly[(e + 1) % m];
+    const Eigen::Vector2d dir = c2 - c1;
+    const double tol = 1e-12 * extent * extent;
+    int kk = 0;
+    for (int j = 0; j < k; ++j) {
+      const Eigen::Vector2d& a = in[j];
+      const Eigen::Vector2d& b = in[(j + 1) % k];
+      const double da = cross(dir, a - c1);
+      const double db = cross(dir, b - c1);
+      if (da >= -tol) out[kk++] = a;
+      if ((da >= -tol) != (db >= -tol) && kk < 2 * kMaxSymmetric + 2)
+        out[kk++] = a + (b - a) * (da / (da - db));
+      if (kk >= 2 * kMaxSymmetric + 1) break;
+    }
+    std::swap(in, out);
+    k = kk;
+  }
+  if (k == 0) return 0.0;
+  double area2 = 0.0;
+  for (int j = 0; j < k; ++j) area2 += cross(in[j], in[(j + 1) % k]);
+  if (!(area2 > 1e-12 * extent * extent)) {
+    double half = 0.0;
+    for (int j = 0; j < k; ++j) half = std::max(half, in[j].norm());
+    return 0.5 * half;
+  }
+  // Integral of |x| over the polygon: the triangle (0, a, b) per edge (a, b).
+  double integral = 0.0;
+  for (int j = 0; j < k; ++j) integral += edge_distance_integral(in[j], in[(j + 1) % k]);
+  return integral / (0.5 * area2);
+}
+
 // Pressure model (FrictionModel::pressure): each patch member without its own friction_point_m
-// gets the friction point P + s (r - P), P the centre of the patch's normal forces in the
-// margin LP's optimum held in buf.x (its centroid when the patch carries none), s the patch
-// scale; the other contacts keep what friction_points set. Returns the largest move of a centre
-// since the previous call (infinity on the `first`). No allocation.
+// gets the friction point P + s_P (r - P), P the centre of the patch's normal forces in the
+// margin LP's optimum held in buf.x (its centroid when the patch carries none), s_P the mean
+// distance from P of the patch's part symmetric about P (symmetric_mean_distance) over the
+// members' mean distance from P: a patch pressed off its centre twists about as the uniformly
+// pressed region around P, down to a line or a point as P reaches an edge or a corner (the
+// patch scale itself when P is the centre of a symmetric patch). A function of P alone, so the
+// centres' fixed point is the model's. The other contacts keep what friction_points set.
+// Returns the largest move of a centre since the previous call (infinity on the `first`). No
+// allocation.
 double pressure_friction_points(const StabilityProblem& p, detail::StabilityBuffers& buf,
                                 bool first) {
   double shift = first ? std::numeric_limits<double>::infinity() : 0.0;
@@ -1066,13 +1142,30 @@ double pressure_friction_points(const StabilityProblem& p, detail::StabilityBuff
       moment += normal * p.contacts[j].position_m;
     }
     const Eigen::Vector3d centre = total_N > 0.0 ? Eigen::Vector3d(moment / total_N) : c;
+    // The members about P in the patch plane, counter-clockwise (patch_scale left their order
+    // in buf.patch_order; buf.patch_uv is relative to the first member).
+    const PointContact& lead = p.contacts[buf.patch_members[0]];
+    Eigen::Vector3d tu, tv;
+    tangent_basis(lead.normal.stableNormalized(), tu, tv);
+    const Eigen::Vector3d d = centre - lead.position_m;
+    const Eigen::Vector2d centre_uv(d.dot(tu), d.dot(tv));
+    std::array<Eigen::Vector2d, kMaxSymmetric> around;
+    double member_mean = 0.0;
+    for (int q = 0; q < m; ++q) member_mean += (buf.patch_uv[q] - centre_uv).norm();
+    member_mean /= m;
+    double scale_p = scale;
+    if (m <= kMaxSymmetric && member_mean > 0.0) {
+      for (int q = 0; q < m; ++q) around[q] = buf.patch_uv[buf.patch_order[q]] - centre_uv;
+      const double mean = symmetric_mean_distance(around.data(), m);
+      if (std::isfinite(mean)) scale_p = mean / member_mean;
+    }
     for (int q = 0; q < m; ++q) {
       const int j = buf.patch_members[q];
       const PointContact& member = p.contacts[j];
       if (member.friction_point_m) continue;  // explicit point wins
       if (!first) shift = std::max(shift, (centre - buf.centre[j]).stableNorm());
       buf.centre[j] = centre;
-      buf.r_fric[j] = centre + scale * (member.position_m - centre) - p.com_m;
+      buf.r_fric[j] = centre + scale_p * (member.position_m - centre) - p.com_m;
       buf.has_fric[j] = 1;
     }
   });
@@ -1133,19 +1226,34 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
   // (problems given point by point, `holdfast check-stability`: no LP spent on them).
   const auto patch_members = std::count_if(problem.contacts.begin(), problem.contacts.end(),
                                            [](const PointContact& c) { return c.patch >= 0; });
-  if (settings.friction_model == FrictionModel::pressure && patch_members >= 2) {
+  // Without an operation, gravity is the load scaled: the centres of the distribution that
+  // holds the most weight (a carry held by one grasp: twisting about where its pads press).
+  // Without a force limit either, the feasible loads are a cone: any weight or none is held, no
+  // optimum to take centres from (the corner model's columns, as for an infinite margin).
+  const bool gravity_load = sys.w_op.stableNorm() == 0.0;
+  const bool bounded = std::any_of(problem.contacts.begin(), problem.contacts.end(),
+                                   [](const PointContact& c) { return c.max_normal_force_N; });
+  if (settings.friction_model == FrictionModel::pressure && patch_members >= 2 &&
+      (bounded || !gravity_load)) {
+    const auto load_margin = [&](bool& failed) {
+      if (!gravity_load) return stability_margin(sys, settings, buf, failed);
+      Built weight = sys;
+      weight.w_op = sys.w_gravity;
+      weight.w_gravity.setZero();
+      return stability_margin(weight, settings, buf, failed);
+    };
     double lowest = std::numeric_limits<double>::infinity();
     bool settled = false;
     double last_shift = 0.0;
     for (int it = 0; it < kPressureIterations && !settled; ++it) {
       bool failed = false;
-      const double margin = stability_margin(sys, settings, buf, failed);
+      const double margin = load_margin(failed);
       if (failed) {
         result.status = StabilityStatus::numerical_failure;
         return result;
       }
-      // +-infinity or no operation: no optimum distribution to take the centres from.
-      if (!std::isfinite(margin) || sys.w_op.stableNorm() == 0.0) {
+      // +-infinity (or no load at all): no optimum distribution to take the centres from.
+      if (!std::isfinite(margin)) {
         settled = true;
         break;
       }

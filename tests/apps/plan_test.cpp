@@ -55,7 +55,7 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
                               "candidate "))
       << r.out;
   for (const char* line :
-       {"status: planned", "candidates: 510", "operations: 1\n",
+       {"status: planned", "candidates: 502", "operations: 1\n",
         "configuration changes: 1 proposed, baseline ",
         "removed links: ", "motions: ", "trajectory duration: ", "time per stage: sample ",
         "stability solves: ", "sequence:\n  q1 (candidate ", "plan written to "}) {
@@ -87,7 +87,7 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
   for (const char* stage : {"sample", "graph", "search", "motion"}) {
     EXPECT_TRUE(s.at("stage_s").contains(stage)) << stage;
   }
-  EXPECT_EQ(s.at("candidates"), 510);
+  EXPECT_EQ(s.at("candidates"), 502);
   EXPECT_GT(s.at("removed_links").get<int>(), 0);
   ASSERT_EQ(s.at("removed").size(), s.at("removed_links").get<std::size_t>());
   for (const nlohmann::json& link : s.at("removed")) {

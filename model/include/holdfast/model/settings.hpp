@@ -29,11 +29,12 @@ namespace holdfast {
 ///            rule as `patch`.
 ///   pressure: the patch model about each patch's pressure centre P (the centre of its normal
 ///            forces in the margin's distribution) instead of its centroid: friction points
-///            P + s (corner - P), iterated from the corner model's distribution until P settles.
-///            A push through P keeps the corner model's sliding margin; twisting about P is
-///            resisted as by a compliant patch pressed there. The default (its verdicts agree
-///            with the simulated physics, issue 10); up to 9 margin LPs per check, the same
-///            containment rule as `patch`.
+///            P + s_P (corner - P), s_P from the patch's part symmetric about P, iterated from
+///            the corner model's distribution until P settles (gravity alone: the distribution
+///            holding the most weight). A push through P keeps the corner model's sliding
+///            margin; twisting about P is resisted as by a compliant patch pressed around P.
+///            The default (its verdicts agree with the simulated physics, issue 10); up to 9
+///            margin LPs per check, the same containment rule as `patch`.
 enum class FrictionModel { corners, patch, twist, pressure };
 std::string_view to_string(FrictionModel model);
 std::optional<FrictionModel> friction_model_from_string(std::string_view text);
