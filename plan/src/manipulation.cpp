@@ -75,6 +75,15 @@ void validate(const ManipulationSettings& s) {
   require(positive(s.straight_tolerance_m), "straight_tolerance_m", s.straight_tolerance_m, "> 0");
   require(std::isfinite(s.grasp_clearance_m) && s.grasp_clearance_m >= 0.0, "grasp_clearance_m",
           s.grasp_clearance_m, ">= 0");
+  require(std::isfinite(s.carry_margin) && s.carry_margin >= 1.0, "carry_margin", s.carry_margin,
+          ">= 1");
+  require(!s.carry_stretches.empty(), "carry_stretches.size()", 0.0, ">= 1");
+  for (std::size_t k = 0; k < s.carry_stretches.size(); ++k) {
+    const double v = s.carry_stretches[k];
+    require(std::isfinite(v) && v >= 1.0 && (k == 0 || v >= s.carry_stretches[k - 1]),
+            ("carry_stretches[" + std::to_string(k) + "]").c_str(), v,
+            "finite, >= 1 and >= the one before");
+  }
   require(s.transfer_options >= 1, "transfer_options", s.transfer_options, ">= 1");
   require(s.transfer_site_tries >= 0, "transfer_site_tries", s.transfer_site_tries, ">= 0");
   require(s.dual_site_tries >= 0, "dual_site_tries", s.dual_site_tries,
@@ -321,21 +330,75 @@ class Planner {
     return pushes && !stable(environment, {}, T_world_object, push);
   }
 
-  // Do the robot contacts alone (no supports) hold the object at T (Eq. 2, gravity), for the
-  // poses of one path in turn (one memo per path, the same contacts)? The problem depends on T
-  // only through gravity's direction in the object frame, so a pose turned like the last one
-  // held (within 1e-12) is held too without a solve: on wave_cut 99 % of the two-arm carries'
-  // samples are translations.
+  // Do the robot contacts alone (no supports) hold the object at T (Eq. 2), for the poses of
+  // one path in turn (one memo per path, the same contacts)? The load is carry_margin times the
+  // object's effective weight m (g - a) at its centre of mass, a its acceleration (world; zero
+  // at rest). The problem depends on T only through that load in the object frame, so a pose
+  // loaded like the last one held (within 1e-12) is held too without a solve: on wave_cut 99 %
+  // of the two-arm carries' samples are translations.
   struct HeldMemo {
     bool held = false;
-    Eigen::Vector3d g_object = Eigen::Vector3d::Zero();
+    Eigen::Vector3d load_object = Eigen::Vector3d::Zero();
   };
-  bool held_alone(const std::vector<const RobotContact*>& robot, const Pose& T, HeldMemo& memo) {
-    const Eigen::Vector3d g_object = T.linear().transpose() * gravity_world_;
-    if (memo.held && (g_object - memo.g_object).norm() <= 1e-12 * gravity_world_.norm()) return true;
-    memo.held = stable({}, robot, T);
-    memo.g_object = g_object;
+  bool lifted(const std::vector<const RobotContact*>& robot, const Pose& T,
+              const Eigen::Vector3d& a_world = Eigen::Vector3d::Zero()) {
+    const double cm = s_.carry_margin;
+    if (cm == 1.0 && a_world.isZero(0.0)) return stable({}, robot, T);
+    // The whole load as the operation, no gravity of its own: the pressure model then takes its
+    // centres from the load scaled, as it does for the weight alone (stability.cpp), whatever
+    // share of it is inertia.
+    ContactProfile profile;
+    for (const RobotContact* c : robot) profile.robot.push_back(*c);
+    profile.gravity_dir_object = T.linear().transpose() * gravity_world_.normalized();
+    const ObjectMass mass{ctx_.object.mass_kg(), ctx_.object.com_object_m(), 0.0};
+    Pose T_object_com = Pose::Identity();
+    T_object_com.translation() = ctx_.object.com_object_m();
+    Wrench load;
+    load.force_N = cm * mass.mass_kg * (T.linear().transpose() * (gravity_world_ - a_world));
+    build_stability_problem(profile, ctx_.object.faces(), mass, load, T_object_com, problem_);
+    ++result_.stability_solves;
+    StabilityQuery verdict;
+    verdict.want_residual = false;
+    return check_stability(problem_, s_.stability, stability_ws_, verdict).stable();
+  }
+
+  bool held_alone(const std::vector<const RobotContact*>& robot, const Pose& T, HeldMemo& memo,
+                  const Eigen::Vector3d& a_world = Eigen::Vector3d::Zero()) {
+    const Eigen::Vector3d load_object = T.linear().transpose() * (gravity_world_ - a_world);
+    if (memo.held && (load_object - memo.load_object).norm() <= 1e-12 * gravity_world_.norm())
+      return true;
+    memo.held = lifted(robot, T, a_world);
+    memo.load_object = load_object;
     return memo.held;
+  }
+
+  // Does the grasp `c` alone hold the object at points[from..] of a timed step (its lift, carry
+  // and lowering) under its weight and the inertia of the motion with the times stretched by
+  // `stretch` (accelerations / stretch^2)? The centre of mass's acceleration at each point by
+  // central differences of its neighbours (zero at the ends, where the object is at rest), as
+  // holdfast verify loads a carry. Sets `failed_at` to the first point that is not held.
+  bool held_in_motion(const RobotContact& c, const std::vector<TrajectoryPoint>& points,
+                      std::size_t from, double stretch, std::size_t& failed_at) {
+    const Eigen::Vector3d com = ctx_.object.com_object_m();
+    HeldMemo memo;
+    for (std::size_t k = from; k < points.size(); ++k) {
+      Eigen::Vector3d a = Eigen::Vector3d::Zero();
+      if (k > from && k + 1 < points.size()) {
+        const double t0 = points[k - 1].t_s, t1 = points[k].t_s, t2 = points[k + 1].t_s;
+        if (t1 - t0 > 1e-9 && t2 - t1 > 1e-9) {
+          const Eigen::Vector3d x0 = points[k - 1].T_world_object * com;
+          const Eigen::Vector3d x1 = points[k].T_world_object * com;
+          const Eigen::Vector3d x2 = points[k + 1].T_world_object * com;
+          a = 2.0 * ((x2 - x1) / (t2 - t1) - (x1 - x0) / (t1 - t0)) / (t2 - t0) /
+              (stretch * stretch);
+        }
+      }
+      if (!held_alone({&c}, points[k].T_world_object, memo, a)) {
+        failed_at = k;
+        return false;
+      }
+    }
+    return true;
   }
 
   // Does a gripper at the site frame T_object_gripper, jaws at opening_m, enter a support with
@@ -548,7 +611,7 @@ class Planner {
         if (step == ray->rests.size()) ray->rests.push_back(rests_alone(T));
         if (!ray->rests[step]) break;  // slid off or into a structure: farther is worse
         if (!fingers_clear(g, T)) continue;
-        if (stable({}, {&contact}, T) && (!T_other || stable({}, {&contact}, *T_other)))
+        if (lifted({&contact}, T) && (!T_other || lifted({&contact}, *T_other)))
           found.push_back({d, T});
         break;
       }
@@ -1254,7 +1317,7 @@ class Planner {
     };
     const auto usable = [&](const RobotContact& c, bool& slide) {
       slide = false;
-      if (c.kind == RobotContactKind::grasp && stable({}, {&c}, T_a) && stable({}, {&c}, T_b)) return true;
+      if (c.kind == RobotContactKind::grasp && lifted({&c}, T_a) && lifted({&c}, T_b)) return true;
       slide = can_slide && (c.kind == RobotContactKind::grasp || (drags(c) && one_press_can(c))) &&
               stable(env_a, {&c}, T_a) && stable(env_b, {&c}, T_b) &&
               !press_tips(env_a, c, T_a) && !press_tips(env_b, c, T_b);
@@ -1716,18 +1779,23 @@ class Planner {
     TrajectoryStep& step = result_.steps.back();
     step.points.back().T_world_object = to.T_world_object;
     state_.environment = environment_of(to);
-    // The grasp alone holds the object at every point of the transfer (its orientation changes).
-    HeldMemo memo;
-    for (std::size_t k = first - 1; k < step.points.size(); ++k) {
-      if (!held_alone({&o.contact}, step.points[k].T_world_object, memo)) {
-        fail(ConfigChangeStatus::no_transfer_grasp,
-             what + ": the grasp alone does not hold the object at point " + std::to_string(k) +
-                 " of the carry");
-        return false;
-      }
+    // The grasp alone holds the object at every point of the transfer (its orientation changes)
+    // under the carry's inertia; if not, under the same path taken slower (carry_stretches).
+    std::size_t failed_at = 0;
+    for (const double stretch : s_.carry_stretches) {
+      if (!held_in_motion(o.contact, step.points, first - 1, stretch, failed_at)) continue;
+      const double t0 = step.points[first - 1].t_s;
+      for (std::size_t k = first; k < step.points.size(); ++k)
+        step.points[k].t_s = t0 + stretch * (step.points[k].t_s - t0);
+      end_step();
+      return true;
     }
-    end_step();
-    return true;
+    std::ostringstream os;
+    os << what << ": the grasp alone does not hold the object at point " << failed_at
+       << " of the carry (its weight and the carry's inertia, the carry up to "
+       << s_.carry_stretches.back() << " times slower)";
+    fail(ConfigChangeStatus::no_transfer_grasp, os.str());
+    return false;
   }
 
   // Unit direction off the supports: the sum of the distinct support faces' outward normals
@@ -1859,8 +1927,8 @@ class Planner {
         }
         // Eq. 2 with both grasps and nothing else, at both placements (the path is checked
         // at every sample when it is planned).
-        if (!stable({}, {&o.contact[0], &o.contact[1]}, T_a) ||
-            !stable({}, {&o.contact[0], &o.contact[1]}, T_b)) {
+        if (!lifted({&o.contact[0], &o.contact[1]}, T_a) ||
+            !lifted({&o.contact[0], &o.contact[1]}, T_b)) {
           ++dual_scan_.unstable;
           continue;
         }

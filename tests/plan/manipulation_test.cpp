@@ -16,6 +16,7 @@
 #include <memory>
 #include <random>
 #include <sstream>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -130,6 +131,38 @@ bool stable_at(const SceneData& d, const TrajectoryPoint& p, const std::vector<R
   return check_stability(problem, StabilitySettings{}).stable();
 }
 
+// A lifted carry in one grasp: is the object held by the grasp alone at every point under its
+// weight and the inertia of the timed motion, m (g - a) at its centre of mass, a by central
+// differences of the points (zero at the ends)? -1 when it is, else the first point that is not.
+long first_point_not_held_in_motion(const SceneData& d, const TrajectoryStep& step) {
+  const Eigen::Vector3d g = d.scene->environment.gravity_world_m_s2();
+  const Eigen::Vector3d com = d.scene->object.com_object_m();
+  const std::vector<TrajectoryPoint>& pts = step.points;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    Eigen::Vector3d a = Eigen::Vector3d::Zero();
+    if (k > 0 && k + 1 < pts.size() && pts[k].t_s > pts[k - 1].t_s && pts[k + 1].t_s > pts[k].t_s) {
+      const Eigen::Vector3d v0 = (pts[k].T_world_object * com - pts[k - 1].T_world_object * com) /
+                                 (pts[k].t_s - pts[k - 1].t_s);
+      const Eigen::Vector3d v1 = (pts[k + 1].T_world_object * com - pts[k].T_world_object * com) /
+                                 (pts[k + 1].t_s - pts[k].t_s);
+      a = 2.0 * (v1 - v0) / (pts[k + 1].t_s - pts[k - 1].t_s);
+    }
+    ContactProfile profile;
+    profile.robot = step.holding;
+    const Eigen::Matrix3d R = pts[k].T_world_object.linear();
+    profile.gravity_dir_object = R.transpose() * g.normalized();
+    const ObjectMass mass{d.scene->object.mass_kg(), com, 0.0};  // the load below is all of it
+    Pose T_object_com = Pose::Identity();
+    T_object_com.translation() = com;
+    Wrench load;
+    load.force_N = mass.mass_kg * (R.transpose() * (g - a));
+    StabilityProblem problem;
+    build_stability_problem(profile, d.scene->object.faces(), mass, load, T_object_com, problem);
+    if (!check_stability(problem, StabilitySettings{}).stable()) return static_cast<long>(k);
+  }
+  return -1;
+}
+
 // The re-check of a planned change; "" when everything holds.
 std::string recheck(const SceneData& d, const Candidate& from, const Candidate& to,
                     const ConfigChangeResult& r) {
@@ -211,6 +244,12 @@ std::string recheck(const SceneData& d, const Candidate& from, const Candidate& 
       });
       if (lifted && step.holding[0].kind != RobotContactKind::grasp) {
         return "transfer step " + std::to_string(k) + " lifts the object without a grasp";
+      }
+      if (lifted && !two_arm) {
+        if (const long bad = first_point_not_held_in_motion(d, step); bad >= 0) {
+          return "transfer step " + std::to_string(k) + " point " + std::to_string(bad) +
+                 ": the grasp alone does not hold the object's weight and the carry's inertia";
+        }
       }
     } else {
       // Nothing else moves the object.
@@ -882,6 +921,26 @@ TEST(ManipulationSettingsTest, InvalidSettingsThrowNamingTheField) {
   s = ManipulationSettings{};
   s.one_press_slide.max_turn_rad = -1.0;
   EXPECT_THROW(validate(s), std::invalid_argument);
+  const auto expect_named = [](const ManipulationSettings& bad, const std::string& named) {
+    try {
+      validate(bad);
+      ADD_FAILURE() << "no throw for " << named;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(named), std::string::npos) << e.what();
+    }
+  };
+  s = ManipulationSettings{};
+  s.carry_margin = 0.9;
+  expect_named(s, "carry_margin = 0.9");
+  s.carry_margin = std::numeric_limits<double>::quiet_NaN();
+  expect_named(s, "carry_margin = nan");
+  s = ManipulationSettings{};
+  s.carry_stretches.clear();
+  expect_named(s, "carry_stretches.size()");
+  s.carry_stretches = {1.0, 0.5};
+  expect_named(s, "carry_stretches[1] = 0.5");
+  s.carry_stretches = {2.0, 1.5};
+  expect_named(s, "carry_stretches[1] = 1.5");
   EXPECT_EQ(std::string(to_string(ConfigChangeStatus::no_stable_order)), "no_stable_order");
 }
 

@@ -145,6 +145,19 @@ struct ManipulationSettings {
   /// at most this. holdfast verify, example plans: slides needing up to 0.93 held, 1.06 and
   /// 1.25 lost the object or drifted.
   double max_press_drag_load = 0.95;
+  /// A one-arm carry is held when the grasp alone holds the object at every point under its
+  /// weight and the inertia of the timed motion (the object's acceleration a: load m (g - a), as
+  /// holdfast verify loads it); when it does not, the same path is taken this many times slower
+  /// (accelerations / stretch^2), in turn. At least one; each >= 1, non-decreasing.
+  std::vector<double> carry_stretches{1.0, 2.0, 4.0};
+  /// A lift (one grasp or two, nothing else touching the object) is planned only where the
+  /// grasps alone hold carry_margin times the object's weight (Eq. 2, at both placements and at
+  /// every point of the carry, with the carry's inertia above): the safety factor of a carry, as
+  /// required_margin is an operation's. holdfast verify, the stool at the fine size: at 1 three
+  /// of its carries slipped 6.6-50 mm from grasps holding 1.03-1.10 times the board's weight;
+  /// at 1.1 every step of its plan holds (5 changes, planned in 37 s instead of 5 s); at 1.15
+  /// it finds no feasible sequence. Finite, >= 1.
+  double carry_margin = 1.1;
   /// A slide by one press must pass press_can_slide with these limits (press_slide.hpp: a press
   /// cannot turn the object or drag it off the line through its centre of mass); other slides
   /// are left to two presses. Limits of pi (or more) allow every slide, as holdfast planned
