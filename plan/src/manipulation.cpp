@@ -2193,7 +2193,8 @@ class Planner {
       }
     }
     samples.back() = T_b;
-    // Both grasps alone hold the object at every sample (Eq. 2, zero wrench).
+    // Both grasps alone hold the object at every sample (Eq. 2, carry_margin times its weight;
+    // the samples are not timed yet: no inertia).
     HeldMemo memo;
     for (std::size_t k = 0; k < samples.size(); ++k) {
       if (!held_alone({&o.contact[0], &o.contact[1]}, samples[k], memo)) {

@@ -12,11 +12,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <random>
 #include <sstream>
-#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>

@@ -153,10 +153,10 @@ struct ManipulationSettings {
   /// A lift (one grasp or two, nothing else touching the object) is planned only where the
   /// grasps alone hold carry_margin times the object's weight (Eq. 2, at both placements and at
   /// every point of the carry, with the carry's inertia above): the safety factor of a carry, as
-  /// required_margin is an operation's. holdfast verify, the stool at the fine size: at 1 three
-  /// of its carries slipped 6.6-50 mm from grasps holding 1.03-1.10 times the board's weight;
-  /// at 1.1 every step of its plan holds (5 changes, planned in 37 s instead of 5 s); at 1.15
-  /// it finds no feasible sequence. Finite, >= 1.
+  /// required_margin is an operation's. holdfast verify, the stool at the fine size: at 1 two
+  /// of its carries slipped 6.6 and 9.6 mm, from grasps holding 1.03-1.10 times the board's
+  /// weight; at 1.1 every step of its plan holds (5 changes, planned in 37 s instead of 5 s); at
+  /// 1.15 it finds no feasible sequence. Finite, >= 1.
   double carry_margin = 1.1;
   /// A slide by one press must pass press_can_slide with these limits (press_slide.hpp: a press
   /// cannot turn the object or drag it off the line through its centre of mass); other slides
