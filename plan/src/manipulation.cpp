@@ -272,14 +272,18 @@ class Planner {
 
   // Eq. 2: does the object stay under gravity (and `wrench` applied at T_object_tool) with these
   // contacts?
+  // `with_gravity` false: the object's weight is left out of Eq. 2 (a caller's wrench carries
+  // the whole load, see lifted()).
   bool stable(const std::vector<EnvironmentContact>& environment,
               const std::vector<const RobotContact*>& robot, const Pose& T_world_object,
-              const Wrench& wrench = {}, const Pose& T_object_tool = Pose::Identity()) {
+              const Wrench& wrench = {}, const Pose& T_object_tool = Pose::Identity(),
+              bool with_gravity = true) {
     ContactProfile profile;
     profile.environment = environment;
     for (const RobotContact* c : robot) profile.robot.push_back(*c);
     profile.gravity_dir_object = T_world_object.linear().transpose() * gravity_world_.normalized();
-    const ObjectMass mass{ctx_.object.mass_kg(), ctx_.object.com_object_m(), gravity_world_.norm()};
+    const ObjectMass mass{ctx_.object.mass_kg(), ctx_.object.com_object_m(),
+                          with_gravity ? gravity_world_.norm() : 0.0};
     build_stability_problem(profile, ctx_.object.faces(), mass, wrench, T_object_tool, problem_);
     ++result_.stability_solves;
     StabilityQuery verdict;
@@ -347,19 +351,12 @@ class Planner {
     // The whole load as the operation, no gravity of its own: the pressure model then takes its
     // centres from the load scaled, as it does for the weight alone (stability.cpp), whatever
     // share of it is inertia.
-    ContactProfile profile;
-    for (const RobotContact* c : robot) profile.robot.push_back(*c);
-    profile.gravity_dir_object = T.linear().transpose() * gravity_world_.normalized();
-    const ObjectMass mass{ctx_.object.mass_kg(), ctx_.object.com_object_m(), 0.0};
     Pose T_object_com = Pose::Identity();
     T_object_com.translation() = ctx_.object.com_object_m();
     Wrench load;
-    load.force_N = cm * mass.mass_kg * (T.linear().transpose() * (gravity_world_ - a_world));
-    build_stability_problem(profile, ctx_.object.faces(), mass, load, T_object_com, problem_);
-    ++result_.stability_solves;
-    StabilityQuery verdict;
-    verdict.want_residual = false;
-    return check_stability(problem_, s_.stability, stability_ws_, verdict).stable();
+    load.force_N =
+        cm * ctx_.object.mass_kg() * (T.linear().transpose() * (gravity_world_ - a_world));
+    return stable({}, robot, T, load, T_object_com, false);
   }
 
   bool held_alone(const std::vector<const RobotContact*>& robot, const Pose& T, HeldMemo& memo,

@@ -1230,11 +1230,12 @@ StabilityResult check_stability(const StabilityProblem& problem, const Stability
   // holds the most weight (a carry held by one grasp: twisting about where its pads press).
   // Without a force limit either, the feasible loads are a cone: any weight or none is held, no
   // optimum to take centres from (the corner model's columns, as for an infinite margin).
-  const bool gravity_load = sys.w_op.stableNorm() == 0.0;
-  const bool bounded = std::any_of(problem.contacts.begin(), problem.contacts.end(),
-                                   [](const PointContact& c) { return c.max_normal_force_N; });
-  if (settings.friction_model == FrictionModel::pressure && patch_members >= 2 &&
-      (bounded || !gravity_load)) {
+  const bool pressure = settings.friction_model == FrictionModel::pressure && patch_members >= 2;
+  const bool gravity_load = pressure && sys.w_op.stableNorm() == 0.0;
+  if (pressure && (!gravity_load || std::any_of(problem.contacts.begin(), problem.contacts.end(),
+                                                [](const PointContact& c) {
+                                                  return c.max_normal_force_N.has_value();
+                                                }))) {
     const auto load_margin = [&](bool& failed) {
       if (!gravity_load) return stability_margin(sys, settings, buf, failed);
       Built weight = sys;
