@@ -1,6 +1,6 @@
 // `holdfast plan SCENE.yaml [-o plan.json] [--strategy containment|naive]
 //  [--resolution coarse|medium|fine] [--candidates N] [--seed S] [--required-margin M]
-//  [--threads N]
+//  [--carry-margin M] [--threads N]
 //  [--time-budget S] [--stage-budget sample=S,graph=S,motion=S] [--motion-budget S]
 //  [--stats FILE] [--explain] [--render-dir DIR | --no-render] [--publish ...]`: the whole planner (Alg. 1,
 //  plan_task in planner.hpp) on one scene.
@@ -47,8 +47,8 @@
 namespace holdfast::app {
 namespace {
 
-// A budget in seconds: a finite number > 0.
-double parse_seconds(const std::string& text, const std::string& key) {
+// The whole of `text` as a finite number, else NaN.
+double finite_number(const std::string& text) {
   std::size_t used = 0;
   double value = std::numeric_limits<double>::quiet_NaN();
   try {
@@ -56,8 +56,25 @@ double parse_seconds(const std::string& text, const std::string& key) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != text.size() || !std::isfinite(value) || value <= 0.0) {
+  return used != 0 && used == text.size() && std::isfinite(value)
+             ? value
+             : std::numeric_limits<double>::quiet_NaN();
+}
+
+// A budget in seconds: a finite number > 0.
+double parse_seconds(const std::string& text, const std::string& key) {
+  const double value = finite_number(text);
+  if (!(value > 0.0)) {
     throw InputError("", key, "'" + text + "' is not a time in seconds (expected a number > 0)");
+  }
+  return value;
+}
+
+// A safety factor (--required-margin, --carry-margin): a finite number >= 1.
+double parse_margin(const std::string& text, const std::string& key, const std::string& what) {
+  const double value = finite_number(text);
+  if (!(value >= 1.0)) {
+    throw InputError("", key, "'" + text + "' is not " + what + " (expected a number >= 1)");
   }
   return value;
 }
@@ -285,6 +302,7 @@ Command register_plan(CLI::App& app) {
     bool no_render = false;
     bool explain = false;
     std::string required_margin;
+    std::string carry_margin;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand(
@@ -305,6 +323,9 @@ Command register_plan(CLI::App& app) {
   sub->add_option("--required-margin", opt->required_margin,
                   "Stability margin every configuration must have for its operations, >= 1 "
                   "(a safety factor; default: the scene's settings.stability.required_margin)");
+  sub->add_option("--carry-margin", opt->carry_margin,
+                  "Factor on the object's weight (and a carry's inertia) a grasp carrying it "
+                  "alone must hold, >= 1 (default 1.1)");
   sub->add_option("--threads", opt->threads, "Worker threads (the plan does not depend on it)")
       ->capture_default_str();
   sub->add_option("--time-budget", opt->time_budget, "Total wall-clock budget (s)");
@@ -345,20 +366,11 @@ Command register_plan(CLI::App& app) {
             options.target_count = opt->candidates;
             options.seed = opt->seed;
             if (!opt->required_margin.empty()) {
-              std::size_t used = 0;
-              double margin = std::numeric_limits<double>::quiet_NaN();
-              try {
-                margin = std::stod(opt->required_margin, &used);
-              } catch (const std::exception&) {
-                used = 0;
-              }
-              if (used == 0 || used != opt->required_margin.size() || !std::isfinite(margin) ||
-                  margin < 1.0) {
-                throw InputError("", "--required-margin",
-                                 "'" + opt->required_margin +
-                                     "' is not a stability margin (expected a number >= 1)");
-              }
-              options.required_margin = margin;
+              options.required_margin = parse_margin(opt->required_margin, "--required-margin", "a stability margin");
+            }
+            if (!opt->carry_margin.empty()) {
+              options.manipulation.carry_margin =
+                  parse_margin(opt->carry_margin, "--carry-margin", "a carry margin");
             }
             if (opt->threads < 1) {
               throw InputError("", "--threads",

@@ -132,6 +132,23 @@ std::size_t IkCache::size() const {
   return entries_.size();
 }
 
+std::optional<bool> HoldCache::find(const std::vector<double>& key) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = entries_.find(key);
+  if (it == entries_.end()) return std::nullopt;
+  return it->second;
+}
+
+void HoldCache::insert(const std::vector<double>& key, bool held) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  entries_.emplace(key, held);  // a concurrent equal computation: either is the same
+}
+
+std::size_t HoldCache::size() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return entries_.size();
+}
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -163,6 +180,32 @@ constexpr double kSameJointsRad = 1e-9;
 constexpr double kSamePoseM = 1e-9;
 
 using detail::mix_seed;
+
+// Everything check_stability reads, for HoldCache.
+std::vector<double> hold_key(const StabilityProblem& p, const StabilitySettings& s) {
+  std::vector<double> key{static_cast<double>(s.friction_edges), s.feasibility_tolerance,
+                          s.solver_tolerance, static_cast<double>(s.max_iterations_factor),
+                          static_cast<double>(s.friction_model), p.mass_kg};
+  key.reserve(key.size() + 15 + 16 * p.contacts.size());
+  const auto add = [&key](const Eigen::Vector3d& v) { key.insert(key.end(), v.data(), v.data() + 3); };
+  add(p.com_m);
+  add(p.gravity_mps2);
+  add(p.wrench_at_point.force_N);
+  add(p.wrench_at_point.torque_Nm);
+  add(p.point_m);
+  for (const PointContact& c : p.contacts) {
+    add(c.position_m);
+    add(c.normal);
+    key.push_back(c.mu);
+    key.push_back(c.max_normal_force_N ? 1.0 : 0.0);
+    key.push_back(c.max_normal_force_N.value_or(0.0));
+    key.push_back(c.limit_group);
+    key.push_back(c.patch);
+    key.push_back(c.friction_point_m ? 1.0 : 0.0);
+    add(c.friction_point_m.value_or(Eigen::Vector3d::Zero()));
+  }
+  return key;
+}
 
 bool same_pose(const Pose& a, const Pose& b, double tol_m = kSamePoseM) {
   return (a.translation() - b.translation()).norm() <= tol_m &&
@@ -236,10 +279,13 @@ struct TransferOption {
 
 class Planner {
  public:
+  // `dry_change`: the whole change is a dry run (motions_last), as some routes' legs are first
+  // (plan_via_rest_placements).
   Planner(const ManipulationContext& context, const ManipulationSettings& settings,
-          ConfigChangeResult& result)
+          ConfigChangeResult& result, bool dry_change = false)
       : ctx_(context), s_(settings), result_(result),
-        stability_ws_(16, settings.stability.friction_edges) {
+        stability_ws_(16, settings.stability.friction_edges), dry_(dry_change),
+        dry_change_(dry_change) {
     if (ctx_.robot.arms().size() < 2) {
       throw std::invalid_argument("plan_configuration_change: the robot has " +
                                   std::to_string(ctx_.robot.arms().size()) +
@@ -285,10 +331,17 @@ class Planner {
     const ObjectMass mass{ctx_.object.mass_kg(), ctx_.object.com_object_m(),
                           with_gravity ? gravity_world_.norm() : 0.0};
     build_stability_problem(profile, ctx_.object.faces(), mass, wrench, T_object_tool, problem_);
-    ++result_.stability_solves;
+    ++result_.stability_solves;  // counted whether or not the HoldCache answers
+    std::vector<double> key;
+    if (environment.empty() && ctx_.hold_cache) {
+      key = hold_key(problem_, s_.stability);
+      if (const std::optional<bool> held = ctx_.hold_cache->find(key)) return *held;
+    }
     StabilityQuery verdict;
     verdict.want_residual = false;  // a level rest (no wrench) is decided without a solve
-    return check_stability(problem_, s_.stability, stability_ws_, verdict).stable();
+    const bool ok = check_stability(problem_, s_.stability, stability_ws_, verdict).stable();
+    if (!key.empty()) ctx_.hold_cache->insert(key, ok);
+    return ok;
   }
 
   // The largest friction coefficient of the supports at either placement (a slide's drag rule).
@@ -932,7 +985,22 @@ class Planner {
   // as the real failure would have, a successful one is undone (state, steps, counters) and
   // replayed for real. So the plans are those of planning every attempt for real, unless a
   // transit search fails where its dry run went on. Nested calls run as part of the outer run.
+  // In a change planned dry as a whole (dry_change_) an outermost attempt is that dry run alone.
   bool motions_last(const std::function<bool()>& attempt) {
+    if (dry_change_ && attempts_running_ == 0 && s_.motions_last) {
+      const State saved_state = state_;
+      const std::size_t saved_steps = result_.steps.size();
+      struct Running {
+        int& n;
+        explicit Running(int& count) : n(count) { ++n; }
+        ~Running() { --n; }
+      };
+      const Running running(attempts_running_);
+      if (attempt()) return true;
+      state_ = saved_state;
+      result_.steps.resize(saved_steps);
+      return false;
+    }
     if (dry_ || !s_.motions_last) return attempt();
     const State saved_state = state_;
     const std::size_t saved_steps = result_.steps.size();
@@ -2612,7 +2680,9 @@ class Planner {
   ArmMotionSettings straight_;
   std::uint64_t motion_calls_ = 0;
   std::uint64_t ik_calls_ = 0;
-  bool dry_ = false;  // in a dry run (motions_last): transits are not searched
+  bool dry_;  // in a dry run (motions_last): transits are not searched
+  const bool dry_change_;  // the whole change is a dry run
+  int attempts_running_ = 0;  // motions_last calls of a dry change running
   struct CarryMemo {
     std::uint64_t seed;
     Arm arm;
@@ -2719,6 +2789,10 @@ Candidate resting_at(const Pose& T_world_object, const Candidate& from, const Ca
   return c;
 }
 
+// plan_configuration_change; `dry`: as a dry run (its transits not searched, Planner::transit).
+ConfigChangeResult plan_change(const ManipulationContext& context, const Candidate& from,
+                               const Candidate& to, const ManipulationSettings& settings, bool dry);
+
 // A change the direct transfer cannot make, through rest placements of the object alone on its
 // supports: a long slide in 2 or 3 legs (Planner::slide_waypoints: the arms can change on the
 // way), or via placements where a grasp lifts the object (Planner::overhang_placements): slide
@@ -2728,7 +2802,8 @@ Candidate resting_at(const Pose& T_world_object, const Candidate& from, const Ca
 std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationContext& context,
                                                            const Candidate& from, const Candidate& to,
                                                            const ManipulationSettings& settings,
-                                                           Planner& planner, std::string& why) {
+                                                           Planner& planner, bool dry,
+                                                           std::string& why) {
   // Legs of a slide route are single changes; the slide to (or from) an overhang may itself
   // go in legs.
   ManipulationSettings slide_leg = settings;
@@ -2787,6 +2862,7 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
     const Candidate* from;  // `from`, `to` or a route's mid (the routes outlive the loop)
     const Candidate* to;
     const ManipulationSettings* settings;
+    bool dry;
     ConfigChangeResult result;
   };
   const auto same_configuration = [](const Candidate& a, const Candidate& b) {
@@ -2833,33 +2909,43 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
     if (slides != order.end() && order.back() == legs - 1) {
       std::rotate(slides, order.end() - 1, order.end());  // the slide into `to` first
     }
+    // A route through overhang placements plans every leg as a dry run first (its transits not
+    // searched, motions_last), then, when all of them hold, for real: such a route mostly fails
+    // at one leg after others that plan (the stool at fine size: 29.9 -> 23.5 s, the same plan).
+    // A leg's dry run fails where it fails for real unless one of its transit searches would.
+    // The legs of a long slide mostly plan: for real at once (dry first as well: rectangle_cut
+    // 1.83 -> 1.99 s, chair_assembly 0.62 -> 0.79 s). Within a dry run every leg is dry.
+    const bool dry_first = !dry && route.legs != &slide_leg;
     std::vector<std::size_t> planned(legs, 0);  // indices into planned_legs (which grows)
     ConfigChangeResult& out = outcome.result;
     out.status = ConfigChangeStatus::planned;
     bool ok = true;
-    for (std::size_t i = 0; i < legs && ok; ++i) {
-      const std::size_t k = order[i];
-      std::size_t known = 0;
-      while (known < planned_legs.size() &&
-             !(planned_legs[known].settings == route.legs &&
-               same_configuration(*planned_legs[known].from, leg_from(k)) &&
-               same_configuration(*planned_legs[known].to, leg_to(k)))) {
-        ++known;
+    for (int pass = dry_first ? 0 : 1; pass < 2 && ok; ++pass) {
+      const bool dry_pass = dry || pass == 0;
+      for (std::size_t i = 0; i < legs && ok; ++i) {
+        const std::size_t k = order[i];
+        std::size_t known = 0;
+        while (known < planned_legs.size() &&
+               !(planned_legs[known].settings == route.legs && planned_legs[known].dry == dry_pass &&
+                 same_configuration(*planned_legs[known].from, leg_from(k)) &&
+                 same_configuration(*planned_legs[known].to, leg_to(k)))) {
+          ++known;
+        }
+        if (known == planned_legs.size()) {
+          planned_legs.push_back({&leg_from(k), &leg_to(k), route.legs, dry_pass,
+                                  plan_change(context, leg_from(k), leg_to(k), *route.legs, dry_pass)});
+        }
+        const ConfigChangeResult* leg = &planned_legs[known].result;
+        out.stability_solves += leg->stability_solves;  // as if planned again (thread-independent)
+        ok = leg->ok();
+        if (!ok) {
+          outcome.why = "route " + std::to_string(index + 1) + " of " + std::to_string(routes.size()) + " (" + std::to_string(mids.size()) +
+                        " rest placement" + (mids.size() == 1 ? "" : "s") + "): leg " + std::to_string(k + 1) +
+                        " of " + std::to_string(legs) + ": " + to_string(leg->status) + ": " +
+                        leg->message;
+        }
+        planned[k] = known;
       }
-      if (known == planned_legs.size()) {
-        planned_legs.push_back({&leg_from(k), &leg_to(k), route.legs,
-                                plan_configuration_change(context, leg_from(k), leg_to(k), *route.legs)});
-      }
-      const ConfigChangeResult* leg = &planned_legs[known].result;
-      out.stability_solves += leg->stability_solves;  // as if planned again (thread-independent)
-      ok = leg->ok();
-      if (!ok) {
-        outcome.why = "route " + std::to_string(index + 1) + " of " + std::to_string(routes.size()) + " (" + std::to_string(mids.size()) +
-                      " rest placement" + (mids.size() == 1 ? "" : "s") + "): leg " + std::to_string(k + 1) +
-                      " of " + std::to_string(legs) + ": " + to_string(leg->status) + ": " +
-                      leg->message;
-      }
-      planned[k] = known;
     }
     if (ok) {
       for (const std::size_t known : planned) {
@@ -2930,11 +3016,8 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
   return std::nullopt;
 }
 
-}  // namespace
-
-ConfigChangeResult plan_configuration_change(const ManipulationContext& context,
-                                             const Candidate& from, const Candidate& to,
-                                             const ManipulationSettings& settings) {
+ConfigChangeResult plan_change(const ManipulationContext& context, const Candidate& from,
+                               const Candidate& to, const ManipulationSettings& settings, bool dry) {
   const Clock::time_point start = Clock::now();
   validate(settings);
   ConfigChangeResult result;
@@ -2945,7 +3028,7 @@ ConfigChangeResult plan_configuration_change(const ManipulationContext& context,
     result.planning_s = std::chrono::duration<double>(Clock::now() - start).count();
     return result;
   };
-  Planner planner(context, settings, result);
+  Planner planner(context, settings, result, dry);
   planner.state() = state_of(from, planner.environment_of(from));
   const bool same_placement = same_pose(from.T_world_object, to.T_world_object);
   const std::array<ArmTarget, 2> target = targets_of(to);
@@ -2968,7 +3051,7 @@ ConfigChangeResult plan_configuration_change(const ManipulationContext& context,
         direct.status != ConfigChangeStatus::no_stable_order) {
       std::string why;
       std::optional<ConfigChangeResult> via =
-          plan_via_rest_placements(context, from, to, settings, planner, why);
+          plan_via_rest_placements(context, from, to, settings, planner, dry, why);
       if (via) {
         via->planning_s = std::chrono::duration<double>(Clock::now() - start).count();
         via->stability_solves += result.stability_solves;
@@ -2979,6 +3062,14 @@ ConfigChangeResult plan_configuration_change(const ManipulationContext& context,
     return finish(direct.status, direct.message);
   }
   return finish(ConfigChangeStatus::planned, {});
+}
+
+}  // namespace
+
+ConfigChangeResult plan_configuration_change(const ManipulationContext& context,
+                                             const Candidate& from, const Candidate& to,
+                                             const ManipulationSettings& settings) {
+  return plan_change(context, from, to, settings, false);
 }
 
 }  // namespace holdfast

@@ -158,6 +158,7 @@ ojson plan_json(const Plan& plan) {
   if (!plan.settings.friction_model.empty())  // empty: not recorded (a plan read from before it)
     root["settings"]["friction_model"] = plan.settings.friction_model;
   root["settings"]["required_margin"] = plan.settings.required_margin;
+  if (plan.settings.carry_margin) root["settings"]["carry_margin"] = *plan.settings.carry_margin;
   root["complete"] = plan.complete;
   root["incomplete_reason"] = plan.incomplete_reason;
   ojson ops = ojson::array();
@@ -668,7 +669,7 @@ Plan parse_plan(const std::string& json_text, const std::string& file_name_for_m
   {
     const json& s = r.object(r.field(root, "", "settings"), "settings",
                              {"strategy", "resolution", "target_count", "seed", "friction_model",
-                              "required_margin"});
+                              "required_margin", "carry_margin"});
     const json& strategy = r.field(s, "settings", "strategy");
     plan.settings.strategy = r.text(strategy, "settings.strategy");
     if (plan.settings.strategy != "containment" && plan.settings.strategy != "naive")
@@ -693,6 +694,11 @@ Plan parse_plan(const std::string& json_text, const std::string& file_name_for_m
       plan.settings.required_margin = r.number(*it, "settings.required_margin");
       if (!(plan.settings.required_margin >= 1.0))
         r.fail("settings.required_margin", "must be >= 1, got " + Reader::show(*it));
+    }
+    if (const auto it = s.find("carry_margin"); it != s.end()) {  // optional: newer plans
+      plan.settings.carry_margin = r.number(*it, "settings.carry_margin");
+      if (!(*plan.settings.carry_margin >= 1.0))
+        r.fail("settings.carry_margin", "must be >= 1, got " + Reader::show(*it));
     }
   }
   plan.complete = r.boolean(r.field(root, "", "complete"), "complete");

@@ -318,6 +318,7 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
   StabilitySettings stability = scene.settings.stability;  // what the columns ask (Eq. 2)
   stability.required_margin = options.required_margin.value_or(stability.required_margin);
   plan.settings.required_margin = stability.required_margin;
+  plan.settings.carry_margin = options.manipulation.carry_margin;
 
   const Candidate q0 = initial_configuration(scene, robot);
   plan.configurations.push_back(PlannedConfiguration{-1, q0});
@@ -467,6 +468,8 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
   context.placement_cache = &placement_cache;
   IkCache ik_cache;  // restarting IK results shared by the changes
   context.ik_cache = &ik_cache;
+  HoldCache hold_cache;  // robot-only stability verdicts shared by the changes
+  context.hold_cache = &hold_cache;
   const MotionStageInputs motion_inputs{
       context, sampled.candidates, q0, options.manipulation, options.threads, motion_clock};
   std::map<std::pair<int, int>, ChangeRecord> memo;   // the changes the sequences asked for

@@ -70,6 +70,7 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
   const nlohmann::json doc = nlohmann::json::parse(read_text(plan));
   EXPECT_EQ(doc.at("schema_version"), 1);
   EXPECT_EQ(doc.at("scene_name"), "walled_off");
+  EXPECT_EQ(doc.at("settings").at("carry_margin"), 1.1);  // ManipulationSettings' default
   EXPECT_TRUE(doc.at("complete").get<bool>());
   EXPECT_EQ(doc.at("operations").size(), 1u);
   EXPECT_EQ(doc.at("trajectories").size() + 1, doc.at("configurations").size());
@@ -104,6 +105,11 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
       << r.out;
   // Without --explain no such list.
   EXPECT_FALSE(contains(again.out, "in the order removed")) << again.out;
+  // --carry-margin sets the planner's carry margin, which the plan records.
+  const ProgramRun loose = run_holdfast("plan " + kWalled + " --resolution medium --carry-margin 1 -o '" +
+                                        plan.string() + "'");
+  ASSERT_EQ(loose.exit_code, 0) << loose.all;
+  EXPECT_EQ(nlohmann::json::parse(read_text(plan)).at("settings").at("carry_margin"), 1.0);
   fs::remove_all(dir);
 }
 
@@ -175,6 +181,9 @@ TEST(PlanCommand, BadFlagsAreBadInputNamingTheFlagAndValue) {
       {"--candidates many", {"--candidates", "many"}},
       {"--required-margin 0.9", {"--required-margin", "0.9"}},
       {"--required-margin safe", {"--required-margin", "safe"}},
+      {"--carry-margin 0.99", {"--carry-margin", "0.99"}},
+      {"--carry-margin inf", {"--carry-margin", "inf"}},
+      {"--carry-margin 1.2x", {"--carry-margin", "1.2x"}},
   };
   for (const auto& [flags, expected] : cases) {
     const ProgramRun r = run_holdfast("plan " + kChair + " " + flags + " -o /tmp/unused.json");

@@ -503,32 +503,39 @@ TEST(ManipulationRoutes, ABorrowedThreadGivesTheSameChange) {
   EXPECT_GE(with_routes, 1) << "no change of " << pairs.size() << " pairs went through several routes";
 }
 
-// Changes sharing an IkCache (as plan_task's do) give the results they give alone: a
-// restarting IK call takes its seed from its target and start joints, so an entry another
-// change made is the one this change would compute. Transfers between placements, in both
-// directions, so that the second of each pair meets the first one's targets; the cache is used.
-TEST(ManipulationIkCache, ChangesSharingTheCacheGiveTheirResultsAlone) {
+// Changes sharing an IkCache or a HoldCache (as plan_task's do) give the results they give
+// alone: a restarting IK call takes its seed from its target and start joints, a hold verdict
+// is keyed by the whole stability problem, so an entry another change made is the one this
+// change would compute. Transfers between placements, in both directions, so that the second
+// of each pair meets the first one's entries; the caches are used.
+TEST(ManipulationSharedCaches, ChangesSharingACacheGiveTheirResultsAlone) {
   const SceneData& d = scene_data("stool");
   const auto pairs = pairs_where(d, 5, 3, [](const Candidate& a, const Candidate& b) {
     return !same_placement(a, b);
   });
   ASSERT_FALSE(pairs.empty());
-  IkCache cache;
-  ManipulationContext shared = context_of(d);
-  shared.ik_cache = &cache;
+  IkCache ik_cache;
+  HoldCache hold_cache;
+  ManipulationContext with_ik = context_of(d);
+  with_ik.ik_cache = &ik_cache;
+  ManipulationContext with_holds = context_of(d);
+  with_holds.hold_cache = &hold_cache;
   for (const auto& [i, j] : pairs) {
     for (const auto& [f, t] : {std::pair<int, int>{i, j}, std::pair<int, int>{j, i}}) {
       const Candidate& from = d.sampled.candidates[static_cast<std::size_t>(f)];
       const Candidate& to = d.sampled.candidates[static_cast<std::size_t>(t)];
-      const std::string what = std::to_string(f) + " -> " + std::to_string(t);
       const ConfigChangeResult alone = plan_configuration_change(context_of(d), from, to, test_settings());
-      expect_same_change(alone, plan_configuration_change(shared, from, to, test_settings()),
-                         what + " (shared cache)");
-      expect_same_change(alone, plan_configuration_change(shared, from, to, test_settings()),
-                         what + " (its own entries)");
+      for (const auto& [shared, cache] : {std::pair{&with_ik, "IkCache"}, std::pair{&with_holds, "HoldCache"}}) {
+        const std::string what = std::to_string(f) + " -> " + std::to_string(t) + ", " + cache;
+        expect_same_change(alone, plan_configuration_change(*shared, from, to, test_settings()),
+                           what + " (shared)");
+        expect_same_change(alone, plan_configuration_change(*shared, from, to, test_settings()),
+                           what + " (its own entries)");
+      }
     }
   }
-  EXPECT_GT(cache.size(), 0u);
+  EXPECT_GT(ik_cache.size(), 0u);
+  EXPECT_GT(hold_cache.size(), 0u);
 }
 
 // A slide whose contact loses the object on the way (unstable under gravity at some sample of

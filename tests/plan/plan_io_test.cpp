@@ -116,6 +116,7 @@ class RandomPlan {
     plan.settings.seed = 18446744073709551615ull;  // largest uint64: must survive
     plan.settings.friction_model = "twist";
     plan.settings.required_margin = 1.2;
+    plan.settings.carry_margin = 1.15;
     const int n_ops = 7;
     const char* kinds[] = {"drill", "cut", "insert", "custom"};
     for (int i = 0; i < n_ops; ++i) {
@@ -225,6 +226,7 @@ void expect_same_plan(const Plan& a, const Plan& b) {
   EXPECT_EQ(a.settings.seed, b.settings.seed);
   EXPECT_EQ(a.settings.friction_model, b.settings.friction_model);
   EXPECT_EQ(a.settings.required_margin, b.settings.required_margin);
+  EXPECT_EQ(a.settings.carry_margin, b.settings.carry_margin);
   EXPECT_EQ(a.complete, b.complete);
   EXPECT_EQ(a.incomplete_reason, b.incomplete_reason);
   ASSERT_EQ(a.operations.size(), b.operations.size());
@@ -515,6 +517,12 @@ TEST(PlanIo, RejectsWrongTypesAndNonFiniteNumbersNamingThePath) {
   doc["settings"]["required_margin"] = 0.5;
   expect_error(doc, "settings.required_margin", ">= 1");
   doc = good_doc();
+  doc["settings"]["carry_margin"] = 0.9;
+  expect_error(doc, "settings.carry_margin", ">= 1");
+  doc = good_doc();
+  doc["settings"]["carry_margin"] = "strong";
+  expect_error(doc, "settings.carry_margin", "\"strong\"");
+  doc = good_doc();
   doc["segments"][0]["margins"][0] = "infinite";
   expect_error(doc, "segments[0].margins[0]", "\"infinite\"");
 }
@@ -538,6 +546,17 @@ TEST(PlanIo, TheRequiredMarginIsOptional) {
   ASSERT_EQ(doc["settings"]["required_margin"], 1.2);
   doc["settings"].erase("required_margin");
   EXPECT_EQ(parse_plan(doc.dump(), "old.json").settings.required_margin, 1.0);
+}
+
+// settings.carry_margin is optional: plans written before it read without one, and none is
+// written for them.
+TEST(PlanIo, TheCarryMarginIsOptional) {
+  json doc = good_doc();
+  ASSERT_EQ(doc["settings"]["carry_margin"], 1.15);
+  doc["settings"].erase("carry_margin");
+  const Plan old = parse_plan(doc.dump(), "old.json");
+  EXPECT_FALSE(old.settings.carry_margin.has_value());
+  EXPECT_FALSE(json::parse(plan_to_json(old))["settings"].contains("carry_margin"));
 }
 
 TEST(PlanIo, RejectsUnknownAndMissingKeys) {

@@ -258,6 +258,26 @@ class IkCache {
   std::map<std::vector<double>, std::optional<ArmVector>> entries_;
 };
 
+/// Verdicts of Eq. 2 for robot contacts alone (no supports) under a load: the lifts, carry
+/// points and two-arm holds of configuration changes. Keyed by the whole stability problem (in
+/// the object frame: contact points, normals, friction, limits, load) and the stability
+/// settings, so a verdict found once is the one every change would compute: such a problem
+/// depends on the placement only through the load's direction in the object frame, which most
+/// placements share (the stool at fine size asks about 220,000, 21,000 of them distinct).
+/// Shared like PlacementCache; thread-safe. The results are the same with or without it.
+class HoldCache {
+ public:
+  /// The verdict for `key` (true: held), if computed.
+  [[nodiscard]] std::optional<bool> find(const std::vector<double>& key) const;
+  void insert(const std::vector<double>& key, bool held);
+  /// The number of verdicts held.
+  [[nodiscard]] std::size_t size() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::vector<double>, bool> entries_;
+};
+
 /// What a configuration change reads; everything outlives the calls.
 struct ManipulationContext {
   const RobotModel& robot;
@@ -279,6 +299,8 @@ struct ManipulationContext {
   PlacementCache* placement_cache = nullptr;
   /// Restarting IK results shared by the changes (see IkCache), or nullptr.
   IkCache* ik_cache = nullptr;
+  /// Robot-only stability verdicts shared by the changes (see HoldCache), or nullptr.
+  HoldCache* hold_cache = nullptr;
 };
 
 enum class ConfigChangeStatus {

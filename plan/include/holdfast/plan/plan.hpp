@@ -120,6 +120,9 @@ struct PlanSettingsSummary {
   /// The margin every segment's configuration was required to have for its operations
   /// (settings.stability.required_margin); 1 in a plan file written before the field.
   double required_margin = 1.0;
+  /// The factor on the object's effective weight a one-arm carry's grasp had to hold
+  /// (ManipulationSettings::carry_margin); none in a plan file written before the field.
+  std::optional<double> carry_margin;
 };
 
 struct Plan {
