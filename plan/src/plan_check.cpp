@@ -412,15 +412,22 @@ class Checker {
   }
 
   // Stability under gravity (Eq. 2, zero operation wrench) at a waypoint: the environment
-  // contacts the object's pose makes plus the step's holding contacts.
+  // contacts the object's pose makes plus the step's holding contacts. Lifted off every
+  // support, and the plan recording the carry margin it was planned with (settings), the
+  // robot contacts must hold that margin times the object's effective weight m (g - a),
+  // a_world its acceleration there (zero at rest), as the planner's carries are planned.
   void check_stable(const std::string& where, const TrajectoryPoint& p,
-                    const std::vector<RobotContact>& holding) {
+                    const std::vector<RobotContact>& holding, const Eigen::Vector3d& a_world) {
     ++report_.waypoints_checked;
     ContactProfile profile;
     profile.environment =
         environment_contacts_at(scene_.object, scene_.environment, p.T_world_object);
     profile.robot = holding;
-    const Eigen::Vector3d g_world = scene_.environment.gravity_world_m_s2();
+    const bool loaded = profile.environment.empty() && plan_.settings.carry_margin.has_value();
+    const Eigen::Vector3d g_world =
+        loaded ? Eigen::Vector3d(*plan_.settings.carry_margin *
+                                 (scene_.environment.gravity_world_m_s2() - a_world))
+               : scene_.environment.gravity_world_m_s2();
     const double g = g_world.norm();
     profile.gravity_dir_object =
         g > 0.0 ? Eigen::Vector3d(p.T_world_object.linear().transpose() * g_world / g)
@@ -436,10 +443,27 @@ class Checker {
                         r.residual_N <= settings_.gravity_residual_share * weight_N;
     if (!r.stable() && !nearly)
       issue(where, std::string("the object is not stable under gravity (") + to_string(r.status) +
-                       ", residual " + fmt(r.residual_N) + " N of a " + fmt(weight_N) +
-                       " N weight) with " + std::to_string(profile.environment.size()) +
+                       ", residual " + fmt(r.residual_N) + " N of a " + fmt(weight_N) + " N " +
+                       (loaded ? "load: carry margin " + fmt(*plan_.settings.carry_margin) +
+                                     " times the effective weight, acceleration " +
+                                     fmt(a_world.norm()) + " m/s^2"
+                               : std::string("weight")) +
+                       ") with " + std::to_string(profile.environment.size()) +
                        " environment and " + std::to_string(holding.size()) +
                        " robot contacts");
+  }
+
+  // The object's acceleration (world) at point i of a step: central differences of its
+  // centre of mass over the neighbouring points, zero at the step's ends (at rest there).
+  Eigen::Vector3d acceleration_at(const std::vector<TrajectoryPoint>& pts, std::size_t i) const {
+    if (i == 0 || i + 1 >= pts.size()) return Eigen::Vector3d::Zero();
+    const double t0 = pts[i - 1].t_s, t1 = pts[i].t_s, t2 = pts[i + 1].t_s;
+    if (!(t1 - t0 > 1e-9 && t2 - t1 > 1e-9)) return Eigen::Vector3d::Zero();
+    const Eigen::Vector3d com = scene_.object.com_object_m();
+    const Eigen::Vector3d x0 = pts[i - 1].T_world_object * com;
+    const Eigen::Vector3d x1 = pts[i].T_world_object * com;
+    const Eigen::Vector3d x2 = pts[i + 1].T_world_object * com;
+    return 2.0 * ((x2 - x1) / (t2 - t1) - (x1 - x0) / (t1 - t0)) / (t2 - t0);
   }
 
   void check_step(const std::string& sw, const TrajectoryStep& step) {
@@ -501,7 +525,11 @@ class Checker {
           issue(pw, std::string("the object moves (by ") + fmt(d) + ") in a " +
                         to_string(step.kind) + " step; only a transfer moves it");
       }
-      check_stable(pw, pts[i], step.holding);
+      // One grasp carrying: under the carry's inertia; two grasps: the weight alone (the planner
+      // checks a two-arm carry's samples statically).
+      check_stable(pw, pts[i], step.holding,
+                   carries && step.holding.size() == 1 ? acceleration_at(pts, i)
+                                                       : Eigen::Vector3d::Zero());
       if (i == 0) {
         set_robot(s);
         const std::string hit = collision(s.T_world_object, allowed);

@@ -297,6 +297,31 @@ TEST_F(PlanCheck, CatchesALiftWithoutItsHoldingGrasp) {
       EXPECT_NE(i.where.find("steps[0]"), std::string::npos) << i.where << ": " << i.what;
 }
 
+// Lifted off its supports, in a plan that records its carry margin, the grasps must hold that
+// margin times the object's effective weight m (g - a): the hand-made lift holds its board at
+// a margin of 1 and of 2, not at 1000 (or without the grasp's force limit, no weight is too
+// much); the lowest point, resting on the table, is checked under the weight alone.
+TEST_F(PlanCheck, LiftedWaypointsHoldTheRecordedCarryMargin) {
+  Plan plan = world_->plan;
+  for (const double margin : {1.0, 2.0}) {
+    plan.settings.carry_margin = margin;
+    const PlanCheckReport r = check(plan);
+    EXPECT_TRUE(r.ok()) << margin << ": " << (r.issues.empty() ? "" : r.issues.front().what);
+  }
+  plan.settings.carry_margin = 1000.0;
+  const PlanCheckReport r = check(plan);
+  expect_issue(r, "carry margin 1000 times the effective weight", "trajectories[0].steps[0].points[4]");
+  for (const PlanIssue& i : r.issues)
+    EXPECT_EQ(i.where.find("steps[0].points[0]"), std::string::npos) << i.where << ": " << i.what;
+  // The same lift at margin 1 but 100 times faster (its joint speeds too fast as well): with one
+  // grasp the carry's inertia pulls the board out of it.
+  ASSERT_EQ(plan.trajectories[0].steps[0].holding.size(), 1u);
+  plan.settings.carry_margin = 1.0;
+  for (TrajectoryPoint& p : plan.trajectories[0].steps[0].points) p.t_s /= 100.0;
+  expect_issue(check(plan), "carry margin 1 times the effective weight, acceleration ",
+               "trajectories[0].steps[0].points[");
+}
+
 TEST_F(PlanCheck, CatchesASegmentGap) {
   Plan plan = world_->plan;
   plan.segments[0].first_operation = 1;

@@ -4,7 +4,9 @@
 // point moves more than max_link_step_m and no joint more than max_joint_step_rad between checked
 // states) and each state checked for collisions; joint positions and velocities against the
 // URDF limits; the object stable under gravity (Eq. 2, zero operation wrench) at every waypoint
-// with the contacts it has there; starts and ends matching the configurations; segments covering
+// with the contacts it has there (lifted off its supports, when the plan records its carry
+// margin: that margin times the effective weight m (g - a), a the acceleration of a one-grasp
+// carry by central differences of its points); starts and ends matching the configurations; segments covering
 // every operation once, in order; margins re-solved from the scene's operations.
 
 #include <cstdint>
