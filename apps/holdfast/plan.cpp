@@ -366,7 +366,8 @@ Command register_plan(CLI::App& app) {
             options.target_count = opt->candidates;
             options.seed = opt->seed;
             if (!opt->required_margin.empty()) {
-              options.required_margin = parse_margin(opt->required_margin, "--required-margin", "a stability margin");
+              options.required_margin =
+                  parse_margin(opt->required_margin, "--required-margin", "a stability margin");
             }
             if (!opt->carry_margin.empty()) {
               options.manipulation.carry_margin =

@@ -187,7 +187,9 @@ std::vector<double> hold_key(const StabilityProblem& p, const StabilitySettings&
                           s.solver_tolerance, static_cast<double>(s.max_iterations_factor),
                           static_cast<double>(s.friction_model), p.mass_kg};
   key.reserve(key.size() + 15 + 16 * p.contacts.size());
-  const auto add = [&key](const Eigen::Vector3d& v) { key.insert(key.end(), v.data(), v.data() + 3); };
+  const auto add = [&key](const Eigen::Vector3d& v) {
+    key.insert(key.end(), v.data(), v.data() + 3);
+  };
   add(p.com_m);
   add(p.gravity_mps2);
   add(p.wrench_at_point.force_N);
@@ -2791,7 +2793,8 @@ Candidate resting_at(const Pose& T_world_object, const Candidate& from, const Ca
 
 // plan_configuration_change; `dry`: as a dry run (its transits not searched, Planner::transit).
 ConfigChangeResult plan_change(const ManipulationContext& context, const Candidate& from,
-                               const Candidate& to, const ManipulationSettings& settings, bool dry);
+                               const Candidate& to, const ManipulationSettings& settings,
+                               bool dry);
 
 // A change the direct transfer cannot make, through rest placements of the object alone on its
 // supports: a long slide in 2 or 3 legs (Planner::slide_waypoints: the arms can change on the
@@ -2926,14 +2929,16 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
         const std::size_t k = order[i];
         std::size_t known = 0;
         while (known < planned_legs.size() &&
-               !(planned_legs[known].settings == route.legs && planned_legs[known].dry == dry_pass &&
+               !(planned_legs[known].settings == route.legs &&
+                 planned_legs[known].dry == dry_pass &&
                  same_configuration(*planned_legs[known].from, leg_from(k)) &&
                  same_configuration(*planned_legs[known].to, leg_to(k)))) {
           ++known;
         }
         if (known == planned_legs.size()) {
           planned_legs.push_back({&leg_from(k), &leg_to(k), route.legs, dry_pass,
-                                  plan_change(context, leg_from(k), leg_to(k), *route.legs, dry_pass)});
+                                  plan_change(context, leg_from(k), leg_to(k), *route.legs,
+                                              dry_pass)});
         }
         const ConfigChangeResult* leg = &planned_legs[known].result;
         out.stability_solves += leg->stability_solves;  // as if planned again (thread-independent)
@@ -3017,7 +3022,8 @@ std::optional<ConfigChangeResult> plan_via_rest_placements(const ManipulationCon
 }
 
 ConfigChangeResult plan_change(const ManipulationContext& context, const Candidate& from,
-                               const Candidate& to, const ManipulationSettings& settings, bool dry) {
+                               const Candidate& to, const ManipulationSettings& settings,
+                               bool dry) {
   const Clock::time_point start = Clock::now();
   validate(settings);
   ConfigChangeResult result;

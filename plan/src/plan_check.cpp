@@ -525,8 +525,8 @@ class Checker {
           issue(pw, std::string("the object moves (by ") + fmt(d) + ") in a " +
                         to_string(step.kind) + " step; only a transfer moves it");
       }
-      // One grasp carrying: under the carry's inertia; two grasps: the weight alone (the planner
-      // checks a two-arm carry's samples statically).
+      // One grasp carrying: under the carry's inertia; two grasps: at rest (the planner checks a
+      // two-arm carry's samples statically).
       check_stable(pw, pts[i], step.holding,
                    carries && step.holding.size() == 1 ? acceleration_at(pts, i)
                                                        : Eigen::Vector3d::Zero());

@@ -106,7 +106,8 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
   // Without --explain no such list.
   EXPECT_FALSE(contains(again.out, "in the order removed")) << again.out;
   // --carry-margin sets the planner's carry margin, which the plan records.
-  const ProgramRun loose = run_holdfast("plan " + kWalled + " --resolution medium --carry-margin 1 -o '" +
+  const ProgramRun loose = run_holdfast("plan " + kWalled +
+                                        " --resolution medium --carry-margin 1 -o '" +
                                         plan.string() + "'");
   ASSERT_EQ(loose.exit_code, 0) << loose.all;
   EXPECT_EQ(nlohmann::json::parse(read_text(plan)).at("settings").at("carry_margin"), 1.0);

@@ -525,7 +525,8 @@ TEST(ManipulationSharedCaches, ChangesSharingACacheGiveTheirResultsAlone) {
       const Candidate& from = d.sampled.candidates[static_cast<std::size_t>(f)];
       const Candidate& to = d.sampled.candidates[static_cast<std::size_t>(t)];
       const ConfigChangeResult alone = plan_configuration_change(context_of(d), from, to, test_settings());
-      for (const auto& [shared, cache] : {std::pair{&with_ik, "IkCache"}, std::pair{&with_holds, "HoldCache"}}) {
+      for (const auto& [shared, cache] :
+           {std::pair{&with_ik, "IkCache"}, std::pair{&with_holds, "HoldCache"}}) {
         const std::string what = std::to_string(f) + " -> " + std::to_string(t) + ", " + cache;
         expect_same_change(alone, plan_configuration_change(*shared, from, to, test_settings()),
                            what + " (shared)");

@@ -310,7 +310,8 @@ TEST_F(PlanCheck, LiftedWaypointsHoldTheRecordedCarryMargin) {
   }
   plan.settings.carry_margin = 1000.0;
   const PlanCheckReport r = check(plan);
-  expect_issue(r, "carry margin 1000 times the effective weight", "trajectories[0].steps[0].points[4]");
+  expect_issue(r, "carry margin 1000 times the effective weight",
+               "trajectories[0].steps[0].points[4]");
   for (const PlanIssue& i : r.issues)
     EXPECT_EQ(i.where.find("steps[0].points[0]"), std::string::npos) << i.where << ": " << i.what;
   // The same lift at margin 1 but 100 times faster (its joint speeds too fast as well): with one

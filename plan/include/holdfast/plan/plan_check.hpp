@@ -6,8 +6,9 @@
 // URDF limits; the object stable under gravity (Eq. 2, zero operation wrench) at every waypoint
 // with the contacts it has there (lifted off its supports, when the plan records its carry
 // margin: that margin times the effective weight m (g - a), a the acceleration of a one-grasp
-// carry by central differences of its points); starts and ends matching the configurations; segments covering
-// every operation once, in order; margins re-solved from the scene's operations.
+// carry by central differences of its points); starts and ends matching the configurations;
+// segments covering every operation once, in order; margins re-solved from the scene's
+// operations.
 
 #include <cstdint>
 #include <limits>
