@@ -103,52 +103,6 @@ void validate(const ManipulationSettings& s) {
           "> 0");
 }
 
-std::optional<PlacementCache::Entry> PlacementCache::find(const std::vector<double>& key) const {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = entries_.find(key);
-  if (it == entries_.end()) return std::nullopt;
-  return it->second;
-}
-
-void PlacementCache::insert(const std::vector<double>& key, Entry entry) {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  entries_.emplace(key, std::move(entry));  // a concurrent equal computation: either is the same
-}
-
-std::optional<std::optional<ArmVector>> IkCache::find(const std::vector<double>& key) const {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = entries_.find(key);
-  if (it == entries_.end()) return std::nullopt;
-  return it->second;
-}
-
-void IkCache::insert(const std::vector<double>& key, const std::optional<ArmVector>& q) {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  entries_.emplace(key, q);  // a concurrent equal computation: either is the same
-}
-
-std::size_t IkCache::size() const {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  return entries_.size();
-}
-
-std::optional<bool> HoldCache::find(const std::vector<double>& key) const {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  const auto it = entries_.find(key);
-  if (it == entries_.end()) return std::nullopt;
-  return it->second;
-}
-
-void HoldCache::insert(const std::vector<double>& key, bool held) {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  entries_.emplace(key, held);  // a concurrent equal computation: either is the same
-}
-
-std::size_t HoldCache::size() const {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  return entries_.size();
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;

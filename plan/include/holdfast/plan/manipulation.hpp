@@ -103,6 +103,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "holdfast/model/collision.hpp"
@@ -218,65 +219,64 @@ struct ManipulationSettings {
 /// Throws std::invalid_argument naming the field and value for settings out of range.
 void validate(const ManipulationSettings& settings);
 
+/// Results of configuration changes' sub-computations keyed by everything they read (a vector
+/// of numbers), shared by the changes planned with one context (plan_task makes one of each per
+/// run), each computed once; thread-safe. An entry is the value any change would compute, so
+/// the results are the same with or without a cache.
+template <typename Value>
+class SharedResults {
+ public:
+  /// The value for `key`, if computed.
+  [[nodiscard]] std::optional<Value> find(const std::vector<double>& key) const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = entries_.find(key);
+    if (it == entries_.end()) return std::nullopt;
+    return it->second;
+  }
+  void insert(const std::vector<double>& key, Value value) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    entries_.emplace(key, std::move(value));  // a concurrent equal computation: either is the same
+  }
+  /// The number of values held.
+  [[nodiscard]] std::size_t size() const {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return entries_.size();
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::vector<double>, Value> entries_;
+};
+
+/// A PlacementCache entry: the poses found (none: `found` false).
+struct PlacementResult {
+  bool found = false;
+  std::vector<Pose> poses;
+  long long stability_solves = 0;  ///< of the computation (counted again on every use)
+};
+
 /// Sub-results of configuration changes that depend only on object placements and the settings
 /// (no robot configuration, no per-change seed): the rest placements for a lift near a
 /// placement, and the object's slide path between two placements (seeded by its end poses).
-/// Shared by the changes planned with one context (plan_task makes one per run), each
-/// computed once; thread-safe. The results are the same with or without it.
-class PlacementCache {
+class PlacementCache : public SharedResults<PlacementResult> {
  public:
-  struct Entry {
-    bool found = false;
-    std::vector<Pose> poses;
-    long long stability_solves = 0;  ///< of the computation (counted again on every use)
-  };
-  /// The entry for `key`, if computed.
-  [[nodiscard]] std::optional<Entry> find(const std::vector<double>& key) const;
-  void insert(const std::vector<double>& key, Entry entry);
-
- private:
-  mutable std::mutex mutex_;
-  std::map<std::vector<double>, Entry> entries_;
+  using Entry = PlacementResult;
 };
 
 /// Results of the restarting IK calls of configuration changes (an arm's joints for a tip pose
-/// from a start q, or none), keyed by arm, target, start joints and settings. Such a call's
-/// restart seeds come from its key, not from the change, so its result is the same in every
-/// change that asks: most of these calls fail (random restarts over the whole joint space find
-/// nothing) and the same targets come back in many changes. Shared like PlacementCache;
-/// thread-safe. The results are the same with or without it.
-class IkCache {
- public:
-  /// The result for `key` (no value inside: the IK found no joints), if computed.
-  [[nodiscard]] std::optional<std::optional<ArmVector>> find(const std::vector<double>& key) const;
-  void insert(const std::vector<double>& key, const std::optional<ArmVector>& q);
-  /// The number of results held.
-  [[nodiscard]] std::size_t size() const;
+/// from a start q, or none: no value inside), keyed by arm, target, start joints and settings.
+/// Such a call's restart seeds come from its key, not from the change, so its result is the
+/// same in every change that asks: most of these calls fail (random restarts over the whole
+/// joint space find nothing) and the same targets come back in many changes.
+class IkCache : public SharedResults<std::optional<ArmVector>> {};
 
- private:
-  mutable std::mutex mutex_;
-  std::map<std::vector<double>, std::optional<ArmVector>> entries_;
-};
-
-/// Verdicts of Eq. 2 for robot contacts alone (no supports) under a load: the lifts, carry
-/// points and two-arm holds of configuration changes. Keyed by the whole stability problem (in
-/// the object frame: contact points, normals, friction, limits, load) and the stability
-/// settings, so a verdict found once is the one every change would compute: such a problem
-/// depends on the placement only through the load's direction in the object frame, which most
-/// placements share (the stool at fine size asks about 220,000, 21,000 of them distinct).
-/// Shared like PlacementCache; thread-safe. The results are the same with or without it.
-class HoldCache {
- public:
-  /// The verdict for `key` (true: held), if computed.
-  [[nodiscard]] std::optional<bool> find(const std::vector<double>& key) const;
-  void insert(const std::vector<double>& key, bool held);
-  /// The number of verdicts held.
-  [[nodiscard]] std::size_t size() const;
-
- private:
-  mutable std::mutex mutex_;
-  std::map<std::vector<double>, bool> entries_;
-};
+/// Verdicts of Eq. 2 for robot contacts alone (no supports) under a load (true: held): the
+/// lifts, carry points and two-arm holds of configuration changes. Keyed by the whole stability
+/// problem (in the object frame: contact points, normals, friction, limits, load) and the
+/// stability settings. Such a problem depends on the placement only through the load's
+/// direction in the object frame, which most placements share (the stool at fine size asks
+/// about 220,000, 21,000 of them distinct).
+class HoldCache : public SharedResults<bool> {};
 
 /// What a configuration change reads; everything outlives the calls.
 struct ManipulationContext {
