@@ -1,9 +1,10 @@
 #pragma once
 // The bytes of a fuzz input as a DDS PlanRequest (issue 7/9), shared by fuzz_dds_request.cpp and
 // its regression test (tests/dds/request_regression_test.cpp). Layout: byte 0 = strategy (any
-// value, also invalid ones), byte 1 = flags (bit 0 verify, bit 1 seed given), then text fields
-// separated by '\x1e': request_id, scene_name, scene_yaml, resolution, target_count,
-// state_rate_hz, force_scale, seed. Missing fields keep their defaults; numbers are parsed
+// value, also invalid ones), byte 1 = flags (bit 0 verify, bit 1 seed given, bit 2 required
+// margin given, bit 3 carry margin given), then text fields separated by '\x1e': request_id,
+// scene_name, scene_yaml, resolution, target_count, state_rate_hz, force_scale, seed,
+// required_margin, carry_margin. Missing fields keep their defaults; numbers are parsed
 // leniently (strtod/strtoull) so that NaN, inf, negative and huge values reach the validation.
 
 #include <cstdint>
@@ -28,7 +29,7 @@ inline dds::PlanRequestMessage request_from_bytes(const std::uint8_t* data, std:
       fields.back().push_back(static_cast<char>(data[i]));
     }
   }
-  fields.resize(8);
+  fields.resize(10);
   r.request_id = fields[0];
   r.scene_name = fields[1];
   r.scene_yaml = fields[2];
@@ -40,6 +41,8 @@ inline dds::PlanRequestMessage request_from_bytes(const std::uint8_t* data, std:
   if (!fields[5].empty()) r.settings.state_rate_hz = std::strtod(fields[5].c_str(), nullptr);
   if (!fields[6].empty()) r.settings.force_scale = std::strtod(fields[6].c_str(), nullptr);
   if ((flags & 2) != 0) r.settings.seed = std::strtoull(fields[7].c_str(), nullptr, 10);
+  if ((flags & 4) != 0) r.settings.required_margin = std::strtod(fields[8].c_str(), nullptr);
+  if ((flags & 8) != 0) r.settings.carry_margin = std::strtod(fields[9].c_str(), nullptr);
   return r;
 }
 

@@ -88,6 +88,10 @@ holdfast_RequestSettings to_idl_settings(const PlanSettingsMessage& in) {
   out.verify = in.verify;
   out.state_rate_hz = in.state_rate_hz;
   out.force_scale = in.force_scale;
+  out.required_margin_given = in.required_margin.has_value();
+  out.required_margin = in.required_margin.value_or(0.0);
+  out.carry_margin_given = in.carry_margin.has_value();
+  out.carry_margin = in.carry_margin.value_or(0.0);
   return out;
 }
 
@@ -99,6 +103,9 @@ void from_idl_settings(const holdfast_RequestSettings& in, PlanSettingsMessage& 
   out.verify = in.verify;
   out.state_rate_hz = in.state_rate_hz;
   out.force_scale = in.force_scale;
+  out.required_margin =
+      in.required_margin_given ? std::optional<double>(in.required_margin) : std::nullopt;
+  out.carry_margin = in.carry_margin_given ? std::optional<double>(in.carry_margin) : std::nullopt;
 }
 
 void to_idl_joints(const ArmVector& in, double (&out)[7]) {
@@ -216,6 +223,10 @@ void to_idl(const PlanMessage& msg, Scratch<PlanMessage>& s, holdfast_Plan& out)
   out.settings.resolution = borrow(in.settings.resolution);
   out.settings.target_count = in.settings.target_count;
   out.settings.seed = in.settings.seed;
+  out.settings.friction_model = borrow(in.settings.friction_model);
+  out.settings.required_margin = in.settings.required_margin;
+  out.settings.carry_margin_given = in.settings.carry_margin.has_value();
+  out.settings.carry_margin = in.settings.carry_margin.value_or(0.0);
 
   // Size the flattened scratch first so that pointers into it stay valid while filling.
   std::size_t n_env = 0, n_vertices = 0, n_robot = 0, n_contact_points = 0, n_steps = 0,
@@ -339,6 +350,11 @@ void from_idl(const holdfast_Plan& in, PlanMessage& msg) {
   assign(in.settings.resolution, out.settings.resolution);
   out.settings.target_count = static_cast<std::size_t>(in.settings.target_count);
   out.settings.seed = in.settings.seed;
+  assign(in.settings.friction_model, out.settings.friction_model);
+  out.settings.required_margin = in.settings.required_margin;
+  out.settings.carry_margin = in.settings.carry_margin_given
+                                  ? std::optional<double>(in.settings.carry_margin)
+                                  : std::nullopt;
 
   out.operations.resize(in.operations._length);
   for (uint32_t i = 0; i < in.operations._length; ++i) {

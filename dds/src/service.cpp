@@ -120,6 +120,17 @@ ResolvedRequest resolve_request(const PlanRequestMessage& request, const SceneLo
                      number(s.state_rate_hz) + " must be in (0, " + number(kMaxStateRateHz) + "] Hz");
   }
   out.state_rate_hz = s.state_rate_hz;
+  // Safety factors as `holdfast plan --required-margin / --carry-margin` take them.
+  const auto margin = [&](const std::optional<double>& value, const char* key) {
+    if (value && !(std::isfinite(*value) && *value >= 1.0)) {
+      throw InputError(file, key, number(*value) + " must be a finite number >= 1");
+    }
+    return value;
+  };
+  out.planner.required_margin = margin(s.required_margin, "settings.required_margin");
+  if (const auto carry = margin(s.carry_margin, "settings.carry_margin")) {
+    out.planner.manipulation.carry_margin = *carry;
+  }
 
   const bool by_name = !request.scene_name.empty();
   const bool inline_yaml = !request.scene_yaml.empty();

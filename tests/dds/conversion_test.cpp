@@ -157,6 +157,8 @@ TEST(DdsConversion, RequestAndStatusRoundTrip) {
   request.settings.verify = true;
   request.settings.state_rate_hz = 50.0;
   request.settings.force_scale = 1.5;
+  request.settings.required_margin = 1.2;
+  request.settings.carry_margin = 1.3;
   const hd::PlanRequestMessage got = round_trip(participant, request);
   EXPECT_EQ(got.request_id, request.request_id);
   EXPECT_EQ(got.scene_name, "");
@@ -168,8 +170,15 @@ TEST(DdsConversion, RequestAndStatusRoundTrip) {
   EXPECT_TRUE(got.settings.verify);
   EXPECT_EQ(got.settings.state_rate_hz, 50.0);
   EXPECT_EQ(got.settings.force_scale, 1.5);
+  EXPECT_EQ(got.settings.required_margin, std::optional<double>(1.2));
+  EXPECT_EQ(got.settings.carry_margin, std::optional<double>(1.3));
   request.settings.seed.reset();
-  EXPECT_FALSE(round_trip(participant, request).settings.seed.has_value());
+  request.settings.required_margin.reset();
+  request.settings.carry_margin.reset();
+  const hd::PlanRequestMessage defaults = round_trip(participant, request);
+  EXPECT_FALSE(defaults.settings.seed.has_value());
+  EXPECT_FALSE(defaults.settings.required_margin.has_value());
+  EXPECT_FALSE(defaults.settings.carry_margin.has_value());
 
   hd::PlanStatusMessage status;
   status.request_id = "client-1/42";

@@ -81,6 +81,10 @@ inline std::string dump_plan(const std::string& request_id, const holdfast::Plan
   d.text("settings.resolution", plan.settings.resolution);
   d.value("settings.target_count", static_cast<double>(plan.settings.target_count));
   d.text("settings.seed", std::to_string(plan.settings.seed));
+  d.text("settings.friction_model", plan.settings.friction_model);
+  d.value("settings.required_margin", plan.settings.required_margin);
+  d.value("settings.carry_margin_given", plan.settings.carry_margin.has_value() ? 1 : 0);
+  d.value("settings.carry_margin", plan.settings.carry_margin.value_or(0.0));
   d.value("operations.size", static_cast<double>(plan.operations.size()));
   for (std::size_t i = 0; i < plan.operations.size(); ++i) {
     const holdfast::Operation& op = plan.operations[i];

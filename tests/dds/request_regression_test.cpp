@@ -30,6 +30,9 @@ TEST(DdsRequestFuzzRegression, EveryKeptInputIsAcceptedOrInputError) {
       {"valid_stool_coarse", ""},
       {"empty_id", "request_id"},
       {"name_and_yaml", "scene_yaml"},
+      {"below_one_required_margin", "settings.required_margin"},
+      {"nan_carry_margin", "settings.carry_margin"},
+      {"valid_stool_margins", ""},
   };
   const fs::path dir = fs::path(HOLDFAST_TEST_DATA_DIR) / "fuzz" / "dds_request";
   int files = 0;

@@ -83,6 +83,9 @@ inline hd::PlanMessage make_plan(int p) {
   plan.settings.resolution = p % 3 == 0 ? "coarse" : "medium";
   plan.settings.target_count = 100 * static_cast<std::size_t>(p);
   plan.settings.seed = 42 + static_cast<std::uint64_t>(p);
+  plan.settings.friction_model = p % 2 == 0 ? "pressure" : "corners";
+  plan.settings.required_margin = 1.0 + 0.05 * p;
+  if (p % 2 == 1) plan.settings.carry_margin = 1.1 + 0.01 * p;  // and none: older plans
   const int n_ops = plan_operations(p);
   for (int o = 0; o < n_ops; ++o) {
     holdfast::Operation op;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -51,6 +52,8 @@ TEST(DdsService, ResolvesAShippedSceneAndTheSettings) {
   r.settings.verify = true;
   r.settings.state_rate_hz = 50.0;
   r.settings.force_scale = 2.0;
+  r.settings.required_margin = 1.2;
+  r.settings.carry_margin = 1.3;
   const hd::ResolvedRequest resolved = hd::resolve_request(r, source_scenes());
   EXPECT_EQ(resolved.scene_label, "stool");
   EXPECT_EQ(resolved.scene.source_file.filename(), "stool.yaml");
@@ -62,7 +65,14 @@ TEST(DdsService, ResolvesAShippedSceneAndTheSettings) {
   EXPECT_TRUE(resolved.verify);
   EXPECT_EQ(resolved.state_rate_hz, 50.0);
   EXPECT_EQ(resolved.force_scale, 2.0);
+  EXPECT_EQ(resolved.planner.required_margin, std::optional<double>(1.2));
+  EXPECT_EQ(resolved.planner.manipulation.carry_margin, 1.3);
   EXPECT_FALSE(resolved.scene.task.operations.empty());
+
+  // Not given: the scene's required margin and the planner's default carry margin.
+  const hd::ResolvedRequest plain = hd::resolve_request(good_request("ok-2"), source_scenes());
+  EXPECT_FALSE(plain.planner.required_margin.has_value());
+  EXPECT_EQ(plain.planner.manipulation.carry_margin, holdfast::ManipulationSettings{}.carry_margin);
 }
 
 TEST(DdsService, ResolvesInlineYamlAgainstTheBaseFolder) {
@@ -127,6 +137,16 @@ TEST(DdsService, MalformedRequestsNameTheKeyAndValue) {
   r.settings.force_scale = -1.0;
   EXPECT_EQ(error_of(r).first, "settings.force_scale");
   EXPECT_NE(error_of(r).second.find("-1 must be"), std::string::npos);
+
+  for (const double bad : {0.5, 0.0, -2.0, std::nan(""), HUGE_VAL}) {
+    r = good_request("a");
+    r.settings.required_margin = bad;
+    EXPECT_EQ(error_of(r).first, "settings.required_margin") << bad;
+    EXPECT_NE(error_of(r).second.find("must be a finite number >= 1"), std::string::npos) << bad;
+    r = good_request("a");
+    r.settings.carry_margin = bad;
+    EXPECT_EQ(error_of(r).first, "settings.carry_margin") << bad;
+  }
 
   r = good_request("a");
   r.settings.verify = true;
