@@ -151,6 +151,7 @@ void print_settings_summary(const Scene& scene, std::ostream& out) {
   out << "  stability.friction_edges: " << scene.settings.stability.friction_edges << "\n";
   out << "  stability.friction_model: " << to_string(scene.settings.stability.friction_model) << "\n";
   out << "  stability.required_margin: " << scene.settings.stability.required_margin << "\n";
+  out << "  stability.carry_margin: " << scene.settings.stability.carry_margin << "\n";
   out << "  sampler.resolution: " << to_string(scene.settings.sampler.resolution) << "\n";
   out << "  sampler.seed: " << scene.settings.sampler.seed << "\n";
 }

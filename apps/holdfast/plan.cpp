@@ -325,7 +325,7 @@ Command register_plan(CLI::App& app) {
                   "(a safety factor; default: the scene's settings.stability.required_margin)");
   sub->add_option("--carry-margin", opt->carry_margin,
                   "Factor on the object's weight (and a carry's inertia) a grasp carrying it "
-                  "alone must hold, >= 1 (default 1.1)");
+                  "alone must hold, >= 1 (default: the scene's settings.stability.carry_margin)");
   sub->add_option("--threads", opt->threads, "Worker threads (the plan does not depend on it)")
       ->capture_default_str();
   sub->add_option("--time-budget", opt->time_budget, "Total wall-clock budget (s)");
@@ -370,7 +370,7 @@ Command register_plan(CLI::App& app) {
                   parse_margin(opt->required_margin, "--required-margin", "a stability margin");
             }
             if (!opt->carry_margin.empty()) {
-              options.manipulation.carry_margin =
+              options.carry_margin =
                   parse_margin(opt->carry_margin, "--carry-margin", "a carry margin");
             }
             if (opt->threads < 1) {

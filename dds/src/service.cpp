@@ -128,9 +128,7 @@ ResolvedRequest resolve_request(const PlanRequestMessage& request, const SceneLo
     return value;
   };
   out.planner.required_margin = margin(s.required_margin, "settings.required_margin");
-  if (const auto carry = margin(s.carry_margin, "settings.carry_margin")) {
-    out.planner.manipulation.carry_margin = *carry;
-  }
+  out.planner.carry_margin = margin(s.carry_margin, "settings.carry_margin");
 
   const bool by_name = !request.scene_name.empty();
   const bool inline_yaml = !request.scene_yaml.empty();

@@ -605,7 +605,7 @@ PlannerSettings read_settings(const Reader& r, const YAML::Node& node) {
   const Map map(r, node, "settings", {"stability", "sampler"});
   if (map.has("stability")) {
     const Map s(r, map.get("stability"), map.child("stability"),
-                {"friction_edges", "friction_model", "required_margin"});
+                {"friction_edges", "friction_model", "required_margin", "carry_margin"});
     if (s.has("friction_edges")) {
       const YAML::Node edges_node = s.get("friction_edges");
       const long long edges = r.integer(edges_node, s.child("friction_edges"));
@@ -624,16 +624,19 @@ PlannerSettings read_settings(const Reader& r, const YAML::Node& node) {
       }
       settings.stability.friction_model = *model;
     }
-    if (s.has("required_margin")) {
-      const YAML::Node margin_node = s.get("required_margin");
-      const double margin = r.number(margin_node, s.child("required_margin"));
-      if (margin < 1.0) {  // below 1 a column would hold configurations that cannot hold
-        r.fail(s.child("required_margin"), margin_node,
-               "must be >= 1 (the margin at which Eq. 2 just holds), got " +
-                   describe(margin_node));
+    // Safety factors: below 1 a column (or a carry) would hold what cannot hold.
+    const auto read_margin = [&](const char* key, double& value) {
+      if (!s.has(key)) return;
+      const YAML::Node margin_node = s.get(key);
+      const double margin = r.number(margin_node, s.child(key));
+      if (margin < 1.0) {
+        r.fail(s.child(key), margin_node,
+               "must be >= 1 (the margin at which Eq. 2 just holds), got " + describe(margin_node));
       }
-      settings.stability.required_margin = margin;
-    }
+      value = margin;
+    };
+    read_margin("required_margin", settings.stability.required_margin);
+    read_margin("carry_margin", settings.stability.carry_margin);
   }
   if (map.has("sampler")) {
     const Map s(r, map.get("sampler"), map.child("sampler"), {"resolution", "seed"});

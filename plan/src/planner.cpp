@@ -251,6 +251,19 @@ void validate(const PlannerOptions& options) {
                                 std::to_string(*options.required_margin) +
                                 " (expected a finite number >= 1)");
   }
+  if (options.carry_margin &&
+      !(std::isfinite(*options.carry_margin) && *options.carry_margin >= 1.0)) {
+    throw std::invalid_argument("PlannerOptions::carry_margin: " +
+                                std::to_string(*options.carry_margin) +
+                                " (expected a finite number >= 1)");
+  }
+  if (options.manipulation.carry_margin != ManipulationSettings{}.carry_margin) {
+    throw std::invalid_argument(
+        "PlannerOptions::manipulation.carry_margin: " +
+        std::to_string(options.manipulation.carry_margin) +
+        " (plan_task takes it from PlannerOptions::carry_margin or the scene's "
+        "settings.stability.carry_margin: set one of those)");
+  }
   validate(options.manipulation);
 }
 
@@ -318,7 +331,9 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
   StabilitySettings stability = scene.settings.stability;  // what the columns ask (Eq. 2)
   stability.required_margin = options.required_margin.value_or(stability.required_margin);
   plan.settings.required_margin = stability.required_margin;
-  plan.settings.carry_margin = options.manipulation.carry_margin;
+  ManipulationSettings manipulation = options.manipulation;  // what the changes ask
+  manipulation.carry_margin = options.carry_margin.value_or(stability.carry_margin);
+  plan.settings.carry_margin = manipulation.carry_margin;
 
   const Candidate q0 = initial_configuration(scene, robot);
   plan.configurations.push_back(PlannedConfiguration{-1, q0});
@@ -471,7 +486,7 @@ PlanResult plan_task(const Scene& scene, const RobotModel& robot, const PlannerO
   HoldCache hold_cache;  // robot-only stability verdicts shared by the changes
   context.hold_cache = &hold_cache;
   const MotionStageInputs motion_inputs{
-      context, sampled.candidates, q0, options.manipulation, options.threads, motion_clock};
+      context, sampled.candidates, q0, manipulation, options.threads, motion_clock};
   std::map<std::pair<int, int>, ChangeRecord> memo;   // the changes the sequences asked for
   std::map<std::pair<int, int>, ChangeRecord> ahead;  // planned ahead, not asked for yet
   // Planning ahead spends idle workers' time, which a finite budget keeps for the changes asked.

@@ -70,7 +70,7 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
   const nlohmann::json doc = nlohmann::json::parse(read_text(plan));
   EXPECT_EQ(doc.at("schema_version"), 1);
   EXPECT_EQ(doc.at("scene_name"), "walled_off");
-  EXPECT_EQ(doc.at("settings").at("carry_margin"), 1.1);  // ManipulationSettings' default
+  EXPECT_EQ(doc.at("settings").at("carry_margin"), 1.1);  // the scene's (the default)
   EXPECT_TRUE(doc.at("complete").get<bool>());
   EXPECT_EQ(doc.at("operations").size(), 1u);
   EXPECT_EQ(doc.at("trajectories").size() + 1, doc.at("configurations").size());

@@ -66,13 +66,13 @@ TEST(DdsService, ResolvesAShippedSceneAndTheSettings) {
   EXPECT_EQ(resolved.state_rate_hz, 50.0);
   EXPECT_EQ(resolved.force_scale, 2.0);
   EXPECT_EQ(resolved.planner.required_margin, std::optional<double>(1.2));
-  EXPECT_EQ(resolved.planner.manipulation.carry_margin, 1.3);
+  EXPECT_EQ(resolved.planner.carry_margin, std::optional<double>(1.3));
   EXPECT_FALSE(resolved.scene.task.operations.empty());
 
-  // Not given: the scene's required margin and the planner's default carry margin.
+  // Not given: the scene's margins.
   const hd::ResolvedRequest plain = hd::resolve_request(good_request("ok-2"), source_scenes());
   EXPECT_FALSE(plain.planner.required_margin.has_value());
-  EXPECT_EQ(plain.planner.manipulation.carry_margin, holdfast::ManipulationSettings{}.carry_margin);
+  EXPECT_FALSE(plain.planner.carry_margin.has_value());
 }
 
 TEST(DdsService, ResolvesInlineYamlAgainstTheBaseFolder) {

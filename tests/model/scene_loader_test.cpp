@@ -459,5 +459,17 @@ TEST(SceneLoaderRequiredMargin, DefaultOneAndValuesFromOneUp) {
                "settings.stability.required_margin", "'big'", 23);
 }
 
+// The planner's safety factor on the carries (settings.stability.carry_margin).
+TEST(SceneLoaderCarryMargin, DefaultAndValuesFromOneUp) {
+  EXPECT_EQ(parse(kBase).settings.stability.carry_margin, 1.1);
+  EXPECT_EQ(parse(std::string(kBase) + "settings: {stability: {carry_margin: 1}}\n")
+                .settings.stability.carry_margin,
+            1.0);
+  expect_error(std::string(kBase) + "settings: {stability: {carry_margin: 0.95}}\n",
+               "settings.stability.carry_margin", "0.95", 23);
+  expect_error(std::string(kBase) + "settings: {stability: {carry_margin: .inf}}\n",
+               "settings.stability.carry_margin", "'.inf'", 23);
+}
+
 }  // namespace
 }  // namespace holdfast

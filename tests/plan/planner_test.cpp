@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "holdfast/model/robot_model.hpp"
@@ -486,6 +488,29 @@ TEST(PlanTask, InvalidOptionsThrowNamingTheField) {
   options = small(60);
   options.required_margin = 0.5;
   expect_invalid(options, "required_margin");
+  options = small(60);
+  options.carry_margin = std::numeric_limits<double>::infinity();
+  expect_invalid(options, "PlannerOptions::carry_margin");
+  options = small(60);
+  options.manipulation.carry_margin = 1.3;  // plan_task's to set: named, not ignored
+  expect_invalid(options, "PlannerOptions::manipulation.carry_margin");
+}
+
+// The carries' safety factor: the scene's settings.stability.carry_margin unless
+// PlannerOptions::carry_margin overrides it; the plan records it, and its independent re-check
+// loads every lifted waypoint with it (check_plan).
+TEST(PlanTask, TheCarryMarginIsTheScenesUnlessTheOptionsGiveOne) {
+  Scene scene = example_scene("plan_scenes/walled_off");
+  scene.settings.stability.carry_margin = 1.3;
+  PlannerOptions options = walled_options();
+  const PlanResult from_scene = plan_task(scene, baxter(), options);
+  ASSERT_TRUE(from_scene.ok()) << from_scene.message;
+  EXPECT_EQ(from_scene.plan.settings.carry_margin, std::optional<double>(1.3));
+  expect_check_plan_ok(from_scene.plan, scene);
+  options.carry_margin = 1.0;
+  const PlanResult from_options = plan_task(scene, baxter(), options);
+  ASSERT_TRUE(from_options.ok()) << from_options.message;
+  EXPECT_EQ(from_options.plan.settings.carry_margin, std::optional<double>(1.0));
 }
 
 // PlannerOptions::required_margin in place of the scene's: the plan records it and every

@@ -63,6 +63,11 @@ struct StabilitySettings {
   /// holdfast verify and the QP's part (issue 10). check_stability ignores it (it reports the
   /// margin of the wrench as given). Finite, >= 1.
   double required_margin = 1.0;
+  /// The factor on the object's effective weight (its weight and a carry's inertia) that the
+  /// grasps alone must hold wherever nothing else touches it: the lifts and carries of the
+  /// configuration changes (the planner's ManipulationSettings::carry_margin, taken from here
+  /// unless PlannerOptions::carry_margin overrides it). check_stability ignores it. Finite, >= 1.
+  double carry_margin = 1.1;
 };
 
 /// How densely candidate configurations Q_s are sampled (Alg. 1, line 1).

@@ -45,6 +45,10 @@ struct PlannerOptions {
   std::optional<std::uint64_t> seed;            ///< nullopt: the scene's settings.sampler.seed
   /// nullopt: the scene's settings.stability.required_margin (finite, >= 1).
   std::optional<double> required_margin;
+  /// nullopt: the scene's settings.stability.carry_margin (finite, >= 1). plan_task gives the
+  /// changes this as ManipulationSettings::carry_margin; manipulation.carry_margin below must be
+  /// left at its default (validate() says so).
+  std::optional<double> carry_margin;
   std::size_t target_count = 0;                 ///< 0: the resolution's own |Q_s|
   /// Sampler workers, and configuration changes planned in parallel (each change has its own
   /// seed, derived from manipulation.motion.seed and the pair): the plan does not depend on it.
