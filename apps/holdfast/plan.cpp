@@ -294,6 +294,7 @@ Command register_plan(CLI::App& app) {
     std::size_t candidates = 0;
     std::optional<std::uint64_t> seed;
     int threads = 2;
+    int max_removed_links = PlannerOptions{}.max_removed_links;
     std::string time_budget;
     std::string stage_budget;
     std::string motion_budget;
@@ -327,6 +328,10 @@ Command register_plan(CLI::App& app) {
                   "Factor on the object's weight (and a carry's inertia) a grasp carrying it "
                   "alone must hold, >= 1 (default: the scene's settings.stability.carry_margin)");
   sub->add_option("--threads", opt->threads, "Worker threads (the plan does not depend on it)")
+      ->capture_default_str();
+  sub->add_option("--max-removed-links", opt->max_removed_links,
+                  "Give up (no feasible sequence) after this many changes could not be planned "
+                  "(Alg. 1 lines 7-9)")
       ->capture_default_str();
   sub->add_option("--time-budget", opt->time_budget, "Total wall-clock budget (s)");
   sub->add_option("--stage-budget", opt->stage_budget,
@@ -379,6 +384,12 @@ Command register_plan(CLI::App& app) {
                                    " is not a thread count (expected >= 1)");
             }
             options.threads = opt->threads;
+            if (opt->max_removed_links < 0) {
+              throw InputError("", "--max-removed-links",
+                               std::to_string(opt->max_removed_links) +
+                                   " is not a count (expected >= 0)");
+            }
+            options.max_removed_links = opt->max_removed_links;
             if (!opt->time_budget.empty()) {
               options.budgets.total_s = parse_seconds(opt->time_budget, "--time-budget");
             }

@@ -111,6 +111,16 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
                                         plan.string() + "'");
   ASSERT_EQ(loose.exit_code, 0) << loose.all;
   EXPECT_EQ(nlohmann::json::parse(read_text(plan)).at("settings").at("carry_margin"), 1.0);
+  // --max-removed-links: the walled-off task needs links removed, so at 0 it gives up (the plan
+  // of before kept, the incomplete one beside it).
+  const ProgramRun capped = run_holdfast("plan " + kWalled +
+                                         " --resolution medium --max-removed-links 0 -o '" +
+                                         plan.string() + "'");
+  EXPECT_EQ(capped.exit_code, 1) << capped.all;
+  EXPECT_TRUE(contains(capped.all, "no_feasible_sequence")) << capped.all;
+  EXPECT_TRUE(contains(capped.all, "(max_removed_links 0)")) << capped.all;
+  EXPECT_EQ(nlohmann::json::parse(read_text(plan)).at("settings").at("carry_margin"), 1.0);
+  EXPECT_TRUE(fs::exists(dir / "walled.incomplete.json"));
   fs::remove_all(dir);
 }
 
@@ -185,6 +195,8 @@ TEST(PlanCommand, BadFlagsAreBadInputNamingTheFlagAndValue) {
       {"--carry-margin 0.99", {"--carry-margin", "0.99"}},
       {"--carry-margin inf", {"--carry-margin", "inf"}},
       {"--carry-margin 1.2x", {"--carry-margin", "1.2x"}},
+      {"--max-removed-links -1", {"--max-removed-links", "-1"}},
+      {"--max-removed-links some", {"--max-removed-links", "some"}},
   };
   for (const auto& [flags, expected] : cases) {
     const ProgramRun r = run_holdfast("plan " + kChair + " " + flags + " -o /tmp/unused.json");
