@@ -52,9 +52,9 @@ plan_and_verify() {
   echo
 }
 plan_and_verify "$scene" "$task"
-# The stool's 28 operations with the board on a narrow stand (under a second to plan; the
-# paper's stool scene plans too, in 16-45 s: README, "Status").
-plan_and_verify "$root/examples/scenes/stool_on_stand.yaml" stool_on_stand
+# The paper's stool task: 28 cuts, holes and an insert, the board moved between a table and an
+# L-shaped support (about 25 s to plan; its plan verifies in every operation and motion step).
+plan_and_verify "$root/examples/scenes/stool.yaml" stool
 
 echo
 echo "== holdfast sample $scene --resolution fine -o $out/$task-candidates.json"
@@ -67,5 +67,5 @@ echo "== holdfast bench --tasks $task --sizes fine (operation graph, search, bas
 echo
 echo "Results: $out/<task>-plan.json (or <task>-plan.incomplete.json), <task>-plan-stats.json,"
 echo "         <task>-verify.json, <task>-plan-render/ (open viewer.html in a browser) for"
-echo "         $task and stool_on_stand;"
+echo "         $task and stool;"
 echo "         $out/$task-candidates.json, $out/$task-bench.json, $out/$task-bench.md"
