@@ -447,28 +447,22 @@ TEST(SceneLoaderFrictionModel, UnknownValueRejected) {
                "settings.stability.friction_model", "a list", 23);
 }
 
-// The planner's safety factor on the operations (settings.stability.required_margin).
-TEST(SceneLoaderRequiredMargin, DefaultOneAndValuesFromOneUp) {
+// The planner's safety factors (settings.stability.required_margin on the operations,
+// carry_margin on the carries): their defaults, values from 1 up, errors below 1 or not finite.
+TEST(SceneLoaderSafetyFactors, DefaultsAndValuesFromOneUp) {
+  const auto with = [](const std::string& entry) {
+    return std::string(kBase) + "settings: {stability: {" + entry + "}}\n";
+  };
   EXPECT_EQ(parse(kBase).settings.stability.required_margin, 1.0);
-  EXPECT_EQ(parse(std::string(kBase) + "settings: {stability: {required_margin: 1.25}}\n")
-                .settings.stability.required_margin,
-            1.25);
-  expect_error(std::string(kBase) + "settings: {stability: {required_margin: 0.9}}\n",
-               "settings.stability.required_margin", "0.9", 23);
-  expect_error(std::string(kBase) + "settings: {stability: {required_margin: big}}\n",
-               "settings.stability.required_margin", "'big'", 23);
-}
-
-// The planner's safety factor on the carries (settings.stability.carry_margin).
-TEST(SceneLoaderCarryMargin, DefaultAndValuesFromOneUp) {
   EXPECT_EQ(parse(kBase).settings.stability.carry_margin, 1.1);
-  EXPECT_EQ(parse(std::string(kBase) + "settings: {stability: {carry_margin: 1}}\n")
-                .settings.stability.carry_margin,
-            1.0);
-  expect_error(std::string(kBase) + "settings: {stability: {carry_margin: 0.95}}\n",
-               "settings.stability.carry_margin", "0.95", 23);
-  expect_error(std::string(kBase) + "settings: {stability: {carry_margin: .inf}}\n",
-               "settings.stability.carry_margin", "'.inf'", 23);
+  EXPECT_EQ(parse(with("required_margin: 1.25")).settings.stability.required_margin, 1.25);
+  EXPECT_EQ(parse(with("carry_margin: 1")).settings.stability.carry_margin, 1.0);
+  for (const char* key : {"required_margin", "carry_margin"}) {
+    const std::string full = std::string("settings.stability.") + key;
+    expect_error(with(std::string(key) + ": 0.95"), full, "0.95", 23);
+    expect_error(with(std::string(key) + ": big"), full, "'big'", 23);
+    expect_error(with(std::string(key) + ": .inf"), full, "'.inf'", 23);
+  }
 }
 
 }  // namespace
