@@ -51,7 +51,7 @@ struct PlanSettingsMessage {
   double state_rate_hz = 100.0;        // ExecutionState samples per simulated second
   double force_scale = 1.0;            // multiplies every operation wrench in the check
   std::optional<double> required_margin;  // nullopt = the scene's settings.stability.required_margin
-  std::optional<double> carry_margin;     // nullopt = the planner's default (ManipulationSettings)
+  std::optional<double> carry_margin;     // nullopt = the scene's settings.stability.carry_margin
 };
 
 /// A client's request: exactly one of scene_name (a shipped example) or scene_yaml (inline).

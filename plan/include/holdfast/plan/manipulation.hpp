@@ -157,7 +157,7 @@ struct ManipulationSettings {
   /// required_margin is an operation's. holdfast verify, the stool at the fine size: at 1 two
   /// of its carries slipped 6.6 and 9.6 mm, from grasps holding 1.03-1.10 times the board's
   /// weight; at 1.1 every step of its plan holds (5 changes, planned in 37 s instead of 5 s); at
-  /// 1.15 it finds no feasible sequence. Finite, >= 1. plan_task sets it from the scene's
+  /// 1.15 it finds no sequence within 1,000 removed links (84 s). Finite, >= 1. plan_task sets it from the scene's
   /// settings.stability.carry_margin (or PlannerOptions::carry_margin).
   double carry_margin = StabilitySettings{}.carry_margin;
   /// A slide by one press must pass press_can_slide with these limits (press_slide.hpp: a press
@@ -265,10 +265,15 @@ class PlacementCache : public SharedResults<PlacementResult> {
 };
 
 /// Results of the restarting IK calls of configuration changes (an arm's joints for a tip pose
-/// from a start q, or none: no value inside), keyed by arm, target, start joints and settings.
-/// Such a call's restart seeds come from its key, not from the change, so its result is the
-/// same in every change that asks: most of these calls fail (random restarts over the whole
-/// joint space find nothing) and the same targets come back in many changes.
+/// from a start q, or none: no value inside), keyed by arm, target, start joints and settings,
+/// motion.seed included. Such a call's restart seeds come from its key, so its result is the
+/// same wherever the key comes back: most of these calls fail (random restarts over the whole
+/// joint space find nothing) and the same targets come back. plan_task seeds each change from
+/// its (from, to) pair, so the calls shared are those of one change: its dry and real runs and
+/// its routes' legs (which take the change's settings). Keyed without the seed (measured,
+/// stool at the fine size) 22 % fewer calls would be solved, but the plans change with their IK
+/// solutions: stool 24.0 -> 21.2 s (the same plan), wave_cut 5.5 -> 3.8 s, rectangle_cut 1.8 ->
+/// 3.0 s (other plans).
 class IkCache : public SharedResults<std::optional<ArmVector>> {};
 
 /// Verdicts of Eq. 2 for robot contacts alone (no supports) under a load (true: held): the
