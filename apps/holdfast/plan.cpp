@@ -189,7 +189,9 @@ void print_summary(const Scene& scene, const PlanResult& result, std::ostream& o
              ? " (" + std::to_string(plan.settings.target_count) + " candidates)"
              : std::string())
      << ", seed " << plan.settings.seed << ", " << plan.settings.friction_model
-     << " friction model\n";
+     << " friction model, required margin " << plan.settings.required_margin;
+  if (plan.settings.carry_margin) os << ", carry margin " << *plan.settings.carry_margin;
+  os << "\n";
   os << "status: " << to_string(result.status) << "\n";
   os << "candidates: " << s.candidates << "\n";
   os << "operations: " << s.operations << "\n";
