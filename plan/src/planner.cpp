@@ -245,17 +245,13 @@ void validate(const PlannerOptions& options) {
                                   std::to_string(value) + " (expected >= 0 s or infinity)");
     }
   }
-  if (options.required_margin &&
-      !(std::isfinite(*options.required_margin) && *options.required_margin >= 1.0)) {
-    throw std::invalid_argument("PlannerOptions::required_margin: " +
-                                std::to_string(*options.required_margin) +
-                                " (expected a finite number >= 1)");
-  }
-  if (options.carry_margin &&
-      !(std::isfinite(*options.carry_margin) && *options.carry_margin >= 1.0)) {
-    throw std::invalid_argument("PlannerOptions::carry_margin: " +
-                                std::to_string(*options.carry_margin) +
-                                " (expected a finite number >= 1)");
+  const std::pair<const char*, std::optional<double>> margins[] = {
+      {"required_margin", options.required_margin}, {"carry_margin", options.carry_margin}};
+  for (const auto& [name, value] : margins) {
+    if (value && !(std::isfinite(*value) && *value >= 1.0)) {
+      throw std::invalid_argument(std::string("PlannerOptions::") + name + ": " +
+                                  std::to_string(*value) + " (expected a finite number >= 1)");
+    }
   }
   if (options.manipulation.carry_margin != ManipulationSettings{}.carry_margin) {
     throw std::invalid_argument(

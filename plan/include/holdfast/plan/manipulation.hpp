@@ -157,8 +157,8 @@ struct ManipulationSettings {
   /// required_margin is an operation's. holdfast verify, the stool at the fine size: at 1 two
   /// of its carries slipped 6.6 and 9.6 mm, from grasps holding 1.03-1.10 times the board's
   /// weight; at 1.1 every step of its plan holds (5 changes, planned in 37 s instead of 5 s); at
-  /// 1.15 it finds no sequence within 1,000 removed links (84 s). Finite, >= 1. plan_task sets it from the scene's
-  /// settings.stability.carry_margin (or PlannerOptions::carry_margin).
+  /// 1.15 it finds no sequence within 1,000 removed links (84 s). Finite, >= 1. plan_task sets
+  /// it from the scene's settings.stability.carry_margin (or PlannerOptions::carry_margin).
   double carry_margin = StabilitySettings{}.carry_margin;
   /// A slide by one press must pass press_can_slide with these limits (press_slide.hpp: a press
   /// cannot turn the object or drag it off the line through its centre of mass); other slides
