@@ -8,11 +8,13 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "holdfast/command.hpp"
 #include "holdfast/model/input_error.hpp"
 #include "holdfast/model/robot_model.hpp"
 #include "holdfast/model/scene_loader.hpp"
+#include "holdfast/plan/plan_check.hpp"
 #include "holdfast/plan/plan_io.hpp"
 #include "holdfast/view/render.hpp"
 
@@ -70,6 +72,12 @@ Command register_render(CLI::App& app) {
             const Plan plan = read_plan_file(plan_path);
             const fs::path scene_path = find_scene(plan, plan_path, options->scene);
             const Scene scene = load_scene(scene_path);
+            const std::vector<PlanIssue> differences = operation_differences(plan, scene);
+            if (!differences.empty()) {
+              throw InputError(plan_path.string(), differences.front().where,
+                               differences.front().what + "; the plan was made for another task " +
+                                   "(scene " + scene_path.string() + ")");
+            }
             const RobotModel robot = load_urdf_file(scene.urdf_path.string());
 
             RenderOptions render;

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "holdfast/execute/scene_builders.hpp"
+#include "holdfast/plan/plan_check.hpp"
 #include "holdfast/plan/sampler.hpp"
 
 namespace holdfast {
@@ -198,6 +199,13 @@ void check_plan_fits(const Plan& plan, const Scene& scene) {
   const std::size_t n_faces = scene.object.faces().size();
   const std::size_t n_ops = plan.operations.size();
   if (plan.configurations.empty()) fail_plan("expected >= 1 configuration, got 0");
+  const std::vector<PlanIssue> differences = operation_differences(plan, scene);
+  if (!differences.empty()) {
+    const std::size_t more = differences.size() - 1;
+    fail_plan(differences.front().where + ": " + differences.front().what +
+              (more > 0 ? " (and " + std::to_string(more) + " more)" : std::string()) +
+              "; it was made for another task (another scene, or this one edited since)");
+  }
   for (std::size_t c = 0; c < plan.configurations.size(); ++c) {
     const ContactProfile& profile = plan.configurations[c].q.profile;
     for (std::size_t e = 0; e < profile.environment.size(); ++e) {

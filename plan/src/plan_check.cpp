@@ -198,22 +198,8 @@ class Checker {
   // ---- task, segments, margins ----
 
   void check_operations() {
-    const auto& ops = plan_.operations;
-    const auto& task = scene_.task.operations;
-    if (ops.size() != task.size()) {
-      issue("operations", "the plan has " + std::to_string(ops.size()) +
-                              " operations, the scene's task " + std::to_string(task.size()));
-      return;
-    }
-    for (std::size_t i = 0; i < ops.size(); ++i) {
-      const double d = std::max({(ops[i].wrench_tool.force_N - task[i].wrench_tool.force_N).norm(),
-                                 (ops[i].wrench_tool.torque_Nm - task[i].wrench_tool.torque_Nm).norm(),
-                                 pose_distance(ops[i].T_object_tool, task[i].T_object_tool)});
-      if (ops[i].kind != task[i].kind || d > settings_.match_tolerance)
-        issue("operations[" + std::to_string(i) + "]",
-              "differs from the scene's operation " + std::to_string(i) + " (" + task[i].label +
-                  "; wrench/pose deviation " + fmt(d) + ")");
-    }
+    for (PlanIssue& d : operation_differences(plan_, scene_, settings_.match_tolerance))
+      issue(d.where, d.what);
   }
 
   void check_segments() {
@@ -698,6 +684,26 @@ void validate(const PlanCheckSettings& s) {
 }
 
 }  // namespace
+
+std::vector<PlanIssue> operation_differences(const Plan& plan, const Scene& scene,
+                                             double tolerance) {
+  const std::vector<Operation>& ops = plan.operations;
+  const std::vector<Operation>& task = scene.task.operations;
+  if (ops.size() != task.size())
+    return {{"operations", "the plan has " + std::to_string(ops.size()) +
+                               " operations, the scene's task " + std::to_string(task.size())}};
+  std::vector<PlanIssue> differences;
+  for (std::size_t i = 0; i < ops.size(); ++i) {
+    const double d = std::max({(ops[i].wrench_tool.force_N - task[i].wrench_tool.force_N).norm(),
+                               (ops[i].wrench_tool.torque_Nm - task[i].wrench_tool.torque_Nm).norm(),
+                               pose_distance(ops[i].T_object_tool, task[i].T_object_tool)});
+    if (ops[i].kind != task[i].kind || !(d <= tolerance))
+      differences.push_back({"operations[" + std::to_string(i) + "]",
+                             "differs from the scene's operation " + std::to_string(i) + " (" +
+                                 task[i].label + "; wrench/pose deviation " + fmt(d) + ")"});
+  }
+  return differences;
+}
 
 PlanCheckReport check_plan(const Plan& plan, const Scene& scene, const RobotModel& robot,
                            const PlanCheckSettings& settings) {

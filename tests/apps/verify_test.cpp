@@ -91,6 +91,15 @@ TEST(VerifyCommand, BadInputExits2NamingTheProblem) {
   r = run_holdfast("verify '" + moved + "' --scene '" + kData + "overhang.yaml'");
   EXPECT_EQ(r.exit_code, 0) << r.all;
   std::remove(moved.c_str());
+
+  // Another scene's file: refused before anything is simulated.
+  const std::string other =
+      std::string(HOLDFAST_SOURCE_DIR) + "/examples/scenes/rectangle_cut.yaml";
+  r = run_holdfast("verify '" + kPlan + "' --scene '" + other + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.all;
+  EXPECT_TRUE(contains(r.err, "the plan has 1 operations, the scene's task 20")) << r.err;
+  EXPECT_TRUE(contains(r.err, "rectangle_cut.yaml")) << r.err;
+  EXPECT_FALSE(contains(r.out, "STABLE")) << r.out;
 }
 
 }  // namespace

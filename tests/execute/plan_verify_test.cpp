@@ -462,6 +462,18 @@ TEST(PlanVerify, RejectsBadSettingsAndPlansThatDoNotFit) {
   wrong = c.plan;
   wrong.segments[0].margins = {1.0, 2.0};
   EXPECT_THROW((void)verify_plan(wrong, c.scene, c.robot), std::invalid_argument);
+  // The plan's push is not the scene's: another scene, or this one edited after planning.
+  Scene edited = c.scene;
+  edited.task.operations[0].wrench_tool.force_N.z() = 60.0;
+  try {
+    (void)verify_plan(c.plan, edited, c.robot);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("operations[0]: differs from the scene's operation 0 "
+                                         "(push down; wrench/pose deviation 20)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // Sampled candidates of a real scene (rectangle_cut, coarse): configurations whose QP margin is

@@ -331,6 +331,38 @@ TEST_F(PlanCheck, CatchesASegmentGap) {
   expect_issue(r, "expected 0", "segments[0]");
 }
 
+// The plan's operations against the scene's task (verify_plan refuses a plan with any).
+TEST_F(PlanCheck, CatchesOperationsThatAreNotTheScenes) {
+  EXPECT_TRUE(operation_differences(world_->plan, world_->scene).empty());
+  Plan plan = world_->plan;
+  ASSERT_GE(plan.operations.size(), 3u);
+  plan.operations[2].wrench_tool.force_N.x() += 1e-3;  // 1 mN: above the 1e-6 tolerance
+  std::vector<PlanIssue> d = operation_differences(plan, world_->scene);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].where, "operations[2]");
+  EXPECT_NE(d[0].what.find("deviation 0.001"), std::string::npos) << d[0].what;
+  EXPECT_TRUE(operation_differences(plan, world_->scene, 2e-3).empty());
+  expect_issue(check(plan), "differs from the scene's operation 2", "operations[2]");
+
+  plan = world_->plan;
+  plan.operations[0].kind = plan.operations[0].kind == OperationKind::drill ? OperationKind::cut
+                                                                             : OperationKind::drill;
+  d = operation_differences(plan, world_->scene);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].where, "operations[0]");
+
+  plan = world_->plan;
+  plan.operations.pop_back();
+  d = operation_differences(plan, world_->scene);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].where, "operations");
+  EXPECT_NE(d[0].what.find("the plan has " + std::to_string(plan.operations.size()) +
+                           " operations, the scene's task " +
+                           std::to_string(world_->scene.task.operations.size())),
+            std::string::npos)
+      << d[0].what;
+}
+
 TEST_F(PlanCheck, CatchesAWrongMargin) {
   Plan plan = world_->plan;
   double& m = plan.segments[0].margins[3];

@@ -371,6 +371,16 @@ TEST_F(RenderCommandTest, RendersAPlanFileAndPrintsTheIndex) {
                       " --verification " + (dir / "bad_verify.json").string());
   EXPECT_EQ(bad.exit_code, 2) << bad.out;
   EXPECT_NE(bad.out.find("operations[0].operation: missing"), std::string::npos) << bad.out;
+
+  // Another scene's file (rectangle_cut: 20 operations, not the stool's 28): refused.
+  const Run other = run((dir / "plan.json").string() + " -o " + (dir / "other").string() +
+                        " --scene " + HOLDFAST_SOURCE_DIR + "/examples/scenes/rectangle_cut.yaml");
+  EXPECT_EQ(other.exit_code, 2) << other.out;
+  EXPECT_NE(other.out.find("the plan has 28 operations, the scene's task 20; the plan was made "
+                           "for another task"),
+            std::string::npos)
+      << other.out;
+  EXPECT_FALSE(fs::exists(dir / "other" / "configuration_1.svg"));
   fs::remove_all(dir);
 }
 

@@ -187,7 +187,8 @@ struct PlanVerifyReport {
 
 /// Verifies `plan` on `scene` with `robot`. `on_sample` (if set) is called from the calling
 /// thread at settings.state_rate_hz of simulated time. Throws std::invalid_argument for invalid
-/// settings or a plan that does not fit the scene (sizes named).
+/// settings or a plan that does not fit the scene (sizes named; operations that differ from the
+/// scene's task, plan_check.hpp operation_differences).
 [[nodiscard]] PlanVerifyReport verify_plan(const Plan& plan, const Scene& scene,
                                            const RobotModel& robot,
                                            const PlanVerifySettings& settings = {},

@@ -29,7 +29,8 @@ struct PlanCheckSettings {
   double max_joint_step_rad = 0.017453292519943295;  // 1 degree
   double joint_tolerance_rad = 1e-6;        ///< slack on position limits
   double velocity_tolerance = 1e-6;         ///< relative slack on velocity limits
-  double match_tolerance = 1e-6;            ///< start/end vs configuration (rad, m)
+  /// Start/end vs configuration (rad, m); the plan's operations vs the scene's (N, N m, m, rad).
+  double match_tolerance = 1e-6;
   /// A carried object must stay this close (m, rad) to where it sits in the carrying gripper:
   /// the planner's IK solutions for grasp poses along a transfer are accurate to the IK
   /// tolerance (1e-4 m, inverse_kinematics.hpp defaults), not to machine precision.
@@ -74,6 +75,14 @@ struct PlanCheckReport {
   std::vector<std::string> structural_pairs;  ///< "body_a / body_b" ignored as structural
   [[nodiscard]] bool ok() const { return issues.empty(); }
 };
+
+/// Where the plan's operations differ from the scene's task: a count that differs (one issue,
+/// "operations"), else one issue per operation whose kind differs or whose wrench (N, N m) or
+/// tool pose (m, rad) deviates by more than `tolerance`. Empty when the plan was made for this
+/// task. check_plan reports them; verify_plan refuses such a plan (a scene edited after planning,
+/// or another scene's file): it would simulate the plan's operations on the wrong object.
+[[nodiscard]] std::vector<PlanIssue> operation_differences(const Plan& plan, const Scene& scene,
+                                                           double tolerance = 1e-6);
 
 /// Re-checks `plan` against the scene and robot it was made for. Builds its own collision model
 /// (make_scene_collision_model) and interpolates every step linearly in joint space between
