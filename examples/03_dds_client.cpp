@@ -7,7 +7,8 @@
 //
 // Options: --scene NAME (a shipped example) | --yaml FILE (sent inline); --id ID (default
 // "client-<pid>"); --domain N; --loopback; --strategy containment|naive; --resolution R;
-// --candidates N; --seed S; --verify; --rate HZ (states per simulated second); --every N
+// --candidates N; --seed S; --verify; --rate HZ (states per simulated second); --time-budget S
+// and --max-removed-links N (what the request may cost the server, as holdfast plan's); --every N
 // (print every Nth state, default 100); --timeout S (default 120); --plan-only ID: send nothing,
 // wait for the latched plan of request ID and print it (a client that joins late or restarts).
 // Exit 0 when the request is done (or the plan arrived), 1 when it failed, 2 on bad arguments,
@@ -65,6 +66,9 @@ Args parse(int argc, char** argv) {
     else if (key == "--seed") a.request.settings.seed = std::stoull(value());
     else if (key == "--verify") a.request.settings.verify = true;
     else if (key == "--rate") a.request.settings.state_rate_hz = std::stod(value());
+    else if (key == "--time-budget") a.request.settings.time_budget_s = std::stod(value());
+    else if (key == "--max-removed-links")
+      a.request.settings.max_removed_links = static_cast<std::uint32_t>(std::stoul(value()));
     else if (key == "--every") a.every = std::max(1L, std::stol(value()));
     else if (key == "--timeout") a.timeout_s = std::stod(value());
     else if (key == "--plan-only") a.plan_only = value();

@@ -92,6 +92,10 @@ holdfast_RequestSettings to_idl_settings(const PlanSettingsMessage& in) {
   out.required_margin = in.required_margin.value_or(0.0);
   out.carry_margin_given = in.carry_margin.has_value();
   out.carry_margin = in.carry_margin.value_or(0.0);
+  out.max_removed_links_given = in.max_removed_links.has_value();
+  out.max_removed_links = in.max_removed_links.value_or(0);
+  out.time_budget_given = in.time_budget_s.has_value();
+  out.time_budget_s = in.time_budget_s.value_or(0.0);
   return out;
 }
 
@@ -106,6 +110,10 @@ void from_idl_settings(const holdfast_RequestSettings& in, PlanSettingsMessage& 
   out.required_margin =
       in.required_margin_given ? std::optional<double>(in.required_margin) : std::nullopt;
   out.carry_margin = in.carry_margin_given ? std::optional<double>(in.carry_margin) : std::nullopt;
+  out.max_removed_links = in.max_removed_links_given
+                              ? std::optional<std::uint32_t>(in.max_removed_links)
+                              : std::nullopt;
+  out.time_budget_s = in.time_budget_given ? std::optional<double>(in.time_budget_s) : std::nullopt;
 }
 
 void to_idl_joints(const ArmVector& in, double (&out)[7]) {

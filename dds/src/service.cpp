@@ -20,6 +20,7 @@ namespace {
 constexpr std::size_t kMaxSceneNameLength = 128;
 constexpr std::uint32_t kMaxTargetCount = 1000000;
 constexpr double kMaxStateRateHz = 10000.0;
+constexpr std::uint32_t kMaxRemovedLinks = 1000000;
 
 std::string quoted(const std::string& s, std::size_t max_chars = 80) {
   return "'" + s.substr(0, max_chars) + (s.size() > max_chars ? "...'" : "'");
@@ -129,6 +130,23 @@ ResolvedRequest resolve_request(const PlanRequestMessage& request, const SceneLo
   };
   out.planner.required_margin = margin(s.required_margin, "settings.required_margin");
   out.planner.carry_margin = margin(s.carry_margin, "settings.carry_margin");
+  // Alg. 1's give-up point and a wall-clock budget, as `holdfast plan --max-removed-links /
+  // --time-budget`: a client can bound what one request costs the server.
+  if (s.max_removed_links) {
+    if (*s.max_removed_links > kMaxRemovedLinks) {
+      throw InputError(file, "settings.max_removed_links",
+                       std::to_string(*s.max_removed_links) + " is more than " +
+                           std::to_string(kMaxRemovedLinks));
+    }
+    out.planner.max_removed_links = static_cast<int>(*s.max_removed_links);
+  }
+  if (s.time_budget_s) {
+    if (!(std::isfinite(*s.time_budget_s) && *s.time_budget_s > 0.0)) {
+      throw InputError(file, "settings.time_budget_s",
+                       number(*s.time_budget_s) + " must be a finite number > 0 (s)");
+    }
+    out.planner.budgets.total_s = *s.time_budget_s;
+  }
 
   const bool by_name = !request.scene_name.empty();
   const bool inline_yaml = !request.scene_yaml.empty();

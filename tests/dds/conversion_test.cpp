@@ -159,6 +159,8 @@ TEST(DdsConversion, RequestAndStatusRoundTrip) {
   request.settings.force_scale = 1.5;
   request.settings.required_margin = 1.2;
   request.settings.carry_margin = 1.3;
+  request.settings.max_removed_links = 0;  // 0 is a value (give up at the first failure)
+  request.settings.time_budget_s = 12.5;
   const hd::PlanRequestMessage got = round_trip(participant, request);
   EXPECT_EQ(got.request_id, request.request_id);
   EXPECT_EQ(got.scene_name, "");
@@ -172,13 +174,19 @@ TEST(DdsConversion, RequestAndStatusRoundTrip) {
   EXPECT_EQ(got.settings.force_scale, 1.5);
   EXPECT_EQ(got.settings.required_margin, std::optional<double>(1.2));
   EXPECT_EQ(got.settings.carry_margin, std::optional<double>(1.3));
+  EXPECT_EQ(got.settings.max_removed_links, std::optional<std::uint32_t>(0));
+  EXPECT_EQ(got.settings.time_budget_s, std::optional<double>(12.5));
   request.settings.seed.reset();
   request.settings.required_margin.reset();
   request.settings.carry_margin.reset();
+  request.settings.max_removed_links.reset();
+  request.settings.time_budget_s.reset();
   const hd::PlanRequestMessage defaults = round_trip(participant, request);
   EXPECT_FALSE(defaults.settings.seed.has_value());
   EXPECT_FALSE(defaults.settings.required_margin.has_value());
   EXPECT_FALSE(defaults.settings.carry_margin.has_value());
+  EXPECT_FALSE(defaults.settings.max_removed_links.has_value());
+  EXPECT_FALSE(defaults.settings.time_budget_s.has_value());
 
   hd::PlanStatusMessage status;
   status.request_id = "client-1/42";

@@ -33,6 +33,9 @@ TEST(DdsRequestFuzzRegression, EveryKeptInputIsAcceptedOrInputError) {
       {"below_one_required_margin", "settings.required_margin"},
       {"nan_carry_margin", "settings.carry_margin"},
       {"valid_stool_margins", ""},
+      {"huge_max_removed_links", "settings.max_removed_links"},
+      {"negative_time_budget", "settings.time_budget_s"},
+      {"valid_stool_budgets", ""},
   };
   const fs::path dir = fs::path(HOLDFAST_TEST_DATA_DIR) / "fuzz" / "dds_request";
   int files = 0;

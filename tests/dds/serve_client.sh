@@ -1,6 +1,7 @@
 #!/bin/bash
 # `holdfast serve` and the example client (examples/03_dds_client.cpp) in separate processes:
-# three malformed requests get failed statuses naming the key and the server keeps serving; a
+# four malformed requests get failed statuses naming the key and the server keeps serving (and,
+# with the real planner, a request whose time budget runs out is told so); a
 # good request gets progress, the plan and done; a reader that joins late gets the latched
 # plan (checked field by field against the plan.json the server wrote); a client killed with
 # SIGKILL while subscribed, then restarted, gets the current plan again; SIGTERM stops the
@@ -24,7 +25,7 @@ srv=$!
 for _ in $(seq 100); do grep -q "serve: ready" "$work/serve_server.log" && break; sleep 0.1; done
 grep -q "serve: ready" "$work/serve_server.log" || fail "server not ready"
 
-# Three malformed requests: each fails with a message naming the key; the server keeps going.
+# Four malformed requests: each fails with a message naming the key; the server keeps going.
 "$client" --loopback --id bad-scene --scene no_such_scene --timeout 30 > "$work/serve_bad1.log" 2>&1
 [ $? -eq 1 ] || fail "unknown scene: client exit code"
 grep -q "status failed request .*scene_name: 'no_such_scene' is not a known scene" "$work/serve_bad1.log" || fail "unknown scene message"
@@ -35,6 +36,16 @@ grep -q "status failed request 1.00 bad-yaml.scene_yaml" "$work/serve_bad2.log" 
 "$client" --loopback --id bad-setting --scene "$scene" --resolution ultra --timeout 30 > "$work/serve_bad3.log" 2>&1
 [ $? -eq 1 ] || fail "bad setting: client exit code"
 grep -q "settings.resolution: 'ultra' is not one of coarse, medium, fine" "$work/serve_bad3.log" || fail "bad setting message"
+"$client" --loopback --id bad-budget --scene "$scene" --time-budget -1 --timeout 30 > "$work/serve_bad4.log" 2>&1
+[ $? -eq 1 ] || fail "bad budget: client exit code"
+grep -q "settings.time_budget_s: -1 must be a finite number > 0 (s)" "$work/serve_bad4.log" || fail "bad budget message"
+if [ "$mode" = real ]; then
+  # A budget the planner cannot meet: it stops and says so, and the server goes on.
+  "$client" --loopback --id tiny-budget --scene "$scene" --resolution coarse --time-budget 1e-6 \
+    --timeout 60 > "$work/serve_budget.log" 2>&1
+  [ $? -eq 1 ] || fail "tiny budget: client exit code"
+  grep -q "^status failed .*budget_exhausted" "$work/serve_budget.log" || fail "tiny budget message"
+fi
 
 # A good request.
 "$client" --loopback --id good-1 --scene "$scene" --resolution coarse --candidates "$candidates" --seed 3 \
@@ -74,5 +85,7 @@ grep -q "^plan good-1: scene " "$work/serve_restarted.log" || fail "restarted cl
 [ $? -eq 1 ] || fail "request after the killed client"
 kill -TERM "$srv"; wait "$srv"; rc=$?
 [ $rc -eq 0 ] || fail "server exit code $rc after SIGTERM"
-grep -q "serve: stopped after 5 requests" "$work/serve_server.log" || fail "server did not report 5 requests"
+answered=6; [ "$mode" = real ] && answered=7  # the real planner also got the tiny budget
+grep -q "serve: stopped after $answered requests" "$work/serve_server.log" ||
+  fail "server did not report $answered requests"
 echo "serve_client: ok"; cat "$work/serve_server.log" "$work/serve_good.log" "$work/serve_late.log"

@@ -14,6 +14,7 @@
 #include "holdfast/dds/topics.hpp"
 #include "holdfast/execute/plan_verify.hpp"
 #include "holdfast/model/input_error.hpp"
+#include "holdfast/plan/planner.hpp"
 #include "sample_messages.hpp"
 
 namespace hd = holdfast::dds;
@@ -54,6 +55,8 @@ TEST(DdsService, ResolvesAShippedSceneAndTheSettings) {
   r.settings.force_scale = 2.0;
   r.settings.required_margin = 1.2;
   r.settings.carry_margin = 1.3;
+  r.settings.max_removed_links = 7;
+  r.settings.time_budget_s = 30.0;
   const hd::ResolvedRequest resolved = hd::resolve_request(r, source_scenes());
   EXPECT_EQ(resolved.scene_label, "stool");
   EXPECT_EQ(resolved.scene.source_file.filename(), "stool.yaml");
@@ -67,12 +70,27 @@ TEST(DdsService, ResolvesAShippedSceneAndTheSettings) {
   EXPECT_EQ(resolved.force_scale, 2.0);
   EXPECT_EQ(resolved.planner.required_margin, std::optional<double>(1.2));
   EXPECT_EQ(resolved.planner.carry_margin, std::optional<double>(1.3));
+  EXPECT_EQ(resolved.planner.max_removed_links, 7);
+  EXPECT_EQ(resolved.planner.budgets.total_s, 30.0);
   EXPECT_FALSE(resolved.scene.task.operations.empty());
 
   // Not given: the scene's margins.
   const hd::ResolvedRequest plain = hd::resolve_request(good_request("ok-2"), source_scenes());
   EXPECT_FALSE(plain.planner.required_margin.has_value());
+  EXPECT_EQ(plain.planner.max_removed_links, holdfast::PlannerOptions{}.max_removed_links);
+  EXPECT_EQ(plain.planner.budgets.total_s, holdfast::PlanBudgets{}.total_s);
   EXPECT_FALSE(plain.planner.carry_margin.has_value());
+}
+
+// A request's budget reaches the planner: 1 ns runs out before sampling ends (plan_task checks
+// the budget before and after the sampler), and the planner says so.
+TEST(DdsService, ARequestsTimeBudgetBoundsThePlanner) {
+  hd::PlanRequestMessage r = good_request("budget");
+  r.settings.time_budget_s = 1e-9;
+  const hd::ResolvedRequest resolved = hd::resolve_request(r, source_scenes());
+  const holdfast::PlanResult result = holdfast::plan_task(resolved.scene, resolved.planner);
+  EXPECT_EQ(result.status, holdfast::PlanStatus::budget_exhausted) << result.message;
+  EXPECT_FALSE(result.plan.complete);
 }
 
 TEST(DdsService, ResolvesInlineYamlAgainstTheBaseFolder) {
@@ -146,7 +164,17 @@ TEST(DdsService, MalformedRequestsNameTheKeyAndValue) {
     r = good_request("a");
     r.settings.carry_margin = bad;
     EXPECT_EQ(error_of(r).first, "settings.carry_margin") << bad;
+    r = good_request("a");
+    r.settings.time_budget_s = bad - 0.5;  // all <= 0 or not finite
+    EXPECT_EQ(error_of(r).first, "settings.time_budget_s") << bad;
+    EXPECT_NE(error_of(r).second.find("must be a finite number > 0 (s)"), std::string::npos) << bad;
   }
+  r = good_request("a");
+  r.settings.max_removed_links = 1000001;
+  EXPECT_EQ(error_of(r).first, "settings.max_removed_links");
+  EXPECT_NE(error_of(r).second.find("1000001 is more than 1000000"), std::string::npos);
+  r.settings.max_removed_links = 1000000;
+  EXPECT_EQ(error_of(r).first, "");
 
   r = good_request("a");
   r.settings.verify = true;

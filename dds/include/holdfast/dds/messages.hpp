@@ -52,6 +52,8 @@ struct PlanSettingsMessage {
   double force_scale = 1.0;            // multiplies every operation wrench in the check
   std::optional<double> required_margin;  // nullopt = the scene's settings.stability.required_margin
   std::optional<double> carry_margin;     // nullopt = the scene's settings.stability.carry_margin
+  std::optional<std::uint32_t> max_removed_links;  // nullopt = holdfast plan's default (200)
+  std::optional<double> time_budget_s;             // nullopt = no wall-clock budget
 };
 
 /// A client's request: exactly one of scene_name (a shipped example) or scene_yaml (inline).
