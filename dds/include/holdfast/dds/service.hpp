@@ -55,7 +55,9 @@ struct ResolvedRequest {
 /// (neither or both given, a bad or unknown name with the folders searched), settings.strategy,
 /// settings.resolution (not coarse/medium/fine/empty), settings.target_count (> 1,000,000),
 /// settings.state_rate_hz (not in (0, 10000] when verifying), settings.force_scale (not finite
-/// and > 0). Scene YAML errors are parse_scene's (file "<id>.scene_yaml").
+/// and > 0), settings.required_margin / carry_margin (given and not finite >= 1),
+/// settings.max_removed_links (given and > 1,000,000), settings.time_budget_s (given and not
+/// finite > 0). Scene YAML errors are parse_scene's (file "<id>.scene_yaml").
 [[nodiscard]] ResolvedRequest resolve_request(const PlanRequestMessage& request,
                                               const SceneLookup& lookup);
 
