@@ -39,7 +39,7 @@ TEST(CheckScene, PrintsASummaryAndExitsZero) {
   EXPECT_TRUE(contains(r.all, "right arm: [0.100, -0.200")) << r.all;
   EXPECT_TRUE(contains(r.all, "stability.friction_edges: 6")) << r.all;
   EXPECT_TRUE(contains(r.all, "stability.friction_model: pressure")) << r.all;
-  EXPECT_TRUE(contains(r.all, "stability.required_margin: 1\n")) << r.all;
+  EXPECT_TRUE(contains(r.all, "stability.required_margin: 1.1\n")) << r.all;
   EXPECT_TRUE(contains(r.all, "sampler.resolution: fine")) << r.all;
   EXPECT_TRUE(contains(r.all, "sampler.seed: 42")) << r.all;
   EXPECT_TRUE(contains(r.all, "scene OK")) << r.all;

@@ -111,7 +111,7 @@ TEST(PlanCommand, PlansWritesThePlanAndPrintsTheSummary) {
                                         plan.string() + "'");
   ASSERT_EQ(loose.exit_code, 0) << loose.all;
   EXPECT_EQ(nlohmann::json::parse(read_text(plan)).at("settings").at("carry_margin"), 1.0);
-  EXPECT_TRUE(contains(loose.out, "friction model, required margin 1, carry margin 1\n")) << loose.out;
+  EXPECT_TRUE(contains(loose.out, "friction model, required margin 1.1, carry margin 1\n")) << loose.out;
   // --max-removed-links: the walled-off task needs links removed, so at 0 it gives up (the plan
   // of before kept, the incomplete one beside it).
   const ProgramRun capped = run_holdfast("plan " + kWalled +

@@ -453,10 +453,11 @@ TEST(SceneLoaderSafetyFactors, DefaultsAndValuesFromOneUp) {
   const auto with = [](const std::string& entry) {
     return std::string(kBase) + "settings: {stability: {" + entry + "}}\n";
   };
-  EXPECT_EQ(parse(kBase).settings.stability.required_margin, 1.0);
+  EXPECT_EQ(parse(kBase).settings.stability.required_margin, 1.1);
   EXPECT_EQ(parse(kBase).settings.stability.carry_margin, 1.1);
   EXPECT_EQ(parse(with("required_margin: 1.25")).settings.stability.required_margin, 1.25);
   EXPECT_EQ(parse(with("carry_margin: 1")).settings.stability.carry_margin, 1.0);
+  EXPECT_EQ(parse(with("required_margin: 1")).settings.stability.required_margin, 1.0);
   for (const char* key : {"required_margin", "carry_margin"}) {
     const std::string full = std::string("settings.stability.") + key;
     expect_error(with(std::string(key) + ": 0.95"), full, "0.95", 23);

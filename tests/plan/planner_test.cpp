@@ -260,7 +260,7 @@ TEST(PlanTask, AnImpossibleOperationIsNamedWithItsBestMargin) {
   // board under 1 m across resists well under 100 N m, a margin below 0.01.
   EXPECT_LT(result.best_margin, 0.01);
   for (const char* part : {"operation 21 of 28", "'hole 1'", "0-based index 20", "margin",
-                           "(1 is needed: the required margin)"}) {
+                           "(1.1 is needed: the required margin)"}) {
     EXPECT_NE(result.message.find(part), std::string::npos) << part << ": " << result.message;
   }
   EXPECT_FALSE(result.plan.complete);

@@ -58,11 +58,12 @@ struct StabilitySettings {
   FrictionModel friction_model = FrictionModel::pressure;
   /// The margin the planner asks of a configuration for each operation it covers (the columns
   /// of the operation graph, plan_stable_sequence: Alg. 1's search and the baseline alike): Eq. 2
-  /// must hold with the operation's wrench scaled by it. 1 is the paper's verdict. Above 1 it is
-  /// a safety factor for what the QP does not model: near margin 1 the simulated verdicts of
-  /// holdfast verify and the QP's part (issue 10). check_stability ignores it (it reports the
-  /// margin of the wrench as given). Finite, >= 1.
-  double required_margin = 1.0;
+  /// must hold with the operation's wrench scaled by it. 1 is the paper's verdict; the default
+  /// 1.1 is a safety factor for what the QP does not model: within 0.1 of margin 1 the QP's and
+  /// holdfast verify's simulated verdicts part (issue 10), so the plans rest only on verdicts
+  /// away from it (docs/scene-format.md has what it changed on the example plans).
+  /// check_stability ignores it (it reports the margin of the wrench as given). Finite, >= 1.
+  double required_margin = 1.1;
   /// The factor on the object's effective weight (its weight and a carry's inertia) that the
   /// grasps alone must hold wherever nothing else touches it: the lifts and carries of the
   /// configuration changes (the planner's ManipulationSettings::carry_margin, taken from here
