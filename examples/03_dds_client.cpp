@@ -159,7 +159,11 @@ int main(int argc, char** argv) {
     std::cerr << "03_dds_client: no server (no PlanRequest reader matched in 10 s)\n";
     return 3;
   }
-  (void)states.wait_for_writers(1, 2s);  // the server's state writer, so no sample is missed
+  // The server's state and status writers, so that no state sample and no status is missed: a
+  // status writer matched only after the server's first statuses would hand this reader just
+  // its latest (durability-service depth 1), not the progress before it.
+  (void)states.wait_for_writers(1, 2s);
+  (void)statuses.wait_for_writers(1, 2s);
   if (requests.write(a.request) != hd::WriteStatus::kOk) {
     std::cerr << "03_dds_client: sending the request timed out\n";
     return 3;
