@@ -53,7 +53,7 @@ plan_and_verify() {
 }
 plan_and_verify "$scene" "$task"
 # The paper's stool task: 28 cuts, holes and an insert, the board moved between a table and an
-# L-shaped support (about 25 s to plan; its plan verifies in every operation and motion step).
+# L-shaped support (about 20 s to plan; its plan verifies in every operation and motion step).
 plan_and_verify "$root/examples/scenes/stool.yaml" stool
 
 echo
