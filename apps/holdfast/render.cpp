@@ -7,14 +7,13 @@
 #include <iomanip>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "holdfast/command.hpp"
 #include "holdfast/model/input_error.hpp"
 #include "holdfast/model/robot_model.hpp"
 #include "holdfast/model/scene_loader.hpp"
-#include "holdfast/plan/plan_check.hpp"
 #include "holdfast/plan/plan_io.hpp"
 #include "holdfast/view/render.hpp"
 
@@ -72,12 +71,6 @@ Command register_render(CLI::App& app) {
             const Plan plan = read_plan_file(plan_path);
             const fs::path scene_path = find_scene(plan, plan_path, options->scene);
             const Scene scene = load_scene(scene_path);
-            const std::vector<PlanIssue> differences = operation_differences(plan, scene);
-            if (!differences.empty()) {
-              throw InputError(plan_path.string(), differences.front().where,
-                               differences.front().what + "; the plan was made for another task " +
-                                   "(scene " + scene_path.string() + ")");
-            }
             const RobotModel robot = load_urdf_file(scene.urdf_path.string());
 
             RenderOptions render;
@@ -92,7 +85,14 @@ Command register_render(CLI::App& app) {
             if (ec) {
               throw InputError(render.output_dir.string(), "-o", "cannot create the folder: " + ec.message());
             }
-            const RenderResult result = render_plan(plan, scene, robot, render);
+            RenderResult result;
+            try {
+              result = render_plan(plan, scene, robot, render);
+            } catch (const std::invalid_argument& e) {
+              // A plan that does not fit the scene is bad input (as in holdfast verify).
+              throw InputError(plan_path.string(), "plan",
+                               std::string(e.what()) + " (scene " + scene_path.string() + ")");
+            }
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -199,13 +200,7 @@ void check_plan_fits(const Plan& plan, const Scene& scene) {
   const std::size_t n_faces = scene.object.faces().size();
   const std::size_t n_ops = plan.operations.size();
   if (plan.configurations.empty()) fail_plan("expected >= 1 configuration, got 0");
-  const std::vector<PlanIssue> differences = operation_differences(plan, scene);
-  if (!differences.empty()) {
-    const std::size_t more = differences.size() - 1;
-    fail_plan(differences.front().where + ": " + differences.front().what +
-              (more > 0 ? " (and " + std::to_string(more) + " more)" : std::string()) +
-              "; it was made for another task (another scene, or this one edited since)");
-  }
+  if (const std::optional<std::string> mismatch = task_mismatch(plan, scene)) fail_plan(*mismatch);
   for (std::size_t c = 0; c < plan.configurations.size(); ++c) {
     const ContactProfile& profile = plan.configurations[c].q.profile;
     for (std::size_t e = 0; e < profile.environment.size(); ++e) {

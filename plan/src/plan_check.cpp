@@ -705,6 +705,15 @@ std::vector<PlanIssue> operation_differences(const Plan& plan, const Scene& scen
   return differences;
 }
 
+std::optional<std::string> task_mismatch(const Plan& plan, const Scene& scene) {
+  const std::vector<PlanIssue> differences = operation_differences(plan, scene);
+  if (differences.empty()) return std::nullopt;
+  const std::size_t more = differences.size() - 1;
+  return differences.front().where + ": " + differences.front().what +
+         (more > 0 ? " (and " + std::to_string(more) + " more)" : std::string()) +
+         "; the plan was made for another task (another scene, or this one edited since)";
+}
+
 PlanCheckReport check_plan(const Plan& plan, const Scene& scene, const RobotModel& robot,
                            const PlanCheckSettings& settings) {
   validate(settings);

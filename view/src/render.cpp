@@ -1,10 +1,13 @@
 // render_plan: every picture of a plan, written atomically into one folder.
 
 #include <filesystem>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "holdfast/model/input_error.hpp"
 #include "holdfast/model/output_file.hpp"
+#include "holdfast/plan/plan_check.hpp"
 #include "holdfast/view/render.hpp"
 #include "view_detail.hpp"
 
@@ -12,6 +15,9 @@ namespace holdfast {
 
 RenderResult render_plan(const Plan& plan, const Scene& scene, const RobotModel& robot,
                          const RenderOptions& options) {
+  if (const std::optional<std::string> mismatch = task_mismatch(plan, scene)) {
+    throw std::invalid_argument("render: " + *mismatch);
+  }
   std::error_code ec;
   if (!std::filesystem::is_directory(options.output_dir, ec)) {
     throw InputError(options.output_dir.string(), "-o", "output folder does not exist");

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -79,10 +80,16 @@ struct PlanCheckReport {
 /// Where the plan's operations differ from the scene's task: a count that differs (one issue,
 /// "operations"), else one issue per operation whose kind differs or whose wrench (N, N m) or
 /// tool pose (m, rad) deviates by more than `tolerance`. Empty when the plan was made for this
-/// task. check_plan reports them; verify_plan refuses such a plan (a scene edited after planning,
-/// or another scene's file): it would simulate the plan's operations on the wrong object.
+/// task. check_plan reports them; verify_plan and render_plan refuse such a plan (task_mismatch).
 [[nodiscard]] std::vector<PlanIssue> operation_differences(const Plan& plan, const Scene& scene,
                                                            double tolerance = 1e-6);
+
+/// Why `plan` was not made for `scene`'s task (a scene edited after planning, or another
+/// scene's file): the first of operation_differences and how many more, e.g. "operations: the
+/// plan has 20 operations, the scene's task 28; the plan was made for another task (...)".
+/// nullopt when the operations match. Those that would simulate or draw the plan's operations
+/// on the scene's object (verify_plan, render_plan) throw with it.
+[[nodiscard]] std::optional<std::string> task_mismatch(const Plan& plan, const Scene& scene);
 
 /// Re-checks `plan` against the scene and robot it was made for. Builds its own collision model
 /// (make_scene_collision_model) and interpolates every step linearly in joint space between

@@ -80,8 +80,9 @@ struct RenderResult {
 /// Writes configuration_<k>.svg for k = 1..K, margins.svg and viewer.html into
 /// options.output_dir, each atomically (write_file_atomically). `robot` is the scene's URDF
 /// (needed for the robot in viewer.html). Throws InputError when the folder is missing or not
-/// writable, std::invalid_argument when the plan does not fit the scene (an environment contact
-/// naming an object face the scene's object does not have, more arms than the robot has).
+/// writable, std::invalid_argument when the plan does not fit the scene (its operations not the
+/// scene's task, plan_check.hpp task_mismatch, before anything is written; an environment
+/// contact naming an object face the scene's object does not have, more arms than the robot has).
 [[nodiscard]] RenderResult render_plan(const Plan& plan, const Scene& scene,
                                        const RobotModel& robot, const RenderOptions& options);
 
